@@ -1,0 +1,265 @@
+"""`instruct2act bench datrn`: DATRN against DMP, DMP+GA and movement_primitives' DMP.
+
+On the 30 LASA handwriting shapes (and the project's robot demonstrations), per shape:
+the reproduction's position MSE (per axis too), the fit time, and the endpoint error of a
+rollout to a goal shifted by 20 % of the start-goal distance, perpendicular to the
+start-goal line. Every method gets 50 weights per dimension (DATRN: its two networks
+together; DMP+GA: at most 50) and runs in this process on the same data. The peer is
+configured from each demonstration: execution time = its duration, dt = its mean step.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from .datrn import DATRN
+from .dmp import DMP
+from .dmp_ga import DMPGA
+
+METHODS = ("datrn", "dmp", "dmp_ga", "movement_primitives_dmp")
+N_WEIGHTS = 50
+GOAL_SHIFT = 0.2
+
+
+class BenchError(ValueError):
+    exit_code = 2
+
+
+@dataclass
+class Result:
+    mse: float
+    mse_axis: list[float]
+    fit_s: float
+    shifted_err: float        # fraction of the shifted task's start-goal distance
+    shifted_err_abs: float    # in the data's units
+    y_fit: np.ndarray = field(repr=False)
+    y_shift: np.ndarray = field(repr=False)
+
+
+def _interp(t_src: np.ndarray, y_src: np.ndarray, t: np.ndarray) -> np.ndarray:
+    return np.column_stack([np.interp(t, t_src, y_src[:, j]) for j in range(y_src.shape[1])])
+
+
+def shifted_goal(y: np.ndarray, fraction: float = GOAL_SHIFT) -> np.ndarray:
+    """The goal moved by ``fraction`` of the start-goal distance, perpendicular to that line."""
+    d = y[0] - y[-1]
+    dist = float(np.linalg.norm(d))
+    u = d / dist
+    e = np.eye(y.shape[1])[int(np.argmin(np.abs(u)))]
+    n = e - (e @ u) * u
+    return y[-1] + fraction * dist * n / np.linalg.norm(n)
+
+
+class _Peer:
+    """movement_primitives' DMP configured from the demonstration."""
+
+    def __init__(self):
+        from movement_primitives.dmp import DMP as MPDMP  # needs pytransform3d
+        self._cls = MPDMP
+
+    def fit(self, t: np.ndarray, y: np.ndarray) -> "_Peer":
+        self.t = t
+        self.m = self._cls(n_dims=y.shape[1], execution_time=float(t[-1] - t[0]),
+                           dt=float(np.mean(np.diff(t))), n_weights_per_dim=N_WEIGHTS)
+        self.m.imitate(t - t[0], y)
+        return self
+
+    def rollout(self, start: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        self.m.configure(start_y=start, goal_y=goal)
+        tp, yp = self.m.open_loop()
+        return self.t, _interp(tp, yp, self.t)
+
+
+def _builders(ga_population: int, ga_generations: int, seed: int) -> dict[str, Callable[[], object]]:
+    return {
+        "datrn": lambda: DATRN(n_centres=N_WEIGHTS),
+        "dmp": lambda: DMP(n_basis=N_WEIGHTS),
+        "dmp_ga": lambda: DMPGA(population=ga_population, generations=ga_generations,
+                                max_basis=N_WEIGHTS, seed=seed),
+        "movement_primitives_dmp": _Peer,
+    }
+
+
+def evaluate(method: str, build: Callable[[], object], t: np.ndarray, y: np.ndarray, repeats: int = 3) -> Result:
+    """Fit (best of ``repeats`` timings for the fast learners), reproduce, and shift the goal."""
+    n = 1 if method == "dmp_ga" else repeats
+    fit_s = np.inf
+    for _ in range(n):
+        model = build()
+        t0 = time.perf_counter()
+        model.fit(t, y)
+        fit_s = min(fit_s, time.perf_counter() - t0)
+    _, y_fit = model.rollout(y[0], y[-1])
+    err = (y_fit - y) ** 2
+    g2 = shifted_goal(y)
+    _, y_shift = model.rollout(y[0], g2)
+    abs_err = float(np.linalg.norm(y_shift[-1] - g2))
+    return Result(float(err.mean()), err.mean(0).tolist(), float(fit_s),
+                  abs_err / float(np.linalg.norm(y[0] - g2)), abs_err, y_fit, y_shift)
+
+
+def run(shapes: list[str], methods: tuple[str, ...] = METHODS, ga_population: int = 16,
+        ga_generations: int = 10, demo_index: int = 0, seed: int = 0, progress: bool = True) -> dict:
+    """Benchmark ``methods`` on the given LASA shapes; returns the JSON-ready report plus curves."""
+    from tqdm import tqdm
+
+    from .lasa import load_demo
+
+    builders = _builders(ga_population, ga_generations, seed)
+    unknown = [m for m in methods if m not in builders]
+    if unknown:
+        raise BenchError(f"unknown method(s) {', '.join(unknown)} (valid: {', '.join(METHODS)})")
+    rows, curves = [], {}
+    bar = tqdm(total=len(shapes) * len(methods), desc="bench datrn", unit="fit", disable=not progress)
+    for name in shapes:
+        demo = load_demo(name, demo_index)
+        row = {"name": name, "n_points": int(demo.t.size)}
+        curves[name] = {"t": demo.t, "y": demo.y, "goal_shifted": shifted_goal(demo.y)}
+        for m in methods:
+            bar.set_postfix_str(f"{name} {m}")
+            r = evaluate(m, builders[m], demo.t, demo.y)
+            row[f"{m}_mse"] = r.mse
+            row[f"{m}_mse_axis"] = r.mse_axis
+            row[f"{m}_fit_s"] = r.fit_s
+            row[f"{m}_shifted_goal_endpoint_err"] = r.shifted_err
+            row[f"{m}_shifted_goal_endpoint_err_abs"] = r.shifted_err_abs
+            curves[name][m] = (r.y_fit, r.y_shift)
+            bar.update()
+        rows.append(row)
+    bar.close()
+    return {"report": summarise(rows, methods), "curves": curves}
+
+
+def summarise(rows: list[dict], methods: tuple[str, ...]) -> dict:
+    summary = {}
+    for m in methods:
+        mse = np.array([r[f"{m}_mse"] for r in rows])
+        fit = np.array([r[f"{m}_fit_s"] for r in rows])
+        err = np.array([r[f"{m}_shifted_goal_endpoint_err"] for r in rows])
+        axis = np.array([r[f"{m}_mse_axis"] for r in rows])
+        summary[m] = {"mse_median": float(np.median(mse)), "mse_mean": float(mse.mean()),
+                      "fit_s_median": float(np.median(fit)),
+                      "shifted_goal_endpoint_err_median": float(np.median(err)),
+                      "shifted_goal_endpoint_err_max": float(err.max()),
+                      "mse_axis_mean": axis.mean(0).tolist(), "mse_axis_std": axis.std(0).tolist()}
+    report = {"dataset": "lasa", "units": {"mse": "mm^2", "fit_s": "s",
+                                           "shifted_goal_endpoint_err": "fraction of start-goal distance"},
+              "goal_shift": GOAL_SHIFT, "weights_per_dim": N_WEIGHTS, "methods": summary, "shapes": rows}
+    for m in methods:
+        if m != "datrn" and "datrn" in methods:
+            report[f"datrn_beats_{m}"] = int(sum(r["datrn_mse"] < r[f"{m}_mse"] for r in rows))
+    return report
+
+
+def table(report: dict) -> str:
+    """A readable terminal table: per-shape MSE, then the per-method summary."""
+    methods = list(report["methods"])
+    w = max(len(m) for m in methods) + 2
+    lines = ["position MSE per shape (mm^2)", "shape".ljust(18) + "".join(m.rjust(w) for m in methods)]
+    for r in report["shapes"]:
+        lines.append(r["name"].ljust(18) + "".join(f"{r[m + '_mse']:{w}.5f}" for m in methods))
+    lines += ["", "method".ljust(w + 2) + "mse median".rjust(12) + "mse mean".rjust(12) + "fit median".rjust(13)
+              + "shifted-goal end err (median / max, % of distance)".rjust(52)]
+    for m, s in report["methods"].items():
+        lines.append(m.ljust(w + 2) + f"{s['mse_median']:12.5f}{s['mse_mean']:12.5f}"
+                     + f"{s['fit_s_median'] * 1e3:10.2f} ms"
+                     + f"{100 * s['shifted_goal_endpoint_err_median']:38.3f} / {100 * s['shifted_goal_endpoint_err_max']:.3f}")
+    for k, v in report.items():
+        if k.startswith("datrn_beats_"):
+            lines.append(f"DATRN MSE below {k[len('datrn_beats_'):]} on {v} of {len(report['shapes'])} shapes")
+    return "\n".join(lines)
+
+
+def plot(result: dict, out_dir: Path) -> list[Path]:
+    """Trajectory overlays per shape and per-axis MSE bars with error bars."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    report, curves = result["report"], result["curves"]
+    methods = list(report["methods"])
+    out_dir.mkdir(parents=True, exist_ok=True)
+    names = [r["name"] for r in report["shapes"]]
+    cols = min(6, len(names))
+    rows = int(np.ceil(len(names) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(3 * cols, 3 * rows), squeeze=False)
+    colours = dict(zip(methods, ["tab:red", "tab:blue", "tab:green", "tab:purple"]))
+    for ax, name in zip(axes.flat, names):
+        c = curves[name]
+        ax.plot(c["y"][:, 0], c["y"][:, 1], color="k", lw=2.5, alpha=0.35, label="demonstration")
+        for m in methods:
+            ax.plot(c[m][0][:, 0], c[m][0][:, 1], color=colours[m], lw=1, label=m)
+        if "datrn" in c:
+            ax.plot(c["datrn"][1][:, 0], c["datrn"][1][:, 1], color=colours["datrn"], lw=1, ls="--",
+                    label="datrn, shifted goal")
+            ax.plot(*c["goal_shifted"][:2], "x", color=colours["datrn"])
+        ax.set_title(name, fontsize=9)
+        ax.set_aspect("equal", "datalim")
+        ax.tick_params(labelsize=6)
+    for ax in list(axes.flat)[len(names):]:
+        ax.axis("off")
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    p1 = out_dir / "datrn_overlays.png"
+    fig.savefig(p1, dpi=90)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    n_axes = len(report["methods"][methods[0]]["mse_axis_mean"])
+    width = 0.8 / len(methods)
+    for i, m in enumerate(methods):
+        s = report["methods"][m]
+        x = np.arange(n_axes) + (i - (len(methods) - 1) / 2) * width
+        ax.bar(x, s["mse_axis_mean"], width, yerr=s["mse_axis_std"], capsize=3, color=colours[m], label=m)
+    ax.set_xticks(np.arange(n_axes), ["XYZ"[k] if k < 3 else str(k) for k in range(n_axes)])
+    ax.set_yscale("log")
+    ax.set_ylabel("position MSE (mm$^2$), mean ± std over shapes")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    p2 = out_dir / "datrn_axis_mse.png"
+    fig.savefig(p2, dpi=100)
+    plt.close(fig)
+    return [p1, p2]
+
+
+def main(argv: list[str], prog: str) -> int:
+    from .lasa import shape_names
+
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    parser.add_argument("--json", metavar="OUT", help="also write the figures as JSON to OUT")
+    parser.add_argument("--shapes", help="comma-separated LASA shape names (default: all 30)")
+    parser.add_argument("--demo", type=int, default=0, help="which of a shape's 7 demonstrations (default 0)")
+    parser.add_argument("--methods", default=",".join(METHODS), help=f"comma-separated subset of {', '.join(METHODS)}")
+    parser.add_argument("--ga-population", type=int, default=16, help="DMP+GA population (default 16)")
+    parser.add_argument("--ga-generations", type=int, default=10, help="DMP+GA generations (default 10)")
+    parser.add_argument("--plots", metavar="DIR", default="runs/bench_datrn",
+                        help="folder for the overlay and per-axis figures (default runs/bench_datrn)")
+    parser.add_argument("--no-plots", action="store_true", help="skip the figures")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+
+    valid = shape_names()
+    shapes = valid if not args.shapes else [s.strip() for s in args.shapes.split(",") if s.strip()]
+    bad = [s for s in shapes if s not in valid]
+    if bad:
+        raise BenchError(f"--shapes: unknown LASA shape(s) {', '.join(bad)} (valid: {', '.join(valid)})")
+    methods = tuple(m.strip() for m in args.methods.split(",") if m.strip())
+    result = run(shapes, methods, args.ga_population, args.ga_generations, args.demo, args.seed)
+    report = result["report"]
+    print(table(report))
+    if not args.no_plots:
+        for p in plot(result, Path(args.plots)):
+            print(f"figure: {p}")
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(report, indent=1))
+        print(f"json: {args.json}")
+    return 0
