@@ -6,7 +6,8 @@ Joint limits, efforts and velocities come from the URDF; the same URDF feeds
 ``Kinematics``, so ``Gen3.frame_pose`` is what a real robot's TF tree would say.
 
 Grasps are held by friction between the pads and the object only: nothing here
-creates a constraint between the robot and another body.
+creates a constraint between the robot and another body (the one constraint is
+the gripper's internal finger coupling).
 """
 from __future__ import annotations
 
@@ -42,6 +43,13 @@ class Gripper:
         self.force_range = tuple(float(f) for f in g["grip_force"])
         self.speed_range = tuple(float(s) for s in g["closing_speed"])
         self.target_opening = self.max_opening
+        # The 2F-85's linkage keeps both fingers at the same distance from the tool axis. Two
+        # independently force-driven fingers would leave the pair free to drift sideways while
+        # squeezing, so a gear constraint between the two finger joints (robot-internal; it never
+        # touches a grasped object) plays the linkage.
+        self.coupling = p.createConstraint(body, self.link_indices[0], body, self.link_indices[1], p.JOINT_GEAR,
+                                           [1, 0, 0], [0, 0, 0], [0, 0, 0], physicsClientId=client)
+        p.changeConstraint(self.coupling, gearRatio=-1.0, maxForce=1000.0, erp=0.2, physicsClientId=client)
 
     def _check(self, key: str, value: float, valid: tuple[float, float], unit: str) -> float:
         value = float(value)

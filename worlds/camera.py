@@ -1,0 +1,146 @@
+"""The Gen3 wrist RGB-D camera and a third-person camera for videos (PyBullet, headless).
+
+The wrist camera sits at the vision module's colour frame (``camera_color_frame``),
+an optical frame: z forward along the tool axis, x right, y down in the image. Its
+pose comes from ``Kinematics`` on the measured joints, the way a real robot's TF
+tree gives it, and the pinhole model is a small ``Intrinsics`` object so a real
+camera's calibration can replace it. Depth is metric (along the optical axis) and
+rendered aligned with the colour image; segmentation holds PyBullet body ids.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as p
+
+from .errors import WorldError
+
+# Default calibration of the vision module's colour sensor (ros_kortex_vision
+# default_color_calib_*.ini). The simulated pinhole takes fx = fy = their mean
+# and puts the principal point at the image centre.
+_GEN3_COLOR = {(320, 240): (331.289, 330.585), (640, 480): (653.682, 651.856)}
+
+# Optical frame (x right, y down, z forward) -> OpenGL camera frame (x right, y up, z backward).
+_OPTICAL_TO_GL = np.diag([1.0, -1.0, -1.0, 1.0])
+
+
+@dataclass(frozen=True)
+class Intrinsics:
+    """Pinhole intrinsics in pixels; pixel (u, v) has its centre at (u + 0.5, v + 0.5)."""
+
+    fx: float
+    fy: float
+    cx: float
+    cy: float
+    width: int
+    height: int
+
+    @classmethod
+    def gen3(cls, width: int = 320, height: int = 240) -> "Intrinsics":
+        """The Gen3 colour sensor at 320x240 (fx = fy ~ 331, about 40 deg vertical FOV) or 640x480."""
+        if (width, height) not in _GEN3_COLOR:
+            valid = ", ".join(f"{w}x{h}" for w, h in _GEN3_COLOR)
+            raise WorldError(f"camera resolution {width}x{height} is not a Gen3 colour mode; valid: {valid}")
+        f = float(np.mean(_GEN3_COLOR[(width, height)]))
+        return cls(fx=f, fy=f, cx=width / 2, cy=height / 2, width=width, height=height)
+
+    @property
+    def K(self) -> np.ndarray:
+        """(3, 3) camera matrix."""
+        return np.array([[self.fx, 0.0, self.cx], [0.0, self.fy, self.cy], [0.0, 0.0, 1.0]])
+
+    @property
+    def vfov_deg(self) -> float:
+        return float(np.degrees(2 * np.arctan(self.height / (2 * self.fy))))
+
+    def projection(self, near: float, far: float) -> np.ndarray:
+        """(4, 4) OpenGL projection matrix reproducing this pinhole (row-major)."""
+        w, h = self.width, self.height
+        return np.array([
+            [2 * self.fx / w, 0.0, 1 - 2 * self.cx / w, 0.0],
+            [0.0, 2 * self.fy / h, 2 * self.cy / h - 1, 0.0],
+            [0.0, 0.0, -(far + near) / (far - near), -2 * far * near / (far - near)],
+            [0.0, 0.0, -1.0, 0.0]])
+
+    def backproject(self, u: float, v: float, depth: float) -> np.ndarray:
+        """Point (3,) in the optical frame seen at pixel (u, v) (integer indices) at ``depth`` m."""
+        x = (u + 0.5 - self.cx) / self.fx
+        y = (v + 0.5 - self.cy) / self.fy
+        return np.array([x * depth, y * depth, depth])
+
+
+@dataclass
+class Frame:
+    """One wrist-camera capture."""
+
+    rgb: np.ndarray          # (H, W, 3) uint8
+    depth: np.ndarray        # (H, W) float32, metres along the optical axis, 0 where nothing was hit
+    seg: np.ndarray          # (H, W) int32 PyBullet body unique id, -1 for background
+    intrinsics: Intrinsics
+    T_base_cam: np.ndarray   # (4, 4) optical frame in the base frame
+
+    def points(self) -> np.ndarray:
+        """(H, W, 3) base-frame points of every pixel (NaN where depth is invalid)."""
+        k = self.intrinsics
+        u, v = np.meshgrid(np.arange(k.width), np.arange(k.height))
+        z = np.where(self.depth > 0, self.depth, np.nan)
+        cam = np.stack([(u + 0.5 - k.cx) / k.fx * z, (v + 0.5 - k.cy) / k.fy * z, z], axis=-1)
+        return cam @ self.T_base_cam[:3, :3].T + self.T_base_cam[:3, 3]
+
+
+def _render(client: int, width: int, height: int, view: np.ndarray, proj: np.ndarray):
+    # PyBullet takes column-major 4x4 matrices.
+    _, _, rgba, depth, seg = p.getCameraImage(
+        width, height, viewMatrix=view.T.reshape(-1).tolist(), projectionMatrix=proj.T.reshape(-1).tolist(),
+        renderer=p.ER_TINY_RENDERER, physicsClientId=client)
+    return (np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4), np.asarray(depth, dtype=np.float32)
+            .reshape(height, width), np.asarray(seg, dtype=np.int32).reshape(height, width))
+
+
+class WristCamera:
+    """The vision module's colour camera with aligned depth and segmentation."""
+
+    def __init__(self, client: int, robot, intrinsics: Intrinsics | None = None, near: float = 0.02,
+                 far: float = 3.0, frame: str = "camera"):
+        if not 0 < near < far:
+            raise WorldError(f"camera clip planes must satisfy 0 < near < far, got near={near}, far={far}")
+        self.client, self.robot = client, robot
+        self.intrinsics = intrinsics or Intrinsics.gen3()
+        self.near, self.far, self.frame = float(near), float(far), frame
+        self._proj = self.intrinsics.projection(self.near, self.far)
+
+    @property
+    def T_base_cam(self) -> np.ndarray:
+        return self.robot.frame_pose(self.frame)
+
+    def capture(self) -> Frame:
+        """Render RGB, metric depth and segmentation from the current joint state."""
+        T = self.T_base_cam
+        view = np.linalg.inv(T @ _OPTICAL_TO_GL)
+        k = self.intrinsics
+        rgba, buf, seg = _render(self.client, k.width, k.height, view, self._proj)
+        n, f = self.near, self.far
+        depth = (f * n / (f - (f - n) * buf)).astype(np.float32)   # the depth buffer is non-linear in z
+        depth[(seg < 0) | (buf >= 1.0)] = 0.0                     # nothing hit: background
+        return Frame(rgb=np.ascontiguousarray(rgba[..., :3]), depth=depth, seg=seg, intrinsics=k, T_base_cam=T)
+
+
+class ThirdPersonCamera:
+    """A fixed orbit camera for recorded videos."""
+
+    def __init__(self, client: int, width: int = 640, height: int = 480, target=(0.45, 0.0, 0.1),
+                 distance: float = 1.4, yaw: float = 50.0, pitch: float = -30.0, fov_deg: float = 50.0):
+        self.client, self.width, self.height = client, int(width), int(height)
+        self.view = p.computeViewMatrixFromYawPitchRoll(cameraTargetPosition=list(target), distance=distance,
+                                                        yaw=yaw, pitch=pitch, roll=0.0, upAxisIndex=2,
+                                                        physicsClientId=client)
+        self.proj = p.computeProjectionMatrixFOV(fov=fov_deg, aspect=self.width / self.height, nearVal=0.05,
+                                                 farVal=6.0, physicsClientId=client)
+
+    def capture(self) -> np.ndarray:
+        """(H, W, 3) uint8 RGB."""
+        _, _, rgba, _, _ = p.getCameraImage(self.width, self.height, viewMatrix=self.view, projectionMatrix=self.proj,
+                                            renderer=p.ER_TINY_RENDERER, flags=p.ER_NO_SEGMENTATION_MASK,
+                                            physicsClientId=self.client)
+        return np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)[..., :3].copy()
