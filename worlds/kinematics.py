@@ -18,6 +18,10 @@ import pinocchio as pin
 from .errors import UnreachableError, WorldError
 from .urdf import ARM_JOINTS, FINGER_JOINTS, URDF_PATH
 
+# Named configurations of gen3.yaml (exact degrees of the factory Home / Retract actions).
+HOME = np.radians([0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0])
+RETRACT = np.radians([0.0, -20.0, 180.0, -146.0, 0.0, -50.0, 90.0])
+
 
 class Kinematics:
     """Forward kinematics, frame Jacobians and damped-least-squares IK of the Gen3 arm."""
@@ -120,8 +124,6 @@ class Kinematics:
         result's continuous joints are the angles nearest ``q0``. Raises ``UnreachableError``
         with the pose and the closest miss when no attempt converges.
         """
-        from .robot import HOME  # noqa: PLC0415 (robot imports this module)
-
         p_goal = np.asarray(position, dtype=float).reshape(3)
         R_goal = None if rotation is None else np.asarray(rotation, dtype=float).reshape(3, 3)
         start = np.array(HOME if q0 is None else q0, dtype=float)

@@ -15,12 +15,10 @@ import numpy as np
 import pybullet as p
 
 from .errors import WorldError
-from .kinematics import Kinematics
+from .kinematics import HOME, RETRACT, Kinematics
 from .urdf import ARM_JOINTS, FINGER_JOINTS, FINGER_LINKS, URDF_PATH, load_numbers
 
-# Named configurations of gen3.yaml (exact degrees of the factory Home / Retract actions).
-HOME = np.radians([0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0])
-RETRACT = np.radians([0.0, -20.0, 180.0, -146.0, 0.0, -50.0, 90.0])
+__all__ = ["HOME", "RETRACT", "Gen3", "Gripper"]
 
 
 class Gripper:

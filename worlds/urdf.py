@@ -147,6 +147,7 @@ def _gripper(n: dict) -> str:
     base += _cylinder_in_box([-0.0375, -0.0375, 0.0], [0.0375, 0.0375, housing_top], 0.0375, "gripper")
     base += _box([0, 0, (housing_top + housing_bottom) / 2], [0.09, 0.06, round(housing_bottom - housing_top, 6)],
                  "gripper")
+    base = f'    <contact>\n      <lateral_friction value="{_num(g["body_friction"])}"/>\n    </contact>\n' + base
     out = [f'  <link name="gripper_base_link">\n{base}  </link>\n',
            _fixed("gripper_mount", "end_effector_link", "gripper_base_link", [0, 0, 0], [0, 0, 0])]
 

@@ -201,6 +201,9 @@
     <origin xyz="0 0 -0.061525" rpy="3.141592653589793 0 0"/>
   </joint>
   <link name="gripper_base_link">
+    <contact>
+      <lateral_friction value="0.5"/>
+    </contact>
     <inertial>
       <origin xyz="0 2.274e-05 0.03232288" rpy="0 0 0"/>
       <mass value="0.66320197"/>
