@@ -161,6 +161,7 @@ def test_friction_grasp_lifts_and_holds_without_slip(sim, shape):
     rel1 = np.array(p.getBasePositionAndOrientation(obj, physicsClientId=client)[0]) - robot.frame_pose()[:3, 3]
     assert np.linalg.norm(rel1 - rel0) < 0.005
     assert robot.gripper.holding() == obj
+    np.testing.assert_allclose(robot.gripper.contact_forces(obj), [60.0, 60.0], rtol=0.1)   # the commanded grip
     for i in range(p.getNumConstraints(physicsClientId=client)):   # friction only: no constraint to the object
         info = p.getConstraintInfo(p.getConstraintUniqueId(i, physicsClientId=client), physicsClientId=client)
         assert info[0] == info[2] == robot.body
@@ -168,3 +169,44 @@ def test_friction_grasp_lifts_and_holds_without_slip(sim, shape):
     step(client, 240)
     assert robot.gripper.holding() is None
     assert p.getBasePositionAndOrientation(obj, physicsClientId=client)[0][2] < half_height + 0.01
+
+
+def test_side_grasp_survives_a_pouring_turn(sim):
+    """A 0.5 kg bottle-sized cylinder gripped 6 cm above its centre of mass, turned 100 deg about the tool axis."""
+    client, robot = sim
+    side = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])   # tool along +x, fingers along y
+    obj = p.createMultiBody(0.5, p.createCollisionShape(p.GEOM_CYLINDER, radius=0.033, height=0.2,
+                                                        physicsClientId=client),
+                            basePosition=[0.6, 0.0, 0.1], physicsClientId=client)
+    p.changeDynamics(obj, -1, lateralFriction=0.5, physicsClientId=client)
+
+    def line(target, n=60):
+        start = robot.frame_pose()[:3, 3]
+        for s in np.linspace(0, 1, n)[1:]:
+            robot.command_positions(robot.kin.ik(start + s * (np.asarray(target) - start), side, q0=robot.q))
+            step(client, 5)
+        step(client, 60)
+
+    robot.reset(robot.kin.ik([0.5, 0.0, 0.16], side))
+    line([0.6, 0.0, 0.16])
+    robot.gripper.close(force=40, speed=0.1)
+    step(client, 240)
+    line([0.6, 0.0, 0.26])
+
+    def in_tool():
+        pos, orn = p.getBasePositionAndOrientation(obj, physicsClientId=client)
+        T = np.eye(4)
+        T[:3, :3] = np.reshape(p.getMatrixFromQuaternion(orn, physicsClientId=client), (3, 3))
+        T[:3, 3] = pos
+        return np.linalg.inv(robot.frame_pose()) @ T
+
+    before = in_tool()
+    q = robot.q
+    q[6] += np.radians(100)
+    robot.command_positions(q, max_velocity=0.5)
+    step(client, 600)
+    after = in_tool()
+    assert robot.gripper.holding() == obj
+    assert np.linalg.norm(after[:3, 3] - before[:3, 3]) < 0.005
+    turned = np.degrees(np.arccos(np.clip((np.trace(before[:3, :3].T @ after[:3, :3]) - 1) / 2, -1, 1)))
+    assert turned < 3.0

@@ -98,6 +98,11 @@ class Gripper:
             out.append(forces)
         return out
 
+    def contact_forces(self, body: int) -> tuple[float, float]:
+        """Total normal force (N) of the left and the right finger on ``body``."""
+        left, right = self._pad_forces()
+        return left.get(body, 0.0), right.get(body, 0.0)
+
     def in_contact(self, body: int) -> bool:
         """Both fingers touch ``body``."""
         left, right = self._pad_forces()
