@@ -51,10 +51,13 @@ def test_camera_pose_is_the_optical_frame_from_the_kinematics(scene):
     np.testing.assert_allclose(np.linalg.inv(flange) @ T[:, 3], [0.0, 0.05639, -0.00305, 1.0], atol=1e-9)
 
 
-@pytest.mark.parametrize("size", [(320, 240), (640, 480)])
-def test_depth_backprojects_to_the_box_top(scene, size):
+CALIBRATED = Intrinsics(fx=331.289, fy=330.585, cx=156.143, cy=117.923, width=320, height=240)   # a real file
+
+
+@pytest.mark.parametrize("k", [Intrinsics.gen3(), Intrinsics.gen3(640, 480), CALIBRATED],
+                         ids=["320x240", "640x480", "calibrated"])
+def test_depth_backprojects_to_the_box_top(scene, k):
     client, robot, box = scene
-    k = Intrinsics.gen3(*size)
     frame = WristCamera(client, robot, k).capture()
     assert frame.rgb.shape == (k.height, k.width, 3) and frame.rgb.dtype == np.uint8
     assert frame.depth.dtype == np.float32 and frame.seg.dtype == np.int32
