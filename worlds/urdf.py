@@ -63,8 +63,13 @@ def _shape(kind: str, origin: str, geometry: str, colour: str) -> str:
             f"    <collision>\n      {origin}\n      <geometry>{geometry}</geometry>\n    </collision>\n")
 
 
+def _um(v) -> list[float]:
+    """Derived geometry rounded to 1 micrometre, so the file reads cleanly."""
+    return [round(float(x), 6) for x in v]
+
+
 def _box(centre, size, kind: str) -> str:
-    return _shape(kind, _origin(centre), f'<box size="{_vec(size)}"/>', kind)
+    return _shape(kind, _origin(_um(centre)), f'<box size="{_vec(_um(size))}"/>', kind)
 
 
 def _cylinder_in_box(lo, hi, radius: float, kind: str) -> str:
@@ -74,12 +79,14 @@ def _cylinder_in_box(lo, hi, radius: float, kind: str) -> str:
     centre = [(l + h) / 2 for l, h in zip(lo, hi)]
     rpy = [(0, "pi/2", 0), ("pi/2", 0, 0), (0, 0, 0)][axis]   # turn the cylinder's z onto the axis
     geometry = f'<cylinder radius="{_num(radius)}" length="{_num(round(extent[axis], 6))}"/>'
-    return _shape(kind, _origin(centre, rpy), geometry, kind)
+    return _shape(kind, _origin(_um(centre), rpy), geometry, kind)
 
 
 def _box_inertia(mass: float, size) -> list[float]:
     a, b, c = size
-    return [mass * (b * b + c * c) / 12, 0.0, 0.0, mass * (a * a + c * c) / 12, 0.0, mass * (a * a + b * b) / 12]
+    moments = [mass * (b * b + c * c) / 12, mass * (a * a + c * c) / 12, mass * (a * a + b * b) / 12]
+    ixx, iyy, izz = (float(f"{m:.6g}") for m in moments)
+    return [ixx, 0.0, 0.0, iyy, 0.0, izz]
 
 
 def _frame_link(name: str) -> str:

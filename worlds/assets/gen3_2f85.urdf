@@ -9,12 +9,12 @@
       <inertia ixx="0.004622" ixy="9e-06" ixz="6e-05" iyy="0.004495" iyz="9e-06" izz="0.002079"/>
     </inertial>
     <visual>
-      <origin xyz="0.00014999999999999736 9.99999999999994e-05 0.0854" rpy="0 0 0"/>
+      <origin xyz="0.00015 0.0001 0.0854" rpy="0 0 0"/>
       <geometry><cylinder radius="0.046" length="0.1708"/></geometry>
       <material name="shell"><color rgba="0.75 0.76 0.78 1"/></material>
     </visual>
     <collision>
-      <origin xyz="0.00014999999999999736 9.99999999999994e-05 0.0854" rpy="0 0 0"/>
+      <origin xyz="0.00015 0.0001 0.0854" rpy="0 0 0"/>
       <geometry><cylinder radius="0.046" length="0.1708"/></geometry>
     </collision>
   </link>
@@ -25,12 +25,12 @@
       <inertia ixx="0.00457" ixy="1e-06" ixz="2e-06" iyy="0.004831" iyz="0.000448" izz="0.001409"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.001299999999999999 -0.0884" rpy="0 0 0"/>
+      <origin xyz="0 -0.0013 -0.0884" rpy="0 0 0"/>
       <geometry><cylinder radius="0.046" length="0.172"/></geometry>
       <material name="shell"><color rgba="0.75 0.76 0.78 1"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.001299999999999999 -0.0884" rpy="0 0 0"/>
+      <origin xyz="0 -0.0013 -0.0884" rpy="0 0 0"/>
       <geometry><cylinder radius="0.046" length="0.172"/></geometry>
     </collision>
   </link>
@@ -41,12 +41,12 @@
       <inertia ixx="0.011088" ixy="5e-06" ixz="0" iyy="0.001072" iyz="-0.000691" izz="0.011255"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.08940000000000001 -0.007899999999999997" rpy="1.5707963267948966 0 0"/>
+      <origin xyz="0 -0.0894 -0.0079" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.046" length="0.2708"/></geometry>
       <material name="shell"><color rgba="0.75 0.76 0.78 1"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.08940000000000001 -0.007899999999999997" rpy="1.5707963267948966 0 0"/>
+      <origin xyz="0 -0.0894 -0.0079" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.046" length="0.2708"/></geometry>
     </collision>
   </link>
@@ -57,12 +57,12 @@
       <inertia ixx="0.010932" ixy="0" ixz="-7e-06" iyy="0.011127" iyz="0.000606" izz="0.001043"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.0015000000000000013 -0.12940000000000002" rpy="0 0 0"/>
+      <origin xyz="0 -0.0015 -0.1294" rpy="0 0 0"/>
       <geometry><cylinder radius="0.046" length="0.254"/></geometry>
       <material name="shell"><color rgba="0.75 0.76 0.78 1"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.0015000000000000013 -0.12940000000000002" rpy="0 0 0"/>
+      <origin xyz="0 -0.0015 -0.1294" rpy="0 0 0"/>
       <geometry><cylinder radius="0.046" length="0.254"/></geometry>
     </collision>
   </link>
@@ -73,12 +73,12 @@
       <inertia ixx="0.008147" ixy="-1e-06" ixz="0" iyy="0.000631" iyz="-0.0005" izz="0.008316"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.08745 -0.013649999999999999" rpy="1.5707963267948966 0 0"/>
+      <origin xyz="0 -0.08745 -0.01365" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.046" length="0.2669"/></geometry>
       <material name="shell"><color rgba="0.75 0.76 0.78 1"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.08745 -0.013649999999999999" rpy="1.5707963267948966 0 0"/>
+      <origin xyz="0 -0.08745 -0.01365" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.046" length="0.2669"/></geometry>
     </collision>
   </link>
@@ -89,12 +89,12 @@
       <inertia ixx="0.001596" ixy="0" ixz="0" iyy="0.001607" iyz="0.000256" izz="0.000399"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.008999999999999998 -0.07175" rpy="0 0 0"/>
+      <origin xyz="0 -0.009 -0.07175" rpy="0 0 0"/>
       <geometry><cylinder radius="0.035" length="0.1385"/></geometry>
       <material name="shell"><color rgba="0.75 0.76 0.78 1"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.008999999999999998 -0.07175" rpy="0 0 0"/>
+      <origin xyz="0 -0.009 -0.07175" rpy="0 0 0"/>
       <geometry><cylinder radius="0.035" length="0.1385"/></geometry>
     </collision>
   </link>
@@ -105,12 +105,12 @@
       <inertia ixx="0.001641" ixy="0" ixz="0" iyy="0.00041" iyz="-0.000278" izz="0.001641"/>
     </inertial>
     <visual>
-      <origin xyz="0 -0.041650000000000006 -0.009250000000000001" rpy="1.5707963267948966 0 0"/>
+      <origin xyz="0 -0.04165 -0.00925" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.035" length="0.1535"/></geometry>
       <material name="shell"><color rgba="0.75 0.76 0.78 1"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.041650000000000006 -0.009250000000000001" rpy="1.5707963267948966 0 0"/>
+      <origin xyz="0 -0.04165 -0.00925" rpy="1.5707963267948966 0 0"/>
       <geometry><cylinder radius="0.035" length="0.1535"/></geometry>
     </collision>
   </link>
@@ -130,12 +130,12 @@
       <geometry><cylinder radius="0.0375" length="0.075"/></geometry>
     </collision>
     <visual>
-      <origin xyz="0 -0.04735 -0.030000000000000002" rpy="0 0 0"/>
+      <origin xyz="0 -0.04735 -0.03" rpy="0 0 0"/>
       <geometry><box size="0.06 0.0547 0.055"/></geometry>
       <material name="ring"><color rgba="0.15 0.15 0.16 1"/></material>
     </visual>
     <collision>
-      <origin xyz="0 -0.04735 -0.030000000000000002" rpy="0 0 0"/>
+      <origin xyz="0 -0.04735 -0.03" rpy="0 0 0"/>
       <geometry><box size="0.06 0.0547 0.055"/></geometry>
     </collision>
   </link>
@@ -243,7 +243,7 @@
     <inertial>
       <origin xyz="0.01035 0 0.109525" rpy="0 0 0"/>
       <mass value="0.12"/>
-      <inertia ixx="6.7329025e-05" ixy="0" ixz="0" iyy="6.312902499999999e-05" iyz="0" izz="5.479999999999999e-06"/>
+      <inertia ixx="6.7329e-05" ixy="0" ixz="0" iyy="6.3129e-05" iyz="0" izz="5.48e-06"/>
     </inertial>
     <visual>
       <origin xyz="0.003175 0 0.1303" rpy="0 0 0"/>
@@ -281,7 +281,7 @@
     <inertial>
       <origin xyz="-0.01035 0 0.109525" rpy="0 0 0"/>
       <mass value="0.12"/>
-      <inertia ixx="6.7329025e-05" ixy="0" ixz="0" iyy="6.312902499999999e-05" iyz="0" izz="5.479999999999999e-06"/>
+      <inertia ixx="6.7329e-05" ixy="0" ixz="0" iyy="6.3129e-05" iyz="0" izz="5.48e-06"/>
     </inertial>
     <visual>
       <origin xyz="-0.003175 0 0.1303" rpy="0 0 0"/>
