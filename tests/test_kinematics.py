@@ -136,6 +136,13 @@ def test_ik_on_an_unreachable_pose_raises(kin):
         kin.ik([0.0, 0.0, 0.05], np.eye(3), restarts=3)   # inside the base, pointing up
 
 
+def test_ik_rejects_a_malformed_target(kin):
+    with pytest.raises(WorldError, match="not a rotation matrix"):
+        kin.ik([0.5, 0.0, 0.2], np.diag([1.0, 1.0, -1.0]))
+    with pytest.raises(WorldError, match="must be finite"):
+        kin.ik([np.nan, 0.0, 0.2])
+
+
 def test_unknown_frame_names_the_valid_ones(kin):
     with pytest.raises(WorldError, match=r"unknown frame 'elbow'; valid: .*camera.*flange.*tool"):
         kin.fk(HOME, "elbow")

@@ -126,6 +126,11 @@ class Kinematics:
         """
         p_goal = np.asarray(position, dtype=float).reshape(3)
         R_goal = None if rotation is None else np.asarray(rotation, dtype=float).reshape(3, 3)
+        if not np.all(np.isfinite(p_goal)):
+            raise WorldError(f"IK target position must be finite, got {p_goal.tolist()}")
+        if R_goal is not None and (not np.allclose(R_goal.T @ R_goal, np.eye(3), atol=1e-6)
+                                   or np.linalg.det(R_goal) < 0):
+            raise WorldError(f"IK target rotation is not a rotation matrix: {np.round(R_goal, 4).tolist()}")
         start = np.array(HOME if q0 is None else q0, dtype=float)
         rng = np.random.default_rng(seed)
         fid = self.frame_id(frame)
