@@ -32,6 +32,10 @@ COMMANDS: dict[str, object] = {
         "datrn": ("instruct2act.primitives.bench_datrn:main", "DATRN vs DMP, DMP+GA and movement_primitives on LASA"),
         "parser": ("instruct2act.parser.bench:main", "the parser comparison table on the test split and the dev set"),
     },
+    "demos": {
+        "record": ("instruct2act.primitives.demos:record_main", "record a demonstration on the simulated arm from waypoints"),
+        "import": ("instruct2act.primitives.demos:import_main", "import a CSV logged on a real arm as a demonstration"),
+    },
 }
 
 EXIT_BAD_INPUT = 2

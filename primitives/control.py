@@ -213,7 +213,8 @@ class DatrnReference:
 class CartesianTracker:
     """The paper's PD loop on the tool frame, orientation included; one :meth:`step` per tick.
 
-    ``rotation`` is the tool orientation to hold (3x3; default: the one at the first step).
+    ``rotation`` is the tool orientation to hold (3x3; default: the one at the first step)
+    or a function of the reference time returning it (a tilt while pouring).
     ``eps`` / ``eps_rot`` are the hold thresholds (m, rad).
     """
 
@@ -223,7 +224,7 @@ class CartesianTracker:
         self.kin, self.reference, self.gains = kin, reference, gains
         self.limits = Limits.gen3(kin=kin) if limits is None else limits
         self.dt, self.eps, self.eps_rot, self.frame, self.damping = dt, eps, eps_rot, frame, damping
-        self.rotation = None if rotation is None else np.asarray(rotation, float)
+        self.rotation = rotation if rotation is None or callable(rotation) else np.asarray(rotation, float)
         self.limiter = JointLimiter(self.limits, dt)
         self.done = False
         self.error = np.inf
@@ -248,7 +249,8 @@ class CartesianTracker:
             self.rotation = pose[:3, :3].copy()
         p_ref, v_ref = self.reference.sample(tr)
         e = p_ref - pose[:3, 3]
-        er = rotation_error(self.rotation, pose[:3, :3])
+        r_ref = self.rotation(tr) if callable(self.rotation) else self.rotation
+        er = rotation_error(r_ref, pose[:3, :3])
         self.error = float(np.linalg.norm(e))
         if self._e_prev is not None:            # filtered d/dt of the error
             a = self.dt / (self.gains.d_filter + self.dt)
