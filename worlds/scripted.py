@@ -1,0 +1,450 @@
+"""The scripted oracle: completes every task from the true object poses.
+
+It knows where everything is (``World.pose``), plans with the kinematics module's IK
+and moves the arm with joint-space motions at realistic speeds: no perception, no
+learning. Objects are held by the gripper's friction only and never moved by hand.
+It proves the world allows each task before anything smarter runs on it, and it is
+what ``instruct2act world demo`` runs.
+
+Cartesian segments (descend, lift, pour) are IK at waypoints a few centimetres apart,
+followed in joint space with a smooth (minimum-jerk) time scaling.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from .objects import CATALOGUE
+from .robot import HOME, RETRACT
+from .world import World
+
+PAD_OFFSET = 0.0103        # the pads' centre lies this far beyond the tool frame along the tool axis
+PAD_HALF = 0.01875         # half the pad length along the tool axis
+TABLE_CLEARANCE = 0.004    # keep the pad tips this far above the table
+
+
+def _minjerk(s: np.ndarray) -> np.ndarray:
+    return 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
+
+
+def _rotz(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+
+
+def _axis_angle(axis: np.ndarray, a: float) -> np.ndarray:
+    axis = axis / np.linalg.norm(axis)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + math.sin(a) * K + (1 - math.cos(a)) * K @ K
+
+
+def _pose(R: np.ndarray, p) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, p
+    return T
+
+
+def top_down(closing: np.ndarray) -> np.ndarray:
+    """Tool rotation pointing straight down with the pads closing along horizontal ``closing``."""
+    x = np.array([closing[0], closing[1], 0.0])
+    x /= np.linalg.norm(x)
+    z = np.array([0.0, 0.0, -1.0])
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+def side_on(approach: np.ndarray) -> np.ndarray:
+    """Tool rotation pointing horizontally along ``approach``, pads closing horizontally, camera up."""
+    z = np.array([approach[0], approach[1], 0.0])
+    z /= np.linalg.norm(z)
+    x = np.cross([0.0, 0.0, 1.0], z)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+class TaskFailed(RuntimeError):
+    """The oracle could not complete a step (no grasp, nothing taken, ...)."""
+
+
+@dataclass
+class Oracle:
+    """Drives ``world.robot`` through a task; ``world`` is stepped here, as the executive would."""
+
+    world: World
+    joint_speed: float = 0.8          # rad/s for free moves (the Gen3's hard limit is 1.22-1.40)
+    linear_speed: float = 0.15        # m/s for Cartesian segments (Kinova's normal work: 0.1-0.25)
+    grip_force: float = 60.0          # N
+    log: list[str] = field(default_factory=list)
+
+    # ------------------------------------------------------------------ motion
+    @property
+    def robot(self):
+        return self.world.robot
+
+    def tool(self) -> np.ndarray:
+        return self.robot.frame_pose("tool")
+
+    def ik(self, T: np.ndarray, q0: np.ndarray | None = None) -> np.ndarray:
+        q0 = self.robot.q if q0 is None else q0
+        return self.robot.kin.ik(T[:3, 3], T[:3, :3], q0=q0, tol=5e-4, rot_tol=5e-3, restarts=8)
+
+    def follow(self, qs: list[np.ndarray], speed: float, settle: float = 0.3) -> None:
+        """Track the joint path through ``qs`` at up to ``speed`` rad/s (min-jerk over the whole path)."""
+        path = np.vstack([self.robot.q] + [np.asarray(q) for q in qs])
+        seg = np.abs(np.diff(path, axis=0)).max(axis=1)
+        cum = np.concatenate([[0.0], np.cumsum(seg)])
+        total = cum[-1]
+        w = self.world
+        if total > 1e-6:
+            duration = max(1.875 * total / speed, 0.2)      # min-jerk peaks at 1.875x the mean speed
+            n = int(math.ceil(duration / w.dt))
+            s = _minjerk(np.arange(1, n + 1) / n) * total
+            for sk in s:
+                i = min(int(np.searchsorted(cum, sk, side="right")) - 1, len(seg) - 1)
+                f = 0.0 if seg[i] == 0 else (sk - cum[i]) / seg[i]
+                self.robot.command_positions(path[i] + f * (path[i + 1] - path[i]))
+                w.step(1)
+        self.robot.command_positions(path[-1])
+        for _ in range(int(settle / w.dt)):
+            w.step(1)
+            if np.abs(self.robot.q - path[-1]).max() < 2e-3 and np.abs(self.robot.dq).max() < 2e-2:
+                break
+
+    def move_q(self, q, speed: float | None = None) -> None:
+        self.follow([np.asarray(q, dtype=float)], speed or self.joint_speed)
+
+    def line(self, T_goal: np.ndarray, speed: float | None = None, step: float = 0.02) -> None:
+        """Move the tool along a straight line (and a slerp-like turn) to ``T_goal``."""
+        T0 = self.tool()
+        d = np.linalg.norm(T_goal[:3, 3] - T0[:3, 3])
+        R_rel = T0[:3, :3].T @ T_goal[:3, :3]
+        ang = math.acos(max(-1.0, min(1.0, (np.trace(R_rel) - 1) / 2)))
+        n = max(1, int(math.ceil(max(d / step, ang / 0.15))))
+        axis = np.array([R_rel[2, 1] - R_rel[1, 2], R_rel[0, 2] - R_rel[2, 0], R_rel[1, 0] - R_rel[0, 1]])
+        qs, q = [], self.robot.q
+        for k in range(1, n + 1):
+            f = k / n
+            R = T0[:3, :3] @ (_axis_angle(axis, f * ang) if ang > 1e-6 else np.eye(3))
+            q = self.ik(_pose(R, T0[:3, 3] + f * (T_goal[:3, 3] - T0[:3, 3])), q)
+            qs.append(q)
+        # joint speed that gives about the linear speed along this path
+        jd = np.abs(np.diff(np.vstack([self.robot.q] + qs), axis=0)).max(axis=1).sum()
+        dur = max(d / (speed or self.linear_speed), ang / 0.8, 0.2)
+        self.follow(qs, max(jd / dur, 1e-3))
+
+    def move_to(self, T_goal: np.ndarray, speed: float | None = None) -> None:
+        """A free joint-space move to the IK solution of ``T_goal`` nearest the current joints."""
+        self.move_q(self.ik(T_goal), speed)
+
+    def wait(self, seconds: float) -> None:
+        self.world.step(int(round(seconds / self.world.dt)))
+
+    # ------------------------------------------------------------------ gripper
+    def open(self) -> None:
+        self.robot.gripper.open(speed=0.1)
+        self._settle_gripper(1.2)
+
+    def close(self) -> None:
+        self.robot.gripper.close(force=self.grip_force, speed=0.1)
+        self._settle_gripper(1.2)
+
+    def _settle_gripper(self, limit: float) -> None:
+        w, g = self.world, self.robot.gripper
+        last = g.opening
+        for k in range(int(limit / w.dt)):
+            w.step(1)
+            if k % 6 == 5:
+                now = g.opening
+                if abs(now - last) < 2e-5:
+                    break
+                last = now
+
+    # ------------------------------------------------------------------ grasps
+    def grasp_pose(self, name: str) -> np.ndarray:
+        """The tool pose that grasps ``name`` where it stands now (top-down, or side-on for the bottle)."""
+        w = self.world
+        T = w.transform(name)
+        m = CATALOGUE[name]
+        pos, R = T[:3, 3], T[:3, :3]
+        if name == "bottle":
+            axis = pos + R[:, 2] * 0.10
+            a = axis[:2] / np.linalg.norm(axis[:2])
+            Rt = side_on(a)
+            return _pose(Rt, axis - Rt[:, 2] * PAD_OFFSET)
+        if name in ("spoon", "marker"):
+            g = T @ np.array([*m.extra["grasp"], 1.0])
+            closing = R[:, 1]                      # across the handle
+            h = max(g[2], PAD_HALF + TABLE_CLEARANCE)
+            return _pose(self._yaw_nearest(top_down(closing)), [g[0], g[1], h + PAD_OFFSET])
+        if name == "sponge":
+            closing = R[:, 1]                      # across the 60 mm width
+            h = PAD_HALF + TABLE_CLEARANCE + 0.002
+            return _pose(self._yaw_nearest(top_down(closing)), [pos[0], pos[1], h + PAD_OFFSET])
+        # upright round things: grasp high on the body, pads closing along the robot's radial line
+        h = {"can": 0.085, "apple": 0.037, "glass": 0.07, "mug": 0.06}.get(name, 0.6 * m.height)
+        radial = pos[:2] / np.linalg.norm(pos[:2])
+        closing = np.array([-radial[1], radial[0]])
+        if name == "mug":                          # keep the pads off the handle
+            closing = R[:2, 0]
+        return _pose(self._yaw_nearest(top_down(closing)), [pos[0], pos[1], max(h, PAD_HALF + TABLE_CLEARANCE)
+                                                            + PAD_OFFSET])
+
+    def _yaw_nearest(self, R: np.ndarray) -> np.ndarray:
+        """A parallel gripper is symmetric: of R and R turned 180 degrees about the tool axis,
+        take the one closer to the current wrist."""
+        flip = R @ np.diag([-1.0, -1.0, 1.0])
+        cur = self.tool()[:3, :3]
+        return R if np.trace(cur.T @ R) >= np.trace(cur.T @ flip) else flip
+
+    def pick(self, name: str, lift: float = 0.12) -> np.ndarray:
+        """Reach, grasp and lift ``name``; returns the object's pose in the tool frame."""
+        w = self.world
+        Tg = self.grasp_pose(name)
+        back = Tg.copy()
+        if name == "bottle":
+            back[:3, 3] -= Tg[:3, 2] * 0.10        # come in horizontally
+            back[2, 3] += 0.02
+        else:
+            back[2, 3] += 0.10                     # come down from above
+        self.robot.gripper.open(speed=0.1)
+        self.move_to(back)
+        self.line(Tg, speed=0.1)
+        self.close()
+        if not w.held(name):
+            raise TaskFailed(f"grasp({name}): the pads do not hold it")
+        T_obj = np.linalg.inv(self.tool()) @ w.transform(name)
+        up = self.tool()
+        up[2, 3] += lift
+        self.line(up, speed=0.12)
+        self.log.append(f"picked {name}")
+        return T_obj
+
+    def tool_for(self, T_obj_goal: np.ndarray, T_tool_obj: np.ndarray) -> np.ndarray:
+        """The tool pose that puts a held object (``T_tool_obj`` in the tool frame) at ``T_obj_goal``."""
+        return T_obj_goal @ np.linalg.inv(T_tool_obj)
+
+    def upright_goal(self, name: str, xy, z: float) -> np.ndarray:
+        """The held object's current yaw, upright, with its bottom centre at (xy, z)."""
+        R = self.world.transform(name)[:3, :3]
+        yaw = math.atan2(R[1, 0], R[0, 0])
+        return _pose(_rotz(yaw), [xy[0], xy[1], z])
+
+    def support_height(self, dest: str) -> tuple[np.ndarray, float]:
+        if dest == "table":
+            raise ValueError("use an explicit xy for the table")
+        T = self.world.transform(dest)
+        m = CATALOGUE[dest]
+        z = m.inner.z0 if m.inner is not None and dest != "plate" else m.height
+        return T[:2, 3], T[2, 3] + z
+
+    def carry(self, name: str, T_tool_obj: np.ndarray, xy, z_bottom: float, carry_z: float = 0.16) -> None:
+        """Carry the held object high, over to (xy) and down until its bottom is at ``z_bottom``."""
+        above = self.tool_for(self.upright_goal(name, xy, max(z_bottom, carry_z)), T_tool_obj)
+        cur = self.tool()
+        if cur[2, 3] < above[2, 3] - 0.01:
+            up = cur.copy()
+            up[2, 3] = above[2, 3]
+            self.line(up, speed=0.15)
+        self.move_to(above)
+        self.line(self.tool_for(self.upright_goal(name, xy, z_bottom), T_tool_obj), speed=0.08)
+
+    def release_and_back(self, distance: float = 0.10) -> None:
+        approach = self.tool()[:3, 2]
+        self.open()
+        back = self.tool()
+        back[:3, 3] -= approach * distance
+        if approach[2] < -0.5:                      # top-down: straight up
+            back[:3, 3] = self.tool()[:3, 3] + np.array([0, 0, distance])
+        self.line(back, speed=0.12)
+
+    def retract(self) -> None:
+        self.move_q(self._wrapped(RETRACT))
+
+    def _wrapped(self, q_named: np.ndarray) -> np.ndarray:
+        """A named pose with the continuous joints taken the short way from here."""
+        q = np.array(q_named, dtype=float)
+        cur = self.robot.q
+        cont = self.robot.kin.continuous
+        q[cont] = cur[cont] + (q[cont] - cur[cont] + np.pi) % (2 * np.pi) - np.pi
+        return q
+
+    # ------------------------------------------------------------------ tasks
+    def pick_up(self, o: str) -> None:
+        T_obj = self.pick(o, lift=0.02)
+        T = self.tool_for(self.upright_goal(o, self.world.pose(o)[0][:2], 0.12), T_obj)
+        self.line(T, speed=0.12)
+
+    def pick_place(self, o: str, d: str) -> None:
+        T_obj = self.pick(o)
+        xy, z = self.support_height(d)
+        self.carry(o, T_obj, xy, z + 0.012)
+        self.release_and_back()
+        self.retract()
+
+    def give(self, o: str) -> None:
+        T_obj = self.pick(o)
+        centre, _ = self.world.hand_over_zone
+        goal = self.upright_goal(o, centre[:2], centre[2] - CATALOGUE[o].com[2])
+        self.move_to(self.tool_for(goal, T_obj))
+        self.open()
+        for _ in range(int(1.0 / self.world.dt)):
+            if self.world.given(o):
+                break
+            self.world.step(1)
+        if not self.world.given(o):
+            raise TaskFailed(f"give({o}, person): the person did not take it")
+        self.release_and_back()
+        self.retract()
+
+    def wipe(self, tool: str = "sponge") -> None:
+        w = self.world
+        T_obj = self.pick(tool, lift=0.03)
+        cx, cy = w.layout.dirt_centre
+        sx, sy = w.spec.dirt.size
+        R = w.transform(tool)[:3, :3]
+        yaw = math.atan2(R[1, 0], R[0, 0])
+        hx, hy = CATALOGUE[tool].extra["half"]
+        # sweeps along x, rows across y; the sponge's footprint covers a band per row
+        rows = max(1, int(math.ceil(sy / (2 * hy * 0.8))))
+        ys = np.linspace(cy - sy / 2 + hy * 0.7, cy + sy / 2 - hy * 0.7, rows) if rows > 1 else [cy]
+        x0, x1 = cx - sx / 2 - 0.005, cx + sx / 2 + 0.005
+        press = -0.002                     # press the sponge 2 mm into the table top
+        def at(x, y, z):
+            return self.tool_for(_pose(_rotz(yaw), [x, y, z]), T_obj)
+        self.move_to(at(x0, ys[0], 0.03))
+        self.line(at(x0, ys[0], press), speed=0.05)
+        for i, y in enumerate(ys):
+            xa, xb = (x0, x1) if i % 2 == 0 else (x1, x0)
+            self.line(at(xa, y, press), speed=0.08)
+            self.line(at(xb, y, press), speed=0.08)
+        self.line(at(xb, ys[-1], 0.03), speed=0.08)
+        self.release_and_back(0.08)
+        self.retract()
+
+    def stir(self, c: str, tool: str = "spoon", turns: float = 2.3, tilt_deg: float = 50.0) -> None:
+        w = self.world
+        T_obj = self.pick(tool, lift=0.15)
+        T_c = w.transform(c)
+        m = CATALOGUE[c]
+        centre = T_c[:3, 3]
+        tip_local = np.array(CATALOGUE[tool].tip)
+        r = min(0.03, 0.45 * m.inner.half[0])
+        z_tip = centre[2] + m.inner.z0 + 0.022
+        psi = math.atan2(centre[1], centre[0])          # the tool points away from the robot
+        R = _rotz(psi) @ _axis_angle(np.array([0, 1.0, 0]), math.radians(tilt_deg))
+
+        def at(phi: float, dz: float = 0.0):
+            tip = np.array([centre[0] + r * math.cos(phi), centre[1] + r * math.sin(phi), z_tip + dz])
+            return self.tool_for(_pose(R, tip - R @ tip_local), T_obj)
+
+        self.move_to(at(0.0, 0.10))
+        self.line(at(0.0), speed=0.06)
+        qs, q = [], self.robot.q
+        n = int(math.ceil(turns * 24))
+        for k in range(1, n + 1):
+            q = self.ik(at(2 * math.pi * k / 24), q)
+            qs.append(q)
+        circumference = 2 * math.pi * r * turns
+        jd = np.abs(np.diff(np.vstack([self.robot.q] + qs), axis=0)).max(axis=1).sum()
+        self.follow(qs, jd / (circumference / 0.10))
+        self.line(at(2 * math.pi * n / 24, 0.10), speed=0.08)
+        self.log.append(f"stirred {c}")
+
+    def pour(self, o: str, c: str, tilt_deg: float = 135.0, hold_s: float = 2.5) -> None:
+        w = self.world
+        start = w.pose(o)[0][:2].copy()
+        T_obj = self.pick(o, lift=0.12)
+        G = w.transform(c)[:3, 3]
+        m = CATALOGUE[c]
+        mouth_local = np.array(CATALOGUE[o].extra["mouth"])
+        a = G[:2] / np.linalg.norm(G[:2])
+        a3 = np.array([a[0], a[1], 0.0])
+        x_side = np.cross([0, 0, 1.0], a3)
+        s = -1.0 if x_side[:2] @ (start - G[:2]) > 0 else 1.0
+        M = G + np.array([0, 0, m.height + 0.05])      # the mouth's pivot above the container
+
+        def bottle_at(theta_deg: float) -> np.ndarray:
+            # tip the top towards s * x_side about the horizontal approach axis, keeping the start yaw
+            R = _axis_angle(a3, -s * math.radians(theta_deg)) @ _rotz(self._yaw0)
+            return _pose(R, M - R @ mouth_local)
+
+        R0 = w.transform(o)[:3, :3]
+        self._yaw0 = math.atan2(R0[1, 0], R0[0, 0])
+        self.move_to(self.tool_for(bottle_at(70.0), T_obj), speed=0.6)
+        qs, q = [], self.robot.q
+        for th in np.arange(80.0, tilt_deg + 1e-6, 10.0):
+            q = self.ik(self.tool_for(bottle_at(th), T_obj), q)
+            qs.append(q)
+        jd = np.abs(np.diff(np.vstack([self.robot.q] + qs), axis=0)).max(axis=1).sum()
+        self.follow(qs, jd / 2.0)
+        self.wait(hold_s)
+        qs = []
+        for th in np.arange(tilt_deg - 10.0, 69.0, -10.0):
+            q = self.ik(self.tool_for(bottle_at(th), T_obj), q)
+            qs.append(q)
+        jd = np.abs(np.diff(np.vstack([self.robot.q] + qs), axis=0)).max(axis=1).sum()
+        self.follow(qs, jd / 1.5)
+        # back upright, high, then down where it was picked from
+        self.move_to(self.tool_for(self.upright_goal_yaw(start, 0.16, self._yaw0), T_obj), speed=0.6)
+        self.line(self.tool_for(self.upright_goal_yaw(start, 0.008, self._yaw0), T_obj), speed=0.08)
+        self.release_and_back()
+        self.retract()
+
+    def upright_goal_yaw(self, xy, z: float, yaw: float) -> np.ndarray:
+        return _pose(_rotz(yaw), [xy[0], xy[1], z])
+
+
+@dataclass(frozen=True)
+class Task:
+    """A task the oracle can run, with the checks that say it succeeded."""
+
+    name: str
+    run: Callable[[Oracle], None]
+    checks: tuple[str, ...]
+    after_s: float = 0.5          # let things settle before checking
+
+
+def _pick_up_hold(o: Oracle, name: str) -> None:
+    o.pick_up(name)
+    o._slip_start = np.linalg.inv(o.tool()) @ o.world.transform(name)
+    o.wait(2.0)
+    o._slip_end = np.linalg.inv(o.tool()) @ o.world.transform(name)
+
+
+TASKS: dict[str, Task] = {
+    "pick_place": Task("pick_place", lambda o: o.pick_place("can", "tray"), ("on(can, tray)", "upright(can)")),
+    "pick_up": Task("pick_up", lambda o: _pick_up_hold(o, "can"), ("held(can)",), after_s=0.0),
+    "give": Task("give", lambda o: o.give("can"), ("given(can)",)),
+    "wipe": Task("wipe", lambda o: o.wipe("sponge"), ("wiped(table) >= 0.9",)),
+    "stir": Task("stir", lambda o: o.stir("bowl", "spoon"), ("stirred(bowl) >= 2", "upright(bowl)")),
+    "pour": Task("pour", lambda o: o.pour("bottle", "glass"),
+                 ("poured(bottle, glass) >= 0.8", "upright(bottle)", "on(bottle, table)")),
+}
+
+
+def evaluate(world: World, checks: tuple[str, ...]) -> dict[str, object]:
+    """Each check's value; a check written ``expr >= k`` also gets a pass/fail entry."""
+    out: dict[str, object] = {}
+    for chk in checks:
+        expr, _, bound = chk.partition(">=")
+        value = world.check(expr.strip())
+        out[chk] = bool(value >= float(bound)) if bound else bool(value)
+        if bound:
+            out[expr.strip()] = float(value)
+    return out
+
+
+def run_task(world: World, task: str) -> tuple[bool, dict[str, object], str | None]:
+    """Run ``task`` with the oracle on ``world``; returns (success, check values, failure reason)."""
+    t = TASKS[task]
+    o = Oracle(world)
+    reason = None
+    try:
+        t.run(o)
+        world.step(int(t.after_s / world.dt))
+    except (TaskFailed, ValueError) as exc:
+        reason = str(exc)
+    values = evaluate(world, t.checks)
+    ok = reason is None and all(values[c] for c in t.checks)
+    return ok, values, reason

@@ -1,0 +1,328 @@
+"""The running world: PyBullet, the Gen3, a scene's objects, the person, and the success checks.
+
+Composition (``scene.py``), building (``objects.py``) and the running world with its
+task checks (here) are kept apart, as in robosuite. Whoever owns the world steps it;
+:meth:`World.step` also does the bookkeeping that happens *in the world* rather than
+in the robot: the dirt the sponge wipes off, the turns a stirring tool makes in a
+container, and the person taking what is held out to them.
+
+Usage::
+
+    with World("tabletop", seed=3) as w:
+        w.robot.command_positions(q)
+        w.step(240)
+        w.check("on(bottle, tray)")
+"""
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+
+from .errors import WorldError
+from .objects import CATALOGUE, PARTICLE_RADIUS, build_dirt, build_hand, build_object, build_particles, build_table
+from .scene import OBJECT_NAMES, SceneSpec, load_scene
+
+UPRIGHT_TOL = math.radians(15.0)     # tilt of an object's +z from vertical that still counts as upright
+WIPE_HEIGHT = 0.006                  # the sponge's bottom within this of the table top counts as touching it
+TAKE_AFTER = 6                       # steps (25 ms) an object must stay free in the zone before the person takes it
+HAND_GRIP_FORCE = 60.0               # N the person's hold can exert
+CHECKS = ("on", "upright", "held", "poured", "wiped", "stirred", "given")
+_ARITY = {"on": 2, "upright": 1, "held": 1, "poured": 2, "wiped": 1, "stirred": 1, "given": 1}
+_EXPR = re.compile(r"^\s*([a-z_]+)\s*\(\s*([^()]*?)\s*\)\s*$")
+
+
+def _rot(quat) -> np.ndarray:
+    x, y, z, w = quat
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+class World:
+    """A headless (or GUI) PyBullet world built from a scene file and a seed."""
+
+    dt = 1.0 / 240.0
+
+    def __init__(self, scene: str | SceneSpec = "tabletop", seed: int = 0, gui: bool = False,
+                 overrides: dict | None = None, camera: tuple[int, int] | None = (320, 240),
+                 settle_s: float = 0.25, solver_iterations: int = 15):
+        import pybullet as p
+
+        from .camera import Intrinsics, WristCamera
+        from .robot import Gen3
+
+        self.spec = scene if isinstance(scene, SceneSpec) else load_scene(scene, overrides)
+        if camera is not None:
+            Intrinsics.gen3(*camera)          # bad resolution: fail before connecting
+        self.seed = int(seed)
+        self.layout = self.spec.sample(self.seed)
+        self._p = p
+        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        c = self.client
+        p.resetSimulation(physicsClientId=c)
+        p.setPhysicsEngineParameter(fixedTimeStep=self.dt, numSolverIterations=int(solver_iterations), numSubSteps=0,
+                                    deterministicOverlappingPairs=1, physicsClientId=c)
+        p.setGravity(0, 0, -9.81, physicsClientId=c)
+        if gui:
+            p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=c)
+            p.resetDebugVisualizerCamera(1.3, 50, -35, [0.45, 0.0, 0.05], physicsClientId=c)
+        t = self.spec.table
+        self.table, self.floor = build_table(c, t.size, t.centre, t.friction)
+        self.robot = Gen3(c)
+        self.objects: dict[str, int] = {}
+        for name, (x, y, yaw) in self.layout.poses.items():
+            self.objects[name] = build_object(c, name, x, y, yaw)
+        self._names = {b: n for n, b in self.objects.items()}
+        self.particles: list[int] = []
+        if "bottle" in self.objects:
+            x, y, yaw = self.layout.poses["bottle"]
+            self.particles = build_particles(c, (x, y), yaw, CATALOGUE["bottle"].extra.get("particles", 30))
+        d = self.spec.dirt
+        self.dirt = build_dirt(c, self.layout.dirt_centre, d.size, d.grid)
+        self._dirt_xy = np.array([p.getBasePositionAndOrientation(b, physicsClientId=c)[0][:2] for b in self.dirt])
+        self._dirt_left = np.ones(len(self.dirt), dtype=bool)
+        h = self.spec.hand_over
+        self.hand_over_zone: tuple[np.ndarray, float] = (np.array(h.centre, dtype=float), float(h.radius))
+        self.hand = build_hand(c, h.centre)
+        self._given: dict[str, int] = {}
+        self._free_in_zone: dict[str, int] = {}
+        self._containers = [n for n in self.objects if CATALOGUE[n].inner is not None and n != "bottle"]
+        self._tools = [n for n in self.objects if CATALOGUE[n].tip is not None]
+        self._turns = {n: 0.0 for n in self._containers}
+        self._last_angle: dict[tuple[str, str], float | None] = {}
+        self.camera = WristCamera(c, self.robot, Intrinsics.gen3(*camera)) if camera is not None else None
+        self.t = 0.0
+        # let the water settle in the bottle before time starts (the robot holds HOME)
+        for _ in range(int(round(settle_s / self.dt))):
+            p.stepSimulation(physicsClientId=c)
+
+    # -------------------------------------------------------------------- running
+    def __enter__(self) -> "World":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        if self.client is not None and self._p.isConnected(self.client):
+            self._p.disconnect(self.client)
+        self.client = None
+
+    def step(self, n: int = 1) -> None:
+        """Advance ``n`` physics steps of ``dt``, with the dirt, stirring and person bookkeeping."""
+        p, c = self._p, self.client
+        for _ in range(int(n)):
+            p.stepSimulation(physicsClientId=c)
+            self.t += self.dt
+            self._wipe()
+            self._stir()
+            self._person()
+
+    # -------------------------------------------------------------------- ground truth
+    def _obj(self, name: str) -> int:
+        if name not in self.objects:
+            valid = ", ".join(self.objects) or "none"
+            hint = "" if name in OBJECT_NAMES else f" (canonical names: {', '.join(OBJECT_NAMES)})"
+            raise WorldError(f"scene {self.spec.path}: object '{name}' is not in this world "
+                             f"(present: {valid}){hint}")
+        return self.objects[name]
+
+    def pose(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """True (position, quaternion xyzw) of the object's frame: its bottom centre, +z up."""
+        pos, quat = self._p.getBasePositionAndOrientation(self._obj(name), physicsClientId=self.client)
+        com = np.array(CATALOGUE[name].com)
+        return np.asarray(pos) - _rot(quat) @ com, np.asarray(quat)
+
+    def transform(self, name: str) -> np.ndarray:
+        """(4, 4) true pose of the object frame in the base frame."""
+        pos, quat = self.pose(name)
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = _rot(quat), pos
+        return T
+
+    def name_of(self, body: int) -> str | None:
+        """The object name of a body id (``table``/``person`` for those), else None."""
+        if body == self.table:
+            return "table"
+        if body == self.hand:
+            return "person"
+        return self._names.get(body)
+
+    def _local(self, name: str, points: np.ndarray) -> np.ndarray:
+        T = self.transform(name)
+        return (np.atleast_2d(points) - T[:3, 3]) @ T[:3, :3]
+
+    def tip(self, name: str) -> np.ndarray:
+        """World position of a tool's working end (spoon head, marker tip)."""
+        m = CATALOGUE[name]
+        if m.tip is None:
+            raise WorldError(f"'{name}' has no tool tip (tools: {', '.join(n for n, o in CATALOGUE.items() if o.tip)})")
+        T = self.transform(name)
+        return T[:3, :3] @ np.array(m.tip) + T[:3, 3]
+
+    def _touching(self, a: int, b: int) -> bool:
+        return len(self._p.getContactPoints(bodyA=a, bodyB=b, physicsClientId=self.client)) > 0
+
+    # -------------------------------------------------------------------- bookkeeping
+    def _wipe(self) -> None:
+        if "sponge" not in self.objects or not self._dirt_left.any():
+            return
+        T = self.transform("sponge")
+        if T[2, 3] > WIPE_HEIGHT or T[2, 2] < math.cos(UPRIGHT_TOL):
+            return
+        hx, hy = CATALOGUE["sponge"].extra["half"]
+        idx = np.flatnonzero(self._dirt_left)
+        d = self._dirt_xy[idx] - T[:2, 3]
+        local = d @ T[:2, :2]
+        under = (np.abs(local[:, 0]) <= hx) & (np.abs(local[:, 1]) <= hy)
+        for i in idx[under]:
+            self._dirt_left[i] = False
+            # a wiped mark is gone from view: it sinks into the table top (it has no collision)
+            self._p.resetBasePositionAndOrientation(self.dirt[i], [*self._dirt_xy[i], -0.01], [0, 0, 0, 1],
+                                                    physicsClientId=self.client)
+
+    def _stir(self) -> None:
+        if not self._tools or not self._containers:
+            return
+        tips = {t: self.tip(t) for t in self._tools}
+        for cname in self._containers:
+            inner = CATALOGUE[cname].inner
+            T = self.transform(cname)
+            for tname, tp in tips.items():
+                local = (tp - T[:3, 3]) @ T[:3, :3]
+                key = (tname, cname)
+                if not inner.contains(local)[0]:
+                    self._last_angle[key] = None
+                    continue
+                a = math.atan2(local[1], local[0])
+                last = self._last_angle.get(key)
+                if last is not None:
+                    self._turns[cname] += (a - last + math.pi) % (2 * math.pi) - math.pi
+                self._last_angle[key] = a
+
+    def _person(self) -> None:
+        """The person takes an object that is held out in the zone and let go by the gripper."""
+        centre, radius = self.hand_over_zone
+        held = self.robot.gripper.holding()
+        for name, body in self.objects.items():
+            if name in self._given:
+                continue
+            pos = np.asarray(self._p.getBasePositionAndOrientation(body, physicsClientId=self.client)[0])
+            if np.linalg.norm(pos - centre) > radius or held == body:
+                self._free_in_zone.pop(name, None)
+                continue
+            self._free_in_zone[name] = self._free_in_zone.get(name, 0) + 1
+            if self._free_in_zone[name] >= TAKE_AFTER:
+                self._take(name, body)
+
+    def _take(self, name: str, body: int) -> None:
+        p, c = self._p, self.client
+        pos, quat = p.getBasePositionAndOrientation(body, physicsClientId=c)
+        # the hand closes around the object from below: palm just under it, then a grip (constraint)
+        hand_pos = [pos[0], pos[1], pos[2] - 0.05]
+        p.resetBasePositionAndOrientation(self.hand, hand_pos, [0, 0, 0, 1], physicsClientId=c)
+        inv_pos, inv_quat = p.invertTransform(hand_pos, [0, 0, 0, 1])
+        rel_pos, rel_quat = p.multiplyTransforms(inv_pos, inv_quat, pos, quat)
+        cid = p.createConstraint(self.hand, -1, body, -1, p.JOINT_FIXED, [0, 0, 0], rel_pos, [0, 0, 0],
+                                 parentFrameOrientation=rel_quat, physicsClientId=c)
+        p.changeConstraint(cid, maxForce=HAND_GRIP_FORCE, physicsClientId=c)
+        self._given[name] = cid
+
+    # -------------------------------------------------------------------- success checks
+    def on(self, o: str, d: str) -> bool:
+        """``o`` rests on (or in) ``d``: touches it, is inside its outline, and is not held."""
+        body = self._obj(o)
+        if self.held(o) or o in self._given:
+            return False
+        if d == "table":
+            return self._touching(body, self.table)
+        if d == o:
+            raise WorldError(f"on({o}, {d}): an object cannot be on itself")
+        dest = self._obj(d)
+        if not self._touching(body, dest):
+            return False
+        m = CATALOGUE[d]
+        pos, quat = self._p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+        local = self._local(d, np.asarray(pos))[0]
+        if local[2] < 0:
+            return False
+        if m.support is not None:
+            hx, hy = m.support
+            if m.inner is not None and m.inner.shape == "cylinder":
+                return math.hypot(local[0], local[1]) <= hx
+            return abs(local[0]) <= hx and abs(local[1]) <= hy
+        if m.inner is not None:
+            return bool(m.inner.contains(np.array([local[0], local[1], max(local[2], m.inner.z0)]))[0])
+        from .objects import FOOTPRINT
+        return math.hypot(local[0], local[1]) <= FOOTPRINT[d]
+
+    def upright(self, o: str) -> bool:
+        """``o``'s +z is within 15 degrees of vertical."""
+        return bool(self.transform(o)[2, 2] >= math.cos(UPRIGHT_TOL))
+
+    def held(self, o: str) -> bool:
+        """Both gripper pads squeeze ``o``."""
+        return self.robot.gripper.holding() == self._obj(o)
+
+    def poured(self, o: str, c: str) -> float:
+        """Fraction of ``o``'s particles (its water) now inside container ``c``."""
+        self._obj(o)
+        if c == o:
+            raise WorldError(f"poured({o}, {c}): pouring into itself")
+        inner = self._inner(c, "poured")
+        if o != "bottle" or not self.particles:
+            return 0.0
+        pts = np.array([self._p.getBasePositionAndOrientation(b, physicsClientId=self.client)[0]
+                        for b in self.particles])
+        inside = inner.contains(self._local(c, pts))
+        return float(inside.mean())
+
+    def _inner(self, c: str, check: str):
+        self._obj(c)
+        inner = CATALOGUE[c].inner
+        if inner is None:
+            valid = ", ".join(n for n in self.objects if CATALOGUE[n].inner is not None)
+            raise WorldError(f"{check}(…, {c}): '{c}' is not a container (valid: {valid})")
+        return inner
+
+    def wiped(self, surface: str = "table") -> float:
+        """Fraction of the dirt patch on ``surface`` (only ``table``) cleared so far."""
+        if surface != "table":
+            raise WorldError(f"wiped({surface}): unknown surface (valid: table)")
+        return float(1.0 - self._dirt_left.mean()) if len(self.dirt) else 1.0
+
+    def stirred(self, c: str) -> float:
+        """Net turns a tool's tip has made about ``c``'s axis while inside ``c``."""
+        self._inner(c, "stirred")
+        return abs(self._turns.get(c, 0.0)) / (2 * math.pi)
+
+    def given(self, o: str) -> bool:
+        """The person's hand holds ``o``."""
+        self._obj(o)
+        return o in self._given
+
+    def check(self, expr: str):
+        """Evaluate a check written as a string, e.g. ``"on(bottle, tray)"`` or ``"poured(bottle, glass)"``."""
+        m = _EXPR.match(expr)
+        if not m:
+            raise WorldError(f"check '{expr}': expected name(arg, ...) (valid names: {', '.join(CHECKS)})")
+        name, args = m.group(1), [a.strip() for a in m.group(2).split(",") if a.strip()]
+        if name not in CHECKS:
+            raise WorldError(f"check '{expr}': unknown check '{name}' (valid: {', '.join(CHECKS)})")
+        if len(args) != _ARITY[name]:
+            raise WorldError(f"check '{expr}': {name} takes {_ARITY[name]} argument(s), got {len(args)}")
+        return getattr(self, name)(*args)
+
+    # -------------------------------------------------------------------- views
+    def state(self) -> np.ndarray:
+        """Every dynamic body's position, orientation and velocities, flattened (for determinism tests)."""
+        p, c = self._p, self.client
+        out = []
+        for b in list(self.objects.values()) + self.particles:
+            pos, quat = p.getBasePositionAndOrientation(b, physicsClientId=c)
+            lin, ang = p.getBaseVelocity(b, physicsClientId=c)
+            out += [*pos, *quat, *lin, *ang]
+        out += list(self.robot.q) + list(self.robot.dq) + list(self.robot.gripper.finger_positions)
+        return np.array(out)
