@@ -1,6 +1,7 @@
 """`instruct2act bench datrn`: DATRN against DMP, DMP+GA and movement_primitives' DMP.
 
-On the 30 LASA handwriting shapes (and the project's robot demonstrations), per shape:
+On the 30 LASA handwriting shapes and the project's discrete robot demonstrations
+(``primitives/demos``, reported in mm under ``robot_demos``), per shape:
 the reproduction's position MSE (per axis too), the fit time, and the endpoint error of a
 rollout to a goal shifted by 20 % of the start-goal distance, perpendicular to the
 start-goal line. Every method gets 50 weights per dimension (DATRN: its two networks
@@ -104,26 +105,14 @@ def evaluate(method: str, build: Callable[[], object], t: np.ndarray, y: np.ndar
                   abs_err / float(np.linalg.norm(y[0] - g2)), abs_err, y_fit, y_shift)
 
 
-def run(shapes: list[str], methods: tuple[str, ...] = METHODS, ga_population: int = 16,
-        ga_generations: int = 10, demo_index: int = 0, seed: int = 0, progress: bool = True) -> dict:
-    """Benchmark ``methods`` on the given LASA shapes; returns the JSON-ready report plus curves."""
-    from tqdm import tqdm
-
-    from .lasa import load_demo
-
-    builders = _builders(ga_population, ga_generations, seed)
-    unknown = [m for m in methods if m not in builders]
-    if unknown:
-        raise BenchError(f"unknown method(s) {', '.join(unknown)} (valid: {', '.join(METHODS)})")
+def _evaluate_all(items, methods, builders, bar) -> tuple[list[dict], dict]:
     rows, curves = [], {}
-    bar = tqdm(total=len(shapes) * len(methods), desc="bench datrn", unit="fit", disable=not progress)
-    for name in shapes:
-        demo = load_demo(name, demo_index)
-        row = {"name": name, "n_points": int(demo.t.size)}
-        curves[name] = {"t": demo.t, "y": demo.y, "goal_shifted": shifted_goal(demo.y)}
+    for name, t, y in items:
+        row = {"name": name, "n_points": int(t.size)}
+        curves[name] = {"t": t, "y": y, "goal_shifted": shifted_goal(y)}
         for m in methods:
             bar.set_postfix_str(f"{name} {m}")
-            r = evaluate(m, builders[m], demo.t, demo.y)
+            r = evaluate(m, builders[m], t, y)
             row[f"{m}_mse"] = r.mse
             row[f"{m}_mse_axis"] = r.mse_axis
             row[f"{m}_fit_s"] = r.fit_s
@@ -132,11 +121,38 @@ def run(shapes: list[str], methods: tuple[str, ...] = METHODS, ga_population: in
             curves[name][m] = (r.y_fit, r.y_shift)
             bar.update()
         rows.append(row)
+    return rows, curves
+
+
+def run(shapes: list[str], methods: tuple[str, ...] = METHODS, ga_population: int = 16,
+        ga_generations: int = 10, demo_index: int = 0, seed: int = 0, progress: bool = True,
+        robot_demos: bool = True) -> dict:
+    """Benchmark ``methods`` on the given LASA shapes (and the robot demos); the JSON report plus curves."""
+    from tqdm import tqdm
+
+    from . import demos as library
+    from .lasa import load_demo
+
+    builders = _builders(ga_population, ga_generations, seed)
+    unknown = [m for m in methods if m not in builders]
+    if unknown:
+        raise BenchError(f"unknown method(s) {', '.join(unknown)} (valid: {', '.join(METHODS)})")
+    lasa = [(n, d.t, d.y) for n, d in ((n, load_demo(n, demo_index)) for n in shapes)]
+    robot = []
+    if robot_demos:   # discrete robot demonstrations, in mm so the figures read like LASA's
+        robot = [(n, d.t, d.y * 1e3) for n, d in ((n, library.load(n)) for n in library.names())
+                 if not d.periodic]
+    bar = tqdm(total=(len(lasa) + len(robot)) * len(methods), desc="bench datrn", unit="fit", disable=not progress)
+    rows, curves = _evaluate_all(lasa, methods, builders, bar)
+    report = summarise(rows, methods)
+    if robot:
+        robot_rows, _ = _evaluate_all(robot, methods, builders, bar)
+        report["robot_demos"] = summarise(robot_rows, methods, dataset="robot_demos")
     bar.close()
-    return {"report": summarise(rows, methods), "curves": curves}
+    return {"report": report, "curves": curves}
 
 
-def summarise(rows: list[dict], methods: tuple[str, ...]) -> dict:
+def summarise(rows: list[dict], methods: tuple[str, ...], dataset: str = "lasa") -> dict:
     summary = {}
     for m in methods:
         mse = np.array([r[f"{m}_mse"] for r in rows])
@@ -147,8 +163,10 @@ def summarise(rows: list[dict], methods: tuple[str, ...]) -> dict:
                       "fit_s_median": float(np.median(fit)),
                       "shifted_goal_endpoint_err_median": float(np.median(err)),
                       "shifted_goal_endpoint_err_max": float(err.max()),
-                      "mse_axis_mean": axis.mean(0).tolist(), "mse_axis_std": axis.std(0).tolist()}
-    report = {"dataset": "lasa", "units": {"mse": "mm^2", "fit_s": "s",
+                      "mse_axis_mean": axis.mean(0).tolist(), "mse_axis_median": np.median(axis, 0).tolist(),
+                      "mse_axis_q25": np.percentile(axis, 25, axis=0).tolist(),
+                      "mse_axis_q75": np.percentile(axis, 75, axis=0).tolist()}
+    report = {"dataset": dataset, "units": {"mse": "mm^2", "fit_s": "s",
                                            "shifted_goal_endpoint_err": "fraction of start-goal distance"},
               "goal_shift": GOAL_SHIFT, "weights_per_dim": N_WEIGHTS, "methods": summary, "shapes": rows}
     for m in methods:
@@ -157,15 +175,15 @@ def summarise(rows: list[dict], methods: tuple[str, ...]) -> dict:
     return report
 
 
-def table(report: dict) -> str:
+def table(report: dict, title: str = "LASA") -> str:
     """A readable terminal table: per-shape MSE, then the per-method summary."""
     methods = list(report["methods"])
     w = max(len(m) for m in methods) + 2
-    lines = ["position MSE per shape (mm^2)", "shape".ljust(18) + "".join(m.rjust(w) for m in methods)]
+    lines = [f"{title}: position MSE per shape (mm^2)", "shape".ljust(18) + "".join(m.rjust(w) for m in methods)]
     for r in report["shapes"]:
         lines.append(r["name"].ljust(18) + "".join(f"{r[m + '_mse']:{w}.5f}" for m in methods))
     lines += ["", "method".ljust(w + 2) + "mse median".rjust(12) + "mse mean".rjust(12) + "fit median".rjust(13)
-              + "shifted-goal end err (median / max, % of distance)".rjust(52)]
+              + "shifted-goal end err, % of distance (median / max)".rjust(52)]
     for m, s in report["methods"].items():
         lines.append(m.ljust(w + 2) + f"{s['mse_median']:12.5f}{s['mse_mean']:12.5f}"
                      + f"{s['fit_s_median'] * 1e3:10.2f} ms"
@@ -173,6 +191,8 @@ def table(report: dict) -> str:
     for k, v in report.items():
         if k.startswith("datrn_beats_"):
             lines.append(f"DATRN MSE below {k[len('datrn_beats_'):]} on {v} of {len(report['shapes'])} shapes")
+    if "robot_demos" in report:
+        lines += ["", table(report["robot_demos"], "robot demonstrations (in mm)")]
     return "\n".join(lines)
 
 
@@ -213,15 +233,17 @@ def plot(result: dict, out_dir: Path) -> list[Path]:
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(6, 3.5))
-    n_axes = len(report["methods"][methods[0]]["mse_axis_mean"])
+    n_axes = len(report["methods"][methods[0]]["mse_axis_median"])
     width = 0.8 / len(methods)
     for i, m in enumerate(methods):
         s = report["methods"][m]
         x = np.arange(n_axes) + (i - (len(methods) - 1) / 2) * width
-        ax.bar(x, s["mse_axis_mean"], width, yerr=s["mse_axis_std"], capsize=3, color=colours[m], label=m)
+        med = np.array(s["mse_axis_median"])
+        err = np.array([med - np.array(s["mse_axis_q25"]), np.array(s["mse_axis_q75"]) - med])
+        ax.bar(x, med, width, yerr=err, capsize=3, color=colours[m], label=m)
     ax.set_xticks(np.arange(n_axes), ["XYZ"[k] if k < 3 else str(k) for k in range(n_axes)])
     ax.set_yscale("log")
-    ax.set_ylabel("position MSE (mm$^2$), mean ± std over shapes")
+    ax.set_ylabel("position MSE (mm$^2$)\nmedian, quartiles over shapes")
     ax.legend(fontsize=8)
     fig.tight_layout()
     p2 = out_dir / "datrn_axis_mse.png"
@@ -243,6 +265,7 @@ def main(argv: list[str], prog: str) -> int:
     parser.add_argument("--plots", metavar="DIR", default="runs/bench_datrn",
                         help="folder for the overlay and per-axis figures (default runs/bench_datrn)")
     parser.add_argument("--no-plots", action="store_true", help="skip the figures")
+    parser.add_argument("--no-robot-demos", action="store_true", help="LASA only, not the project's robot demos")
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
 
@@ -252,7 +275,8 @@ def main(argv: list[str], prog: str) -> int:
     if bad:
         raise BenchError(f"--shapes: unknown LASA shape(s) {', '.join(bad)} (valid: {', '.join(valid)})")
     methods = tuple(m.strip() for m in args.methods.split(",") if m.strip())
-    result = run(shapes, methods, args.ga_population, args.ga_generations, args.demo, args.seed)
+    result = run(shapes, methods, args.ga_population, args.ga_generations, args.demo, args.seed,
+                 robot_demos=not args.no_robot_demos)
     report = result["report"]
     print(table(report))
     if not args.no_plots:

@@ -42,7 +42,10 @@ Centres and widths
     Network 1's centres are K-means centroids of the trajectory's points ``(t, z)``;
     network 2's of its velocity profile ``(t, dz/dt)``. Both are read on the time axis, so
     centres crowd where the position (network 1) or the velocity (network 2) changes most.
-    Each network's ``sigma`` is the mean distance between neighbouring centres.
+    Centroids never reach the ends of the demonstration, so each network also keeps one
+    centre at the start and one at the end, where the motion leaves and meets its goal.
+    Each network's ``sigma`` is the mean distance between neighbouring centres. With the
+    default 30 + 20 centres a dimension has 50 weights, the DMP baselines' budget.
 
 The target derivative is the forward difference of the demonstration, so the Euler
 rollout on the demonstration's clock reproduces it exactly when the fit is exact.
@@ -154,10 +157,10 @@ class DATRN:
 
     Parameters
     ----------
-    n_centres : total number of RBFs per dimension, shared by the two networks.
+    n_centres : total number of RBFs (weights) per dimension, shared by the two networks.
     n_second : how many of them belong to network 2 (the one gated by ``u``).
-    ridge : the ridge coefficient lambda.
-    time_weight : scale of the time coordinate against the normalised state in K-means.
+    ridge : the ridge coefficient lambda, relative to the mean diagonal of ``Phi^T Phi``.
+    time_weight : scale of the (0..1) time coordinate against the normalised state in K-means.
     """
 
     def __init__(self, n_centres: int = 50, n_second: int = 20, ridge: float = 1e-4,

@@ -49,6 +49,9 @@ def test_smoke_bench_json_table_and_figures(tmp_path, capsys):
     assert datrn["shifted_goal_endpoint_err_median"] < 0.01            # under 1 % of the distance
     assert report["datrn_beats_movement_primitives_dmp"] == len(SMOKE)
     assert datrn["mse_median"] < 0.01                                  # mm^2 on 40 mm shapes
+    robot = report["robot_demos"]
+    assert [s["name"] for s in robot["shapes"]] == ["approach", "place", "pour", "transport"]
+    assert robot["methods"]["datrn"]["shifted_goal_endpoint_err_median"] < 0.01
     text = capsys.readouterr().out
     assert "DATRN MSE below movement_primitives_dmp on 3 of 3 shapes" in text and "CShape" in text
     assert (tmp_path / "fig" / "datrn_overlays.png").stat().st_size > 10_000
