@@ -26,6 +26,7 @@ COMMANDS: dict[str, object] = {
     },
     "train": {
         "parser": ("instruct2act.parser.train:main", "train the instruction parser (reproduces the shipped weights)"),
+        "detector": ("instruct2act.perception.train:main", "train the YOLOv8-n detector on rendered wrist frames"),
     },
     "bench": {
         "world": ("instruct2act.worlds.bench:main", "real-time factor and camera frame time of the world"),

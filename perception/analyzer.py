@@ -4,12 +4,14 @@
 detection of ``o`` with enough confidence, takes the robust depth at the box
 centre, back-projects it with the camera intrinsics (the paper's equation) and
 carries it to the base frame through ``Frame.T_base_cam`` (the camera pose from
-the kinematics). The result is the visible surface point under the box centre;
-the object's centre lies behind it, so a per-class correction
-``centre = surface + alpha_k * ray + beta_k * up`` (fitted on training renders,
-see :func:`fit_centre_offsets`) moves it there. Pixels that back-project onto
-the table plane (z = 0 of the base frame) are left out of the depth, so thin
-objects do not read the table's depth.
+the kinematics): that is ``Located.surface``, the visible point under the box
+centre. The object's centre lies behind and below it (and inside a hollow
+glass the centre ray meets the far wall or the bottom), so ``Located.position``
+comes from the object's own pixels: those of the box that are above the table
+plane (z = 0 of the base frame) and depth-connected to the centre pixel. The
+middle of their horizontal extent and the top of them, shifted by a per-class
+correction fitted on training renders (:func:`calibrate_centre_offsets`),
+give the centre.
 
 Several detections of one class: the most confident one, or, when the plan
 gives a hint position, the one nearest to it (documented choice).
@@ -60,7 +62,7 @@ class NotFound:
 
 
 def load_centre_offsets(path: str | Path = OFFSETS_FILE) -> dict[str, tuple[float, float]]:
-    """Per-class ``(alpha, beta)`` surface-to-centre correction; empty when none is shipped."""
+    """Per-class ``(a, b)`` centre correction (see :func:`fit_centre_offsets`); empty when none is shipped."""
     p = Path(path)
     if not p.is_file():
         return {}
@@ -97,13 +99,28 @@ class EnvironmentAnalyzer:
         return max(cands, key=lambda c: c.confidence)
 
     def measure(self, det: Detection, frame) -> Located | None:
-        """Back-project one detection; None when its box has no valid depth."""
+        """Back-project one detection; None when its box has no valid depth.
+
+        ``surface`` is the paper's point: the robust depth at the box centre,
+        back-projected. ``position`` is the object's centre: the box's pixels
+        that are above the table and depth-connected to the centre (one
+        object, not its neighbours) are back-projected; the middle of their
+        horizontal extent and their top height, corrected per class
+        (:func:`fit_centre_offsets`), give it. With too few such pixels the
+        surface point (plus the per-class shift along the ray) stands in.
+        """
         K, T = frame.intrinsics.K, frame.T_base_cam
-        rows, cols = g.central_patch(det.box, frame.depth.shape, self.patch)
-        # leave out pixels on the table plane: a thin object's box centre often shows the table
+        h, w = frame.depth.shape
+        x1, y1 = max(0, int(np.floor(det.box[0]))), max(0, int(np.floor(det.box[1])))
+        x2, y2 = min(w, int(np.ceil(det.box[2]))), min(h, int(np.ceil(det.box[3])))
+        if x2 - x1 < 1 or y2 - y1 < 1:
+            return None
+        dep = frame.depth[y1:y2, x1:x2]
+        pts = g.depth_to_points(dep, K, T, origin=(y1, x1))                 # (h, w, 3) base frame
+        above = np.nan_to_num(pts[..., 2], nan=-1.0) > TABLE_CLEARANCE      # not the table, valid depth
+        # the paper's point: robust depth at the box centre, leaving out table pixels if any remain
         sub = np.zeros(frame.depth.shape, bool)
-        pts = g.depth_to_points(frame.depth[rows, cols], K, T, origin=(rows.start, cols.start))
-        sub[rows, cols] = np.nan_to_num(pts[..., 2], nan=-1.0) > TABLE_CLEARANCE
+        sub[y1:y2, x1:x2] = above
         d = g.robust_depth(frame.depth, det.box, self.patch, mask=sub)
         if d is None:
             d = g.robust_depth(frame.depth, det.box, self.patch)  # object flat on the table
@@ -112,9 +129,29 @@ class EnvironmentAnalyzer:
         u, v = g.box_centre(det.box)
         surface = g.to_base(g.back_project(u, v, d, K), T)
         ray = T[:3, :3] @ g.pixel_ray(u, v, K)
-        alpha, beta = self.offsets.get(det.name, (0.0, 0.0))
-        centre = surface + alpha * ray + beta * np.array([0.0, 0.0, 1.0])
+        rh = ray[:2] / max(np.linalg.norm(ray[:2]), 1e-9)                 # horizontal viewing direction
+        a, b = self.offsets.get(det.name, (0.0, 0.0))
+        cluster = _object_pixels(dep, above, int(np.floor(v)) - y1, int(np.floor(u)) - x1, d)
+        if cluster is not None and cluster.sum() >= 8:
+            p = pts[cluster]
+            c_xy = _mid_extent(p[:, :2], rh)
+            centre = np.array([c_xy[0] + a * rh[0], c_xy[1] + a * rh[1], np.percentile(p[:, 2], 97) + b])
+        else:
+            centre = np.array([surface[0] + a * rh[0], surface[1] + a * rh[1], surface[2] + b])
         return Located(det.name, centre, surface, det.confidence, det.box, d, T)
+
+    def features(self, det: Detection, frame) -> tuple[np.ndarray, np.ndarray] | None:
+        """Uncorrected centre estimate and horizontal viewing direction (for fitting the correction)."""
+        saved, self.offsets = self.offsets, {}
+        try:
+            m = self.measure(det, frame)
+        finally:
+            self.offsets = saved
+        if m is None:
+            return None
+        u, v = g.box_centre(det.box)
+        ray = frame.T_base_cam[:3, :3] @ g.pixel_ray(u, v, frame.intrinsics.K)
+        return m.position, ray[:2] / max(np.linalg.norm(ray[:2]), 1e-9)
 
     def locate(self, o: str, frame=None, hint: np.ndarray | None = None) -> Located | NotFound:
         """``o`` in the current (or given) wrist frame, or NotFound."""
@@ -175,6 +212,37 @@ class EnvironmentAnalyzer:
         return result
 
 
+def _object_pixels(depth: np.ndarray, valid: np.ndarray, r: int, c: int, d: float,
+                   step: float = 0.015) -> np.ndarray | None:
+    """Pixels of ``valid`` depth-connected (neighbour jumps < ``step`` m) to the one near (r, c) whose depth is ``d``."""
+    import cv2
+
+    h, w = depth.shape
+    rows, cols = np.nonzero(valid)
+    if rows.size == 0:
+        return None
+    # seed: the valid pixel nearest the box centre among those close to the robust depth
+    near = np.abs(depth[rows, cols] - d) < step
+    if near.any():
+        rows, cols = rows[near], cols[near]
+    k = int(np.argmin((rows - r) ** 2 + (cols - c) ** 2))
+    mask = np.ones((h + 2, w + 2), np.uint8)
+    mask[1:-1, 1:-1][valid] = 0  # floodFill does not cross non-zero mask pixels
+    img = np.ascontiguousarray(depth, dtype=np.float32)
+    cv2.floodFill(img, mask, (int(cols[k]), int(rows[k])), 0.0, step, step,
+                  4 | cv2.FLOODFILL_MASK_ONLY | (2 << 8))
+    return mask[1:-1, 1:-1] == 2
+
+
+def _mid_extent(xy: np.ndarray, rh: np.ndarray, q: float = 3.0) -> np.ndarray:
+    """Middle of the robust extent of points, along and across the viewing direction ``rh``."""
+    ph = np.array([-rh[1], rh[0]])
+    a, b = xy @ rh, xy @ ph
+    am = 0.5 * (np.percentile(a, q) + np.percentile(a, 100 - q))
+    bm = 0.5 * (np.percentile(b, q) + np.percentile(b, 100 - q))
+    return am * rh + bm * ph
+
+
 def joint_move(q0: np.ndarray, q1: np.ndarray, vmax: np.ndarray, dt: float,
                amax: float = 2.0, jmax: float = 15.0, speed: float = 0.5) -> Iterator[np.ndarray]:
     """Time-optimal, jerk-limited joint positions from ``q0`` to ``q1`` (ruckig), one per ``dt``."""
@@ -197,13 +265,97 @@ def joint_move(q0: np.ndarray, q1: np.ndarray, vmax: np.ndarray, dt: float,
         yield np.asarray(traj.at_time(min(k * dt, traj.duration))[0])
 
 
-def observation_poses(robot, pans: Sequence[float] = (0.45, -0.45, 0.9, -0.9)) -> list[np.ndarray]:
-    """Observation poses: the home pose panned about the base joint, so the camera sweeps the table."""
-    from instruct2act.worlds.robot import HOME
+# Table points the observation poses look at (x, y in the base frame), in visiting order:
+# the middle of the workspace first, then left and right, then nearer and farther.
+OBSERVATION_TARGETS = ((0.50, 0.0), (0.48, 0.30), (0.48, -0.30), (0.32, 0.32), (0.32, -0.32), (0.68, 0.0))
+OBSERVATION_DISTANCE = 0.50   # m from the camera to the looked-at point
+OBSERVATION_TILT = 0.6        # rad from the vertical, leaning back toward the robot
 
-    poses = []
-    for pan in pans:
-        q = np.array(HOME, float)
-        q[0] += pan
-        poses.append(q)
-    return poses
+
+def observation_pose(kin, target_xy: tuple[float, float], distance: float = OBSERVATION_DISTANCE,
+                     tilt: float = OBSERVATION_TILT, q0: np.ndarray | None = None) -> np.ndarray:
+    """Joint angles that put the wrist camera ``distance`` from a table point, looking at it."""
+    target = np.array([target_xy[0], target_xy[1], 0.0])
+    az = np.arctan2(target[1], target[0]) + np.pi  # lean back toward the base
+    back = np.array([np.cos(az) * np.sin(tilt), np.sin(az) * np.sin(tilt), np.cos(tilt)])
+    eye = target + distance * back
+    return kin.ik(eye, g.look_at(target - eye), q0=q0, frame="camera", tol=2e-3, rot_tol=2e-2)
+
+
+_POSES: dict[int, list[np.ndarray]] = {}
+
+
+def observation_poses(robot, targets: Sequence[tuple[float, float]] = OBSERVATION_TARGETS) -> list[np.ndarray]:
+    """The scan's observation poses (IK once per kinematics model, then cached); unreachable ones are left out."""
+    from instruct2act.worlds.errors import UnreachableError
+
+    key = id(robot.kin)
+    if key not in _POSES:
+        poses, q = [], None
+        for t in targets:
+            try:
+                q = observation_pose(robot.kin, t, q0=q)
+                poses.append(q)
+            except UnreachableError:
+                continue
+        _POSES[key] = poses
+    return [q.copy() for q in _POSES[key]]
+
+
+# -- surface-to-centre correction -------------------------------------------------
+def box_inside(box: g.Box, width: int, height: int, margin: float = 1.0) -> bool:
+    """Whether a box is clear of the image border (the object is wholly in view)."""
+    return box[0] >= margin and box[1] >= margin and box[2] <= width - margin and box[3] <= height - margin
+
+
+def fit_centre_offsets(samples: Sequence[tuple[str, np.ndarray, np.ndarray, np.ndarray]]
+                       ) -> dict[str, tuple[float, float]]:
+    """Per-class ``(a, b)`` from ``(name, estimate, rh, centre)`` samples (medians, robust to outliers).
+
+    ``a``: how far the true centre lies beyond the uncorrected estimate along
+    the horizontal viewing direction ``rh``; ``b``: how far below the top of
+    the seen points (about half the class's height).
+    """
+    by: dict[str, list] = {}
+    for name, e, rh, c in samples:
+        by.setdefault(name, []).append((np.asarray(e), np.asarray(rh), np.asarray(c)))
+    return {name: (float(np.median([(c - e)[:2] @ rh for e, rh, c in rows])),
+                   float(np.median([(c - e)[2] for e, rh, c in rows])))
+            for name, rows in sorted(by.items())}
+
+
+def calibrate_centre_offsets(n_scenes: int = 40, views: int = 4, seed: int = 0,
+                             path: str | Path | None = OFFSETS_FILE) -> dict[str, tuple[float, float]]:
+    """Fit the correction on training renders (oracle boxes: geometry only) and save it to ``path``."""
+    from .dataset import iter_views
+    from .detector import OracleDetector
+
+    samples = []
+    for _, view in iter_views(n_scenes, views, seed):
+        f = view.frame
+        an = EnvironmentAnalyzer(lambda: f, OracleDetector(_NameOf(view)), conf=0.0, centre_offsets={})
+        for det in an.detector.detect(f):
+            if det.name not in view.centres or not box_inside(det.box, f.intrinsics.width, f.intrinsics.height):
+                continue
+            feat = an.features(det, f)
+            if feat is not None:
+                samples.append((det.name, feat[0], feat[1], view.centres[det.name]))
+    offsets = fit_centre_offsets(samples)
+    if path is not None:
+        Path(path).write_text(json.dumps({
+            "about": "per class [a, b] (m): centre = middle of the seen extent + a along the horizontal "
+                     "viewing direction, top of the seen points + b in height; fitted by "
+                     "perception.analyzer.calibrate_centre_offsets on training renders",
+            "samples": len(samples), "scenes": n_scenes, "views": views, "seed": seed,
+            "offsets": {k: [round(a, 5), round(b, 5)] for k, (a, b) in offsets.items()}}, indent=1) + "\n")
+    return offsets
+
+
+class _NameOf:
+    """name_of for a rendered view: the segmentation ids of its labelled objects."""
+
+    def __init__(self, view):
+        self.names = view.names
+
+    def __call__(self, body: int) -> str | None:
+        return self.names.get(int(body))

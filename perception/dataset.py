@@ -30,6 +30,7 @@ from typing import Iterator
 import numpy as np
 
 from .detector import mask_box
+from .geometry import look_at
 
 WIDE_X = (0.22, 0.78)      # reachable part of the table used for spread-out scenes, m
 WIDE_Y = (-0.48, 0.48)
@@ -47,6 +48,7 @@ class View:
     frame: object             # the worlds.camera.Frame (depth, seg, intrinsics, pose)
     centres: dict[str, np.ndarray]
     kind: str
+    names: dict[int, str]     # segmentation body id -> object name, for this view's world
 
 
 def class_names() -> tuple[str, ...]:
@@ -56,6 +58,79 @@ def class_names() -> tuple[str, ...]:
 
 
 # ------------------------------------------------------------------ scenes
+class RenderWorld:
+    """A static tabletop for rendering, built from ``worlds``' own parts.
+
+    The Gen3 with its wrist camera, the table, all twelve objects, the dirt
+    marks and the person's hand, in one headless PyBullet client; nothing is
+    simulated (views only need poses), which keeps thousands of renders cheap.
+    Offers the part of ``World``'s interface that rendering needs:
+    ``client, robot, camera, objects, pose(name), name_of(body), close()``.
+    """
+
+    def __init__(self, camera: tuple[int, int] = (320, 240)):
+        import pybullet as p
+
+        from instruct2act.worlds import objects as wo
+        from instruct2act.worlds.camera import Intrinsics, WristCamera
+        from instruct2act.worlds.robot import Gen3
+        from instruct2act.worlds.scene import load_scene
+
+        self.p = p
+        self.client = p.connect(p.DIRECT)
+        spec = load_scene("tabletop")
+        self.robot = Gen3(self.client)
+        wo.build_table(self.client, spec.table.size, spec.table.centre, spec.table.friction)
+        self.objects = {n: wo.build_object(self.client, n, 0.3, 0.0, 0.0) for n in class_names()}
+        # the bottle's water, as World builds it; offsets from the bottle's bottom centre move with it
+        self.particles = wo.build_particles(self.client, (0.3, 0.0), 0.0,
+                                            wo.CATALOGUE["bottle"].extra.get("particles", 30))
+        self.particle_offsets = [np.asarray(p.getBasePositionAndOrientation(b, physicsClientId=self.client)[0])
+                                 - [0.3, 0.0, 0.0] for b in self.particles]
+        self._com = {n: np.asarray(wo.CATALOGUE[n].com) for n in self.objects}
+        self.dirt = wo.build_dirt(self.client, (0.35, 0.0), spec.dirt.size, spec.dirt.grid)
+        self.hand = wo.build_hand(self.client, spec.hand_over.centre)
+        self.camera = WristCamera(self.client, self.robot, Intrinsics.gen3(*camera))
+        self._names = {b: n for n, b in self.objects.items()}
+
+    def pose(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """(bottom-centre position, quaternion xyzw) as ``World.pose`` gives them."""
+        p = self.p
+        pos, quat = p.getBasePositionAndOrientation(self.objects[name], physicsClientId=self.client)
+        R = np.asarray(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
+        return np.asarray(pos) - R @ self._com[name], np.asarray(quat)
+
+    def name_of(self, body: int) -> str | None:
+        return self._names.get(int(body))
+
+    dt = 1.0 / 240.0
+
+    def step(self, n: int = 1) -> None:
+        """Advance the (gravity-free) simulation: only the arm's motors move anything."""
+        for _ in range(n):
+            self.p.stepSimulation(physicsClientId=self.client)
+
+    def close(self) -> None:
+        self.p.disconnect(self.client)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def object_centre(world, name: str) -> np.ndarray:
+    """Ground-truth centre of an object: half its height above its bottom centre, along its up axis."""
+    import pybullet as p
+
+    from instruct2act.worlds.objects import CATALOGUE
+
+    pos, quat = world.pose(name)
+    R = np.asarray(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
+    return np.asarray(pos, float) + R[:, 2] * (0.5 * CATALOGUE[name].height)
+
+
 class SceneRandomiser:
     """Re-arranges one live World per scene (cheaper than building a world each time).
 
@@ -66,7 +141,8 @@ class SceneRandomiser:
     def __init__(self, world, rng: np.random.Generator):
         import pybullet as p
 
-        from instruct2act.worlds.scene import FOOTPRINT, load_scene
+        from instruct2act.worlds.objects import FOOTPRINT
+        from instruct2act.worlds.scene import load_scene
 
         self.p, self.w, self.rng = p, world, rng
         self.footprint = FOOTPRINT
@@ -86,13 +162,20 @@ class SceneRandomiser:
         present = set(rng.choice(names, size=k, replace=False).tolist())
         layout = None
         if rng.random() < 0.4:  # the scene's own ranges, as a mission draws them
-            layout = self.spec.sample(int(rng.integers(1 << 30))).poses
+            from instruct2act.worlds.errors import SceneError
+
+            try:
+                layout = self.spec.sample(int(rng.integers(1 << 30))).poses
+            except SceneError:  # a crowded draw: spread this scene out instead
+                layout = None
         placed: list[tuple[float, float, float]] = []
         for n in names:
             b = self.w.objects[n]
             pos0, orn0 = self.rest[n]
             if n not in present:
                 p.resetBasePositionAndOrientation(b, [0, 0, -5.0 - len(placed)], orn0, physicsClientId=c)
+                if n == "bottle":
+                    self._water(np.array([0.0, 0.0, -8.0]), 0.0)
                 continue
             r = self.footprint[n]
             for _ in range(100):
@@ -107,22 +190,56 @@ class SceneRandomiser:
                     break
             else:
                 p.resetBasePositionAndOrientation(b, [0, 0, -5.0 - len(placed)], orn0, physicsClientId=c)
+                if n == "bottle":
+                    self._water(np.array([0.0, 0.0, -8.0]), 0.0)
                 present.discard(n)
                 continue
             placed.append((x, y, r))
-            # keep the resting tilt, add the yaw about +z
-            qz = p.getQuaternionFromEuler([0, 0, yaw])
-            _, orn = p.multiplyTransforms([0, 0, 0], qz, [0, 0, 0], orn0)
-            p.resetBasePositionAndOrientation(b, [x, y, pos0[2]], orn, physicsClientId=c)
+            self._place(n, x, y, yaw)
             self._tint(n)
+        self._move_dirt(placed)
         self._distractors(placed)
-        return {n: np.asarray(self.w.pose(n)[0]) for n in present}
+        return {n: object_centre(self.w, n) for n in present}
+
+    def _place(self, n: str, x: float, y: float, yaw: float) -> None:
+        # PyBullet's base pose is the centre of mass; the object frame is the bottom centre
+        from instruct2act.worlds.objects import CATALOGUE
+
+        com = np.asarray(CATALOGUE[n].com)
+        c, s = math.cos(yaw), math.sin(yaw)
+        pos = [x + c * com[0] - s * com[1], y + s * com[0] + c * com[1], com[2]]
+        self.p.resetBasePositionAndOrientation(self.w.objects[n], pos, [0, 0, math.sin(yaw / 2), math.cos(yaw / 2)],
+                                               physicsClientId=self.w.client)
+        if n == "bottle":
+            self._water(np.array([x, y, 0.0]), yaw)
+
+    def _water(self, base: np.ndarray, yaw: float) -> None:
+        offsets = getattr(self.w, "particle_offsets", None)
+        if not offsets:
+            return
+        c, s = math.cos(yaw), math.sin(yaw)
+        R = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+        for b, off in zip(self.w.particles, offsets):
+            self.p.resetBasePositionAndOrientation(b, (base + R @ off).tolist(), [0, 0, 0, 1],
+                                                   physicsClientId=self.w.client)
+
+    def _move_dirt(self, placed) -> None:
+        dirt = getattr(self.w, "dirt", None)
+        if not dirt:
+            return
+        p, c = self.p, self.w.client
+        x0 = np.mean([p.getBasePositionAndOrientation(b, physicsClientId=c)[0][0] for b in dirt])
+        y0 = np.mean([p.getBasePositionAndOrientation(b, physicsClientId=c)[0][1] for b in dirt])
+        dx, dy = self.rng.uniform(0.28, 0.6) - x0, self.rng.uniform(-0.3, 0.3) - y0
+        for b in dirt:
+            pos, orn = p.getBasePositionAndOrientation(b, physicsClientId=c)
+            p.resetBasePositionAndOrientation(b, [pos[0] + dx, pos[1] + dy, pos[2]], orn, physicsClientId=c)
 
     def _tint(self, n: str) -> None:
         # colour jitter of the object's own colour: same object, other paint batch / light
         p, c, b = self.p, self.w.client, self.w.objects[n]
         for link, rgba in self.colours[n]:
-            col = np.clip(np.asarray(rgba[:3]) * self.rng.uniform(0.8, 1.2, 3) + self.rng.normal(0, 0.03, 3), 0, 1)
+            col = np.clip(np.asarray(rgba[:3]) * self.rng.uniform(0.9, 1.1, 3) + self.rng.normal(0, 0.02, 3), 0, 1)
             p.changeVisualShape(b, link, rgbaColor=[*col, rgba[3]], physicsClientId=c)
 
     def _distractors(self, placed) -> None:
@@ -154,50 +271,60 @@ class SceneRandomiser:
 
 
 # ------------------------------------------------------------------ views
-def look_rotation(forward: np.ndarray, rng: np.random.Generator, roll_sd: float = 0.5) -> np.ndarray:
-    """Optical-frame rotation (z = ``forward``) whose image 'up' points roughly away from the robot."""
-    z = forward / np.linalg.norm(forward)
-    away = np.array([1.0, 0.0, 0.0])
-    y = -(away - z * (away @ z))  # image y is down: opposite the 'away' direction
-    if np.linalg.norm(y) < 1e-6:
-        y = np.array([0.0, 1.0, 0.0])
-    y /= np.linalg.norm(y)
-    x = np.cross(y, z)
-    R = np.column_stack([x, y, z])
-    a = rng.normal(0, roll_sd)
-    Rz = np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1]])
-    return R @ Rz
-
-
 def sample_view(world, rng: np.random.Generator, centres: dict[str, np.ndarray], kind: str) -> np.ndarray | None:
     """Joint angles for a view of ``kind``; None when the arm cannot take it."""
     from instruct2act.worlds.errors import UnreachableError
     from instruct2act.worlds.robot import HOME
 
     kin = world.robot.kin
-    if kind == "observe":
-        q = np.array(HOME, float) + rng.normal(0, 0.08, 7)
-        q[0] += rng.uniform(-1.0, 1.0)
-        return kin.clip(q) if hasattr(kin, "clip") else q
     names = list(centres)
-    if kind == "above" or not names:
-        target = np.array([rng.uniform(0.25, 0.75), rng.uniform(-0.4, 0.4), 0.0])
-        if names and rng.random() < 0.7:
-            target = centres[names[int(rng.integers(len(names)))]].copy()
-        dist = rng.uniform(0.22, 0.45)
-        tilt = rng.uniform(0.0, math.radians(35))
-    else:
+    if kind == "close" and names:
         target = centres[names[int(rng.integers(len(names)))]].copy()
-        dist = rng.uniform(0.10, 0.22)
-        tilt = rng.uniform(0.0, math.radians(30))
+        dist, tilt = rng.uniform(0.10, 0.22), rng.uniform(0.0, math.radians(30))
+    else:
+        target = np.array([rng.uniform(0.3, 0.7), rng.uniform(-0.4, 0.4), 0.0])
+        if names and rng.random() < 0.6:
+            target = centres[names[int(rng.integers(len(names)))]].copy()
+        if kind == "observe":  # overview from well above, looking down and forward
+            dist, tilt = rng.uniform(0.40, 0.62), rng.uniform(math.radians(20), math.radians(50))
+        else:
+            dist, tilt = rng.uniform(0.22, 0.42), rng.uniform(0.0, math.radians(35))
     az = math.atan2(target[1], target[0]) + math.pi + rng.normal(0, 0.4)  # lean back toward the robot
     back = np.array([math.cos(az) * math.sin(tilt), math.sin(az) * math.sin(tilt), math.cos(tilt)])
     eye = target + dist * back
-    R = look_rotation(target - eye, rng)
+    R = look_at(target - eye, roll=rng.normal(0, 0.5))
     try:
-        return kin.ik(eye, R, q0=HOME, frame="camera", tol=2e-3, rot_tol=2e-2, restarts=2, max_iter=100)
+        return kin.ik(eye, R, q0=HOME, frame="camera", tol=2e-3, rot_tol=2e-2, restarts=2, max_iter=100,
+                      seed=int(rng.integers(1 << 30)))
     except UnreachableError:
         return None
+
+
+def capture_lit(camera, rng: np.random.Generator):
+    """A wrist ``Frame`` like ``camera.capture()``, under a random light (direction, colour, shading)."""
+    import pybullet as p
+
+    from instruct2act.worlds.camera import Frame
+
+    T = camera.T_base_cam
+    k = camera.intrinsics
+    view = np.linalg.inv(T @ np.diag([1.0, -1.0, -1.0, 1.0]))  # optical -> OpenGL camera axes
+    proj = k.projection(camera.near, camera.far)
+    az, el = rng.uniform(-math.pi, math.pi), rng.uniform(0.3, 1.5)
+    _, _, rgba, buf, seg = p.getCameraImage(
+        k.width, k.height, viewMatrix=view.T.reshape(-1).tolist(), projectionMatrix=proj.T.reshape(-1).tolist(),
+        lightDirection=[math.cos(az) * math.cos(el), math.sin(az) * math.cos(el), math.sin(el)],
+        lightColor=rng.uniform(0.85, 1.0, 3).tolist(), lightDistance=2.0,
+        lightAmbientCoeff=float(rng.uniform(0.4, 0.8)), lightDiffuseCoeff=float(rng.uniform(0.3, 0.7)),
+        lightSpecularCoeff=float(rng.uniform(0.0, 0.3)), shadow=int(rng.random() < 0.5),
+        renderer=p.ER_TINY_RENDERER, physicsClientId=camera.client)
+    rgb = np.asarray(rgba, np.uint8).reshape(k.height, k.width, 4)[..., :3].copy()
+    buf = np.asarray(buf, np.float32).reshape(k.height, k.width)
+    n, f = camera.near, camera.far
+    depth = (f * n / (f - (f - n) * buf)).astype(np.float32)
+    depth[buf >= 1.0] = 0.0
+    return Frame(rgb=rgb, depth=depth, seg=np.asarray(seg, np.int32).reshape(k.height, k.width), intrinsics=k,
+                 T_base_cam=T)
 
 
 def jitter_image(rgb: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -230,22 +357,26 @@ def label_frame(frame, name_of, names: tuple[str, ...], min_pixels: int = MIN_PI
     return out
 
 
-def iter_views(n_scenes: int, views: int, seed: int, world=None) -> Iterator[tuple[int, View]]:
-    """``(scene index, View)`` for ``n_scenes`` random scenes of ``views`` views each (seeded)."""
-    from instruct2act.worlds.world import World
+def iter_views(n_scenes: int, views: int, seed: int, world=None, lit: bool = True,
+               kinds: tuple[str, ...] = VIEW_KINDS) -> Iterator[tuple[int, View]]:
+    """``(scene index, View)`` for ``n_scenes`` random scenes of ``views`` views each (seeded).
 
+    ``lit=False`` renders with the world camera's own light (as at run time).
+    """
     rng = np.random.default_rng(seed)
     names = class_names()
     own = world is None
-    world = World(scene="tabletop", seed=seed) if own else world
+    world = RenderWorld() if own else world
     try:
         rnd = SceneRandomiser(world, rng)
+        world_names = {b: n for n, b in world.objects.items()}
         for s in range(n_scenes):
             centres = rnd.arrange()
             got, tries = 0, 0
             while got < views and tries < 4 * views:
                 tries += 1
-                kind = str(rng.choice(VIEW_KINDS, p=VIEW_WEIGHTS))
+                w = np.array([VIEW_WEIGHTS[VIEW_KINDS.index(k)] for k in kinds])
+                kind = str(rng.choice(kinds, p=w / w.sum()))
                 q = sample_view(world, rng, centres, kind)
                 if q is None:
                     continue
@@ -254,7 +385,7 @@ def iter_views(n_scenes: int, views: int, seed: int, world=None) -> Iterator[tup
                     world.robot.reset(q, opening=opening)
                 except TypeError:
                     world.robot.reset(q)
-                frame = world.camera.capture()
+                frame = capture_lit(world.camera, rng) if lit else world.camera.capture()
                 valid = frame.depth[frame.depth > 0]
                 if valid.size < 0.5 * frame.depth.size or np.percentile(valid, 2) < 0.04:
                     continue  # camera inside or against something
@@ -262,7 +393,8 @@ def iter_views(n_scenes: int, views: int, seed: int, world=None) -> Iterator[tup
                 if not boxes and rng.random() < 0.7:
                     continue  # keep a few empty views (negatives), not many
                 got += 1
-                yield s, View(jitter_image(frame.rgb, rng), boxes, frame, centres, kind)
+                rgb = jitter_image(frame.rgb, rng) if lit else frame.rgb
+                yield s, View(rgb, boxes, frame, centres, kind, dict(world_names))
     finally:
         if own:
             world.close()

@@ -94,12 +94,16 @@ class YoloDetector:
 class OracleDetector:
     """ORACLE backend: exact boxes from the segmentation mask, confidence 1.
 
-    ``name_of`` maps a PyBullet body id to an object name or None (e.g.
-    ``World.name_of``); bodies it does not name (robot, table) are ignored,
-    as are masks smaller than ``min_pixels``.
+    ``name_of`` maps a PyBullet body id to a name or None (e.g.
+    ``World.name_of``); only names in ``names`` (default: the scene's object
+    classes) count, so the robot, the table and the person are ignored, as
+    are masks smaller than ``min_pixels``.
     """
 
-    def __init__(self, name_of: Callable[[int], str | None], names: Sequence[str] = (), min_pixels: int = 12):
+    def __init__(self, name_of: Callable[[int], str | None], names: Sequence[str] | None = None,
+                 min_pixels: int = 12):
+        if names is None:
+            from instruct2act.worlds.scene import OBJECT_NAMES as names
         self.name_of = name_of
         self.names = tuple(names)
         self.min_pixels = min_pixels
@@ -111,7 +115,7 @@ class OracleDetector:
             if body < 0:
                 continue
             name = self.name_of(int(body))
-            if name is None or (self.names and name not in self.names):
+            if name is None or name not in self.names:
                 continue
             box = mask_box(seg == body)
             if box is not None and int((seg == body).sum()) >= self.min_pixels:

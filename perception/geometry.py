@@ -92,3 +92,18 @@ def project(p_base: np.ndarray, K: np.ndarray, T_base_cam: np.ndarray) -> tuple[
     R, t = T_base_cam[:3, :3], T_base_cam[:3, 3]
     pc = R.T @ (np.asarray(p_base, dtype=float) - t)
     return K[0, 0] * pc[0] / pc[2] + K[0, 2], K[1, 1] * pc[1] / pc[2] + K[1, 2], float(pc[2])
+
+
+def look_at(forward: np.ndarray, away: np.ndarray = np.array([1.0, 0.0, 0.0]), roll: float = 0.0) -> np.ndarray:
+    """Optical-frame rotation (columns x, y, z) with z along ``forward`` and image 'up' toward ``away``.
+
+    ``roll`` turns the image about the optical axis (rad).
+    """
+    z = np.asarray(forward, float) / np.linalg.norm(forward)
+    y = -(away - z * (away @ z))  # image y points down: opposite 'away'
+    if np.linalg.norm(y) < 1e-6:
+        y = np.array([0.0, 1.0, 0.0]) - z * z[1]
+    y /= np.linalg.norm(y)
+    R = np.column_stack([np.cross(y, z), y, z])
+    c, s = np.cos(roll), np.sin(roll)
+    return R @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])

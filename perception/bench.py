@@ -1,0 +1,151 @@
+"""`instruct2act bench perception`: the environment analyzer on held-out renders.
+
+Scenes are drawn from a seed the training data never used, so the detector has
+seen none of them. Figures:
+
+- ``map50``, ``map50_95``: ultralytics' box mAP of the detector on those renders;
+- ``loc_err_cm_median``, ``loc_err_cm_p95``: 3-D distance between ``locate(o)``
+  and the object's true centre (half its height above its bottom centre), for
+  every object wholly in view whose detection ``locate`` accepted;
+  ``locate_recall`` is the share of such objects it found at all;
+- ``detect_ms_median``: wall time of one ``detect`` call on a 320 x 240 frame
+  (pre-processing, network, NMS) on this CPU;
+- the same localisation figures with the segmentation ORACLE instead of the
+  detector (``oracle_*``), which isolates the geometry's own error.
+
+A PNG grid of example detections is written beside the JSON (or to ``--png``).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .analyzer import EnvironmentAnalyzer, box_inside
+from .detector import DEFAULT_WEIGHTS, OracleDetector, YoloDetector
+from .offline import DATA_DIR
+
+BENCH_SEED = 1000  # training renders use seeds 0 (train) and 1 (val)
+
+
+def build_parser(prog: str) -> argparse.ArgumentParser:
+    from instruct2act.executive.cli import add_common_json
+
+    p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    p.add_argument("--weights", default=str(DEFAULT_WEIGHTS), help="detector weights (local file)")
+    p.add_argument("--scenes", type=int, default=60, help="held-out scenes")
+    p.add_argument("--views", type=int, default=4, help="views per scene (at least 200 views in all by default)")
+    p.add_argument("--seed", type=int, default=BENCH_SEED)
+    p.add_argument("--conf", type=float, default=0.5, help="confidence locate needs")
+    p.add_argument("--png", default=None, help="grid of example detections (default: beside --json, else data dir)")
+    add_common_json(p)
+    return p
+
+
+def _percentiles(errs: list[float]) -> tuple[float, float]:
+    if not errs:
+        return float("nan"), float("nan")
+    a = np.asarray(errs) * 100.0
+    return float(np.median(a)), float(np.percentile(a, 95))
+
+
+def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int = 4, seed: int = BENCH_SEED,
+             conf: float = 0.5, png: str | Path | None = None, progress: bool = True) -> dict:
+    """Run the benchmark and return its figures (the JSON object)."""
+    from tqdm import tqdm
+
+    from .dataset import _write_view, class_names, iter_views
+
+    det = YoloDetector(weights)
+    names = class_names()
+    frames, errs, oerrs, times, shown = [], [], [], [], []
+    wanted = found = 0
+    with tempfile.TemporaryDirectory(prefix="i2a-bench-") as tmp:
+        root = Path(tmp)
+        for sub in ("images/val", "labels/val"):
+            (root / sub).mkdir(parents=True)
+        k = 0
+        for _, view in tqdm(iter_views(scenes, views, seed), total=scenes * views, desc="held-out views",
+                            unit="view", disable=not progress):
+            f = view.frame
+            f.rgb = view.rgb  # the jittered image is what the detector sees
+            _write_view(root, "val", f"v{k:05d}", view)
+            k += 1
+            t0 = time.perf_counter()
+            dets = det.detect(f)
+            times.append(time.perf_counter() - t0)
+            an = EnvironmentAnalyzer(lambda: f, det, conf=conf)
+            oracle = EnvironmentAnalyzer(lambda: f, OracleDetector(view.names.get), conf=0.0)
+            odets = oracle.detector.detect(f)
+            for od in odets:
+                if od.name not in view.centres or not box_inside(od.box, f.intrinsics.width, f.intrinsics.height):
+                    continue
+                truth = view.centres[od.name]
+                o = oracle.choose(od.name, odets, f)
+                if o is not None:
+                    oerrs.append(float(np.linalg.norm(o.position - truth)))
+                wanted += 1
+                hit = an.choose(od.name, dets, f)
+                if hit is not None:
+                    found += 1
+                    errs.append(float(np.linalg.norm(hit.position - truth)))
+            if len(shown) < 16 and (k % 3 == 0):
+                shown.append((view.rgb, dets))
+        (root / "data.yaml").write_text(f"path: {root}\ntrain: images/val\nval: images/val\nnames:\n"
+                                        + "".join(f"  {i}: {n}\n" for i, n in enumerate(names)))
+        metrics = det.model.val(data=str(root / "data.yaml"), imgsz=det.imgsz, batch=16, device="cpu",
+                                plots=False, verbose=False, project=str(root / "runs"), name="val", workers=0)
+    med, p95 = _percentiles(errs)
+    omed, op95 = _percentiles(oerrs)
+    out = {
+        "map50": float(metrics.box.map50), "map50_95": float(metrics.box.map),
+        "loc_err_cm_median": med, "loc_err_cm_p95": p95,
+        "detect_ms_median": float(np.median(times) * 1000.0),
+        "views": k, "objects_in_view": wanted, "located": found,
+        "locate_recall": found / wanted if wanted else float("nan"),
+        "oracle_loc_err_cm_median": omed, "oracle_loc_err_cm_p95": op95,
+        "conf": conf, "seed": seed, "weights": str(Path(weights).name),
+    }
+    if png is not None:
+        save_grid(png, shown)
+        out["png"] = str(png)
+    return out
+
+
+def save_grid(path: str | Path, shown, cols: int = 4) -> None:
+    """Example detections, drawn with OpenCV (no font download), 4 per row."""
+    import cv2
+
+    tiles = []
+    for rgb, dets in shown:
+        im = np.ascontiguousarray(rgb[..., ::-1])
+        for d in dets:
+            x1, y1, x2, y2 = (int(round(v)) for v in d.box)
+            cv2.rectangle(im, (x1, y1), (x2, y2), (0, 255, 0), 1)
+            cv2.putText(im, f"{d.name} {d.confidence:.2f}", (x1 + 1, max(9, y1 + 9)), cv2.FONT_HERSHEY_SIMPLEX,
+                        0.32, (0, 0, 255), 1, cv2.LINE_AA)
+        tiles.append(im)
+    if not tiles:
+        return
+    while len(tiles) % cols:
+        tiles.append(np.zeros_like(tiles[0]))
+    grid = np.vstack([np.hstack(tiles[i:i + cols]) for i in range(0, len(tiles), cols)])
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    cv2.imwrite(str(path), grid)
+
+
+def main(argv: list[str], prog: str) -> int:
+    a = build_parser(prog).parse_args(argv)
+    png = a.png or (str(Path(a.json).with_suffix(".png")) if a.json else str(DATA_DIR / "bench" / "detections.png"))
+    out = evaluate(a.weights, a.scenes, a.views, a.seed, a.conf, png)
+    width = max(len(k) for k in out)
+    for key, value in out.items():
+        print(f"{key.ljust(width)}  {value:.4g}" if isinstance(value, float) else f"{key.ljust(width)}  {value}")
+    if a.json:
+        Path(a.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(a.json).write_text(json.dumps(out, indent=1) + "\n")
+    return 0

@@ -1,0 +1,146 @@
+"""The environment analyzer: locate, instance choice, not-found, scan, re-localisation.
+
+Geometry is tested with the segmentation ORACLE as detector, so these tests
+measure the analyzer itself, not the network.
+"""
+import numpy as np
+import pytest
+
+from instruct2act.perception import analyzer as an
+from instruct2act.perception import dataset as ds
+from instruct2act.perception import geometry as g
+from instruct2act.perception.detector import Detection, OracleDetector
+
+
+@pytest.fixture(scope="module")
+def rw():
+    w = ds.RenderWorld()
+    yield w
+    w.close()
+
+
+def _stage(w, placements, eye, target):
+    """Only the named objects on the table at (x, y, yaw); the camera at ``eye`` looking at ``target``."""
+    import pybullet as p
+
+    rnd = ds.SceneRandomiser(w, np.random.default_rng(0))
+    for n, b in w.objects.items():
+        p.resetBasePositionAndOrientation(b, [0, 0, -5], [0, 0, 0, 1], physicsClientId=w.client)
+    for n, (x, y, yaw) in placements.items():
+        rnd._place(n, x, y, yaw)
+    eye, target = np.asarray(eye, float), np.asarray(target, float)
+    w.robot.reset(w.robot.kin.ik(eye, g.look_at(target - eye), frame="camera"))
+    return {n: ds.object_centre(w, n) for n in placements}
+
+
+@pytest.mark.parametrize("name", ["can", "apple", "mug", "glass", "bowl", "sponge"])
+def test_locate_finds_the_centre_within_a_centimetre(rw, name):
+    truth = _stage(rw, {name: (0.52, 0.06, 0.4)}, eye=[0.38, 0.02, 0.40], target=[0.52, 0.06, 0.0])[name]
+    a = an.EnvironmentAnalyzer(rw.camera.capture, OracleDetector(rw.name_of))
+    hit = a.locate(name)
+    assert hit.found and hit.name == name
+    assert np.linalg.norm(hit.position - truth) < 0.01
+    cam = rw.camera.T_base_cam[:3, 3]
+    if name in ("can", "apple", "sponge"):
+        # a solid's surface point (the paper's) is nearer the camera than its centre
+        assert np.linalg.norm(hit.surface - cam) < np.linalg.norm(truth - cam)
+    else:
+        # into a hollow one the centre ray meets the inside: farther than the centre
+        assert np.linalg.norm(hit.surface - cam) > np.linalg.norm(truth - cam)
+
+
+def test_surface_point_is_the_back_projected_box_centre(rw):
+    _stage(rw, {"box": (0.5, 0.0, 0.0)}, eye=[0.5, 0.0, 0.45], target=[0.5, 0.0, 0.0])
+    f = rw.camera.capture()
+    a = an.EnvironmentAnalyzer(lambda: f, OracleDetector(rw.name_of), centre_offsets={})
+    hit = a.locate("box")
+    u, v = g.box_centre(hit.box)
+    np.testing.assert_allclose(hit.surface, g.to_base(g.back_project(u, v, hit.depth, f.intrinsics.K),
+                                                      f.T_base_cam), atol=1e-9)
+
+
+def test_absent_object_is_not_found_never_guessed(rw):
+    _stage(rw, {"can": (0.5, 0.0, 0.0)}, eye=[0.4, 0.0, 0.4], target=[0.5, 0.0, 0.0])
+    res = an.EnvironmentAnalyzer(rw.camera.capture, OracleDetector(rw.name_of)).locate("bottle")
+    assert not res.found and res.reason == "bottle not found in the wrist camera view"
+    assert not hasattr(res, "position")
+
+
+class _Fixed:
+    """A detector that returns given detections (for the choice rule)."""
+    names = ("can",)
+
+    def __init__(self, dets):
+        self.dets = dets
+
+    def detect(self, frame):
+        return self.dets
+
+
+def test_instances_most_confident_or_nearest_to_the_hint(rw):
+    truth = _stage(rw, {"can": (0.45, -0.1, 0.0), "apple": (0.5, 0.12, 0.0)},
+                   eye=[0.35, 0.0, 0.45], target=[0.5, 0.0, 0.0])
+    f = rw.camera.capture()
+    boxes = {d.name: d.box for d in OracleDetector(rw.name_of).detect(f)}
+    # two "can" detections: the real can (less confident) and the apple mistaken for one
+    dets = [Detection("can", 0.7, boxes["can"]), Detection("can", 0.9, boxes["apple"]),
+            Detection("can", 0.3, boxes["can"])]
+    a = an.EnvironmentAnalyzer(lambda: f, _Fixed(dets), conf=0.5)
+    # (x, y only: the apple gets the can's height correction)
+    assert np.linalg.norm(a.locate("can").position[:2] - truth["apple"][:2]) < 0.01
+    near = a.locate("can", hint=truth["can"] + [0.03, 0, 0])
+    assert near.confidence == 0.7 and np.linalg.norm(near.position - truth["can"]) < 0.01
+    assert not an.EnvironmentAnalyzer(lambda: f, _Fixed(dets), conf=0.95).locate("can").found
+
+
+def test_relocalise_follows_small_moves_and_ignores_jumps(rw):
+    truth = _stage(rw, {"can": (0.5, 0.0, 0.0)}, eye=[0.4, 0.0, 0.4], target=[0.5, 0.0, 0.0])["can"]
+    a = an.EnvironmentAnalyzer(rw.camera.capture, OracleDetector(rw.name_of))
+    first = a.locate("can")
+    stale = an.Located("can", first.position + [0.03, 0, 0], first.surface, 1.0, first.box, first.depth,
+                       first.T_base_cam)
+    assert np.linalg.norm(a.relocalise("can", stale).position - truth) < 0.01
+    far = an.Located("can", first.position + [0.2, 0, 0], first.surface, 1.0, first.box, first.depth,
+                     first.T_base_cam)
+    assert a.relocalise("can", far) is far
+
+
+def test_centre_offsets_fit_recovers_a_known_shift():
+    rng = np.random.default_rng(0)
+    samples = []
+    for _ in range(50):
+        c = rng.uniform(-1, 1, 3)
+        rh = rng.normal(size=2)
+        rh /= np.linalg.norm(rh)
+        e = c - np.array([*(0.02 * rh), -0.04]) + rng.normal(0, 1e-4, 3)
+        samples.append(("mug", e, rh, c))
+    (a, b), = an.fit_centre_offsets(samples).values()
+    assert a == pytest.approx(0.02, abs=1e-3) and b == pytest.approx(-0.04, abs=1e-3)
+
+
+def test_joint_move_is_smooth_and_ends_at_the_goal():
+    q0, q1 = np.zeros(7), np.array([0.5, -0.3, 0.2, 0.4, -0.1, 0.3, 1.0])
+    traj = np.array(list(an.joint_move(q0, q1, np.full(7, 1.4), 1 / 240)))
+    np.testing.assert_allclose(traj[-1], q1, atol=1e-9)
+    v = np.diff(traj, axis=0) * 240
+    assert np.abs(v).max() <= 0.5 * 1.4 + 1e-6  # half the joint speed limit
+    assert np.abs(np.diff(v, axis=0) * 240).max() <= 2.0 + 1e-3  # acceleration bound
+
+
+def test_scan_in_the_world_finds_an_object_out_of_view_and_reports_a_missing_one():
+    from instruct2act.worlds.robot import HOME
+    from instruct2act.worlds.world import World
+
+    with World(scene="tabletop", seed=0) as w:
+        w.robot.reset(HOME)  # home looks over the table at the horizon: nothing in view
+        a = an.EnvironmentAnalyzer(w.camera.capture, OracleDetector(w.name_of))
+        assert not a.locate("sponge").found
+        hit = a.scan(w, "sponge")
+        assert hit.found
+        bottom, _ = w.pose("sponge")
+        from instruct2act.worlds.objects import CATALOGUE
+        truth = bottom + [0, 0, CATALOGUE["sponge"].height / 2]
+        assert np.linalg.norm(hit.position - truth) < 0.02
+        missing = a.scan(w, "plate" if "plate" not in w.objects else "nothing")
+        assert not missing.found and "after scanning" in missing.reason
+        assert missing.views == 1 + len(an.observation_poses(w.robot))
