@@ -12,7 +12,8 @@ Nothing here steps the simulation or talks to PyBullet; kinematics come from
   term ``w = Kr log(R_ref R_ee^T)``; the twist is capped at the Cartesian speed limits,
   mapped to joint velocities by damped least squares on the tool Jacobian, and passed
   through the :class:`JointLimiter`. When the reference has finished and the error is
-  below ``eps`` it holds (commands zero) and reports ``done``. ``set_target`` moves
+  below ``eps`` it holds (commands zero) and reports ``done``; pushed more than
+  ``3 eps`` away while holding, it corrects again. ``set_target`` moves
   the goal during the motion: the latest perceived object position.
 - :class:`DatrnReference`: a DATRN run in closed loop, one Euler step per control tick,
   whose goal can move; :class:`TrajectoryReference`: a precomputed path (e.g. a rollout).
@@ -258,6 +259,9 @@ class CartesianTracker:
         self._e_prev = e
         if self.reference.finished(tr) and self.error < self.eps and np.linalg.norm(er) < self.eps_rot:
             self.done = True
+        elif self.done and self.error > 3.0 * self.eps:     # pushed off while holding: correct again
+            self.done = False
+            self.limiter.reset(q, dq)
         if self.done:
             self.limiter.reset(q)
             return np.zeros(7)

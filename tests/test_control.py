@@ -32,7 +32,7 @@ def _reach_demo(p0, target, duration=3.0, n=700):
     return t, y
 
 
-def _run(robot, tracker, max_s, on_tick=None):
+def _run(robot, tracker, max_s, on_tick=None, t0=0.0):
     """Step the world at 240 Hz with one tracker step per tick; returns the measured |dq| / limit history."""
     ratio, tool_speed = [], []
     for k in range(int(max_s / DT)):
@@ -41,7 +41,7 @@ def _run(robot, tracker, max_s, on_tick=None):
         if on_tick:
             on_tick(k, tracker)
         q, dq = robot.q, robot.dq
-        cmd = tracker.step(q, dq, k * DT)
+        cmd = tracker.step(q, dq, t0 + k * DT)
         assert np.all(np.abs(cmd) <= robot.velocity_limit + 1e-12)
         robot.command_velocities(cmd)
         p.stepSimulation(physicsClientId=robot.client)
@@ -91,6 +91,12 @@ def test_holds_when_the_error_is_below_eps(robot):
     cmd = tracker.step(robot.q, robot.dq, 0.0)
     cmd = tracker.step(robot.q, robot.dq, 0.2)
     assert tracker.done and np.all(cmd == 0.0)
+    # pushed 1 cm off while holding: it corrects back
+    robot.reset(robot.kin.ik(p0 + np.array([0.0, 0.01, 0.0]), robot.frame_pose()[:3, :3], q0=robot.q))
+    cmd = tracker.step(robot.q, robot.dq, 0.3)
+    assert not tracker.done and np.any(cmd != 0.0)
+    ratio, _ = _run(robot, tracker, max_s=3.0, t0=0.3 + DT)
+    assert tracker.done and np.linalg.norm(robot.frame_pose()[:3, 3] - p0) < 0.002
 
 
 def test_jerk_limited_joint_move_home_to_retract(robot):
