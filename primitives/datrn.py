@@ -36,7 +36,9 @@ The external input ``u(t)``
     goal, and after the demonstration's duration the Gaussian tails of the first network
     vanish too, leaving ``dz/dt = -z - tanh(z)``: the goal is the global attractor. It is
     one scalar shared by all axes, so all axes share one design matrix and every weight
-    comes from a single ridge solve.
+    comes from a single ridge solve. It is chosen for this coupling to the goal, not for
+    accuracy: on LASA a constant ``u = 1`` (a plain second RBF bank) reproduces the
+    demonstrations about as well (median MSE 0.9e-4 against 1.3e-4 mm^2).
 
 Centres and widths
     Network 1's centres are K-means centroids of the trajectory's points ``(t, z)``;
