@@ -159,7 +159,7 @@ def _spoon() -> ObjectModel:
              ("cyl", (0.021, 0.008), (0.058, 0, 0.004), 0.0))
     return ObjectModel("spoon", parts, mass=0.045, friction=0.5, colour=(0.72, 0.74, 0.78, 1),
                        height=0.014, com=(0, 0, 0.006), tip=(0.058, 0, 0.004),
-                       extra={"grasp": (-0.075, 0.0, 0.007)})
+                       extra={"grasp": (-0.035, 0.0, 0.007)})
 
 
 def _marker() -> ObjectModel:

@@ -72,8 +72,8 @@ class Oracle:
     """Drives ``world.robot`` through a task; ``world`` is stepped here, as the executive would."""
 
     world: World
-    joint_speed: float = 0.8          # rad/s for free moves (the Gen3's hard limit is 1.22-1.40)
-    linear_speed: float = 0.15        # m/s for Cartesian segments (Kinova's normal work: 0.1-0.25)
+    joint_speed: float = 1.0          # peak rad/s for free moves (the Gen3's hard limit is 1.22-1.40)
+    linear_speed: float = 0.2         # peak m/s for Cartesian segments (Kinova's normal work: 0.1-0.25)
     grip_force: float = 60.0          # N
     log: list[str] = field(default_factory=list)
 
@@ -110,6 +110,11 @@ class Oracle:
             w.step(1)
             if np.abs(self.robot.q - path[-1]).max() < 2e-3 and np.abs(self.robot.dq).max() < 2e-2:
                 break
+
+    def _rate(self, qs: list[np.ndarray], seconds: float) -> float:
+        """The joint speed that runs the path through ``qs`` (from here) in about ``seconds``."""
+        jd = np.abs(np.diff(np.vstack([self.robot.q] + list(qs)), axis=0)).max(axis=1).sum()
+        return max(1.875 * jd / seconds, 1e-3)
 
     def move_q(self, q, speed: float | None = None) -> None:
         self.follow([np.asarray(q, dtype=float)], speed or self.joint_speed)
@@ -168,10 +173,16 @@ class Oracle:
         m = CATALOGUE[name]
         pos, R = T[:3, 3], T[:3, :3]
         if name == "bottle":
+            # side-on at mid-height, from whichever horizontal direction the arm reaches best
             axis = pos + R[:, 2] * 0.10
-            a = axis[:2] / np.linalg.norm(axis[:2])
-            Rt = side_on(a)
-            return _pose(Rt, axis - Rt[:, 2] * PAD_OFFSET)
+            radial = axis[:2] / np.linalg.norm(axis[:2])
+            tangent = np.array([-radial[1], radial[0]])
+            for a in (tangent, -tangent, radial, (radial + tangent) / 1.414, (radial - tangent) / 1.414):
+                Rt = side_on(a)
+                Tg = _pose(Rt, axis - Rt[:, 2] * PAD_OFFSET)
+                if self.reachable([self._pregrasp(name, Tg), Tg]):
+                    return Tg
+            raise TaskFailed(f"reach({name}): no side-on grasp of the {name} is reachable")
         if name in ("spoon", "marker"):
             g = T @ np.array([*m.extra["grasp"], 1.0])
             closing = R[:, 1]                      # across the handle
@@ -190,6 +201,26 @@ class Oracle:
         return _pose(self._yaw_nearest(top_down(closing)), [pos[0], pos[1], max(h, PAD_HALF + TABLE_CLEARANCE)
                                                             + PAD_OFFSET])
 
+    @staticmethod
+    def _pregrasp(name: str, Tg: np.ndarray) -> np.ndarray:
+        back = Tg.copy()
+        if name == "bottle":
+            back[:3, 3] -= Tg[:3, 2] * 0.10        # come in horizontally
+        else:
+            back[2, 3] += 0.10                     # come down from above
+        return back
+
+    def reachable(self, poses: list[np.ndarray]) -> list[np.ndarray] | None:
+        """IK of each pose in turn (each seeded with the last); None if one is out of reach."""
+        qs, q = [], self.robot.q
+        for T in poses:
+            try:
+                q = self.ik(T, q)
+            except ValueError:
+                return None
+            qs.append(q)
+        return qs
+
     def _yaw_nearest(self, R: np.ndarray) -> np.ndarray:
         """A parallel gripper is symmetric: of R and R turned 180 degrees about the tool axis,
         take the one closer to the current wrist."""
@@ -201,12 +232,7 @@ class Oracle:
         """Reach, grasp and lift ``name``; returns the object's pose in the tool frame."""
         w = self.world
         Tg = self.grasp_pose(name)
-        back = Tg.copy()
-        if name == "bottle":
-            back[:3, 3] -= Tg[:3, 2] * 0.10        # come in horizontally
-            back[2, 3] += 0.02
-        else:
-            back[2, 3] += 0.10                     # come down from above
+        back = self._pregrasp(name, Tg)
         self.robot.gripper.open(speed=0.1)
         self.move_to(back)
         self.line(Tg, speed=0.1)
@@ -250,13 +276,18 @@ class Oracle:
         self.line(self.tool_for(self.upright_goal(name, xy, z_bottom), T_tool_obj), speed=0.08)
 
     def release_and_back(self, distance: float = 0.10) -> None:
+        """Open, back off along the approach, and rise clear of everything before any free move."""
         approach = self.tool()[:3, 2]
         self.open()
         back = self.tool()
-        back[:3, 3] -= approach * distance
         if approach[2] < -0.5:                      # top-down: straight up
-            back[:3, 3] = self.tool()[:3, 3] + np.array([0, 0, distance])
-        self.line(back, speed=0.12)
+            back[2, 3] += distance
+        else:                                       # side-on: back out, then up
+            back[:3, 3] -= approach * distance
+            self.line(back, speed=0.12)
+            back = self.tool()
+            back[2, 3] += 0.12
+        self.line(back, speed=0.15)
 
     def retract(self) -> None:
         self.move_q(self._wrapped(RETRACT))
@@ -331,7 +362,8 @@ class Oracle:
         tip_local = np.array(CATALOGUE[tool].tip)
         r = min(0.03, 0.45 * m.inner.half[0])
         z_tip = centre[2] + m.inner.z0 + 0.022
-        psi = math.atan2(centre[1], centre[0])          # the tool points away from the robot
+        # the tool points its tip back towards the robot, so the wrist stays between the two
+        psi = math.atan2(centre[1], centre[0]) + math.pi
         R = _rotz(psi) @ _axis_angle(np.array([0, 1.0, 0]), math.radians(tilt_deg))
 
         def at(phi: float, dz: float = 0.0):
@@ -356,38 +388,43 @@ class Oracle:
         start = w.pose(o)[0][:2].copy()
         T_obj = self.pick(o, lift=0.12)
         G = w.transform(c)[:3, 3]
-        m = CATALOGUE[c]
         mouth_local = np.array(CATALOGUE[o].extra["mouth"])
-        a = G[:2] / np.linalg.norm(G[:2])
-        a3 = np.array([a[0], a[1], 0.0])
-        x_side = np.cross([0, 0, 1.0], a3)
-        s = -1.0 if x_side[:2] @ (start - G[:2]) > 0 else 1.0
-        M = G + np.array([0, 0, m.height + 0.05])      # the mouth's pivot above the container
+        rim = G + np.array([0, 0, CATALOGUE[c].height])
+        radial = np.array([G[0], G[1], 0.0]) / np.linalg.norm(G[:2])
+        tangent = np.cross([0, 0, 1.0], radial)
 
-        def bottle_at(theta_deg: float) -> np.ndarray:
-            # tip the top towards s * x_side about the horizontal approach axis, keeping the start yaw
-            R = _axis_angle(a3, -s * math.radians(theta_deg)) @ _rotz(self._yaw0)
-            return _pose(R, M - R @ mouth_local)
+        def tool_at(h: np.ndarray, s: float, theta_deg: float) -> np.ndarray:
+            # the tool side-on along h; the bottle rolls with the wrist about h, its top towards s * (z x h)
+            R_b0 = side_on(h) @ T_obj[:3, :3]
+            R_b = _axis_angle(h, -s * math.radians(theta_deg)) @ R_b0
+            # the mouth just above the rim, set back against the way the water leaves it
+            out = R_b[:2, 2] / max(np.linalg.norm(R_b[:2, 2]), 1e-9)
+            M = rim + np.array([-0.012 * out[0], -0.012 * out[1], 0.03])
+            return self.tool_for(_pose(R_b, M - R_b @ mouth_local), T_obj)
 
-        R0 = w.transform(o)[:3, :3]
-        self._yaw0 = math.atan2(R0[1, 0], R0[0, 0])
-        self.move_to(self.tool_for(bottle_at(70.0), T_obj), speed=0.6)
-        qs, q = [], self.robot.q
-        for th in np.arange(80.0, tilt_deg + 1e-6, 10.0):
-            q = self.ik(self.tool_for(bottle_at(th), T_obj), q)
-            qs.append(q)
-        jd = np.abs(np.diff(np.vstack([self.robot.q] + qs), axis=0)).max(axis=1).sum()
-        self.follow(qs, jd / 2.0)
+        tilts = [60.0, 75.0] + list(np.arange(85.0, tilt_deg + 1e-6, 5.0))
+        plan = None
+        for h in (tangent, -tangent, radial):
+            for s in (1.0, -1.0):
+                qs = self.reachable([tool_at(h, s, th) for th in tilts])
+                if qs is not None:
+                    plan = (h, s, qs)
+                    break
+            if plan:
+                break
+        if plan is None:
+            raise TaskFailed(f"tilt({o}, {c}): no pouring pose over the {c} is reachable")
+        h, s, qs = plan
+        self.move_q(qs[0], speed=0.6)
+        self.follow(qs[1:3], self._rate(qs[1:3], 1.0))
+        self.follow(qs[3:], self._rate(qs[3:], 3.5))    # slowly past the angle where the water starts to run
         self.wait(hold_s)
-        qs = []
-        for th in np.arange(tilt_deg - 10.0, 69.0, -10.0):
-            q = self.ik(self.tool_for(bottle_at(th), T_obj), q)
-            qs.append(q)
-        jd = np.abs(np.diff(np.vstack([self.robot.q] + qs), axis=0)).max(axis=1).sum()
-        self.follow(qs, jd / 1.5)
-        # back upright, high, then down where it was picked from
-        self.move_to(self.tool_for(self.upright_goal_yaw(start, 0.16, self._yaw0), T_obj), speed=0.6)
-        self.line(self.tool_for(self.upright_goal_yaw(start, 0.008, self._yaw0), T_obj), speed=0.08)
+        back = qs[::-1][1:]
+        self.follow(back, self._rate(back, 1.5))
+        # upright again, high, then down where it was picked from
+        R_up = side_on(h) @ T_obj[:3, :3]
+        self.move_to(self.tool_for(_pose(R_up, [start[0], start[1], 0.16]), T_obj), speed=0.6)
+        self.line(self.tool_for(_pose(R_up, [start[0], start[1], 0.006]), T_obj), speed=0.08)
         self.release_and_back()
         self.retract()
 

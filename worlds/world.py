@@ -21,7 +21,7 @@ import re
 import numpy as np
 
 from .errors import WorldError
-from .objects import CATALOGUE, PARTICLE_RADIUS, build_dirt, build_hand, build_object, build_particles, build_table
+from .objects import CATALOGUE, build_dirt, build_hand, build_object, build_particles, build_table
 from .scene import OBJECT_NAMES, SceneSpec, load_scene
 
 UPRIGHT_TOL = math.radians(15.0)     # tilt of an object's +z from vertical that still counts as upright
@@ -251,12 +251,12 @@ class World:
         if m.support is not None:
             hx, hy = m.support
             if m.inner is not None and m.inner.shape == "cylinder":
-                return math.hypot(local[0], local[1]) <= hx
-            return abs(local[0]) <= hx and abs(local[1]) <= hy
+                return bool(math.hypot(local[0], local[1]) <= hx)
+            return bool(abs(local[0]) <= hx and abs(local[1]) <= hy)
         if m.inner is not None:
             return bool(m.inner.contains(np.array([local[0], local[1], max(local[2], m.inner.z0)]))[0])
         from .objects import FOOTPRINT
-        return math.hypot(local[0], local[1]) <= FOOTPRINT[d]
+        return bool(math.hypot(local[0], local[1]) <= FOOTPRINT[d])
 
     def upright(self, o: str) -> bool:
         """``o``'s +z is within 15 degrees of vertical."""
@@ -274,10 +274,17 @@ class World:
         inner = self._inner(c, "poured")
         if o != "bottle" or not self.particles:
             return 0.0
-        pts = np.array([self._p.getBasePositionAndOrientation(b, physicsClientId=self.client)[0]
-                        for b in self.particles])
-        inside = inner.contains(self._local(c, pts))
+        inside = inner.contains(self._local(c, self.particle_positions()))
         return float(inside.mean())
+
+    def particle_positions(self) -> np.ndarray:
+        """(N, 3) world positions of the bottle's water particles."""
+        return np.array([self._p.getBasePositionAndOrientation(b, physicsClientId=self.client)[0]
+                         for b in self.particles]).reshape(-1, 3)
+
+    def inside(self, points: np.ndarray, c: str) -> np.ndarray:
+        """Which of the (N, 3) world ``points`` lie inside container ``c``."""
+        return self._inner(c, "inside").contains(self._local(c, points))
 
     def _inner(self, c: str, check: str):
         self._obj(c)

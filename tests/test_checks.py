@@ -1,0 +1,131 @@
+"""The success checks of World: each one made true and false by placing objects (no robot motion).
+
+Placing objects by hand is test set-up only; the tasks themselves are in test_feasibility.py.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pybullet as p
+import pytest
+
+from instruct2act.worlds.errors import WorldError
+from instruct2act.worlds.world import World
+
+
+@pytest.fixture(scope="module")
+def world():
+    with World("tabletop", seed=0) as w:
+        yield w
+
+
+def _put(w: World, name: str, pos, quat=(0, 0, 0, 1)) -> None:
+    """Set an object's frame (bottom centre) at ``pos``; the body's COM sits above it."""
+    from instruct2act.worlds.objects import CATALOGUE
+
+    R = np.array(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
+    com = np.asarray(pos) + R @ np.array(CATALOGUE[name].com)
+    p.resetBasePositionAndOrientation(w.objects[name], com.tolist(), list(quat), physicsClientId=w.client)
+    p.resetBaseVelocity(w.objects[name], [0, 0, 0], [0, 0, 0], physicsClientId=w.client)
+
+
+def test_on_and_upright(world):
+    w = world
+    tray, _ = w.pose("tray")
+    assert w.on("can", "table") and not w.on("can", "tray")
+    _put(w, "can", tray + [0.03, 0.0, 0.012])
+    w.step(120)
+    assert w.on("can", "tray") and w.upright("can")
+    assert not w.on("can", "table") and not w.on("can", "plate")
+    assert w.check("on(can, tray)") is True and w.check(" upright( can ) ") is True
+    # knocked over on the table: on the table, not upright
+    _put(w, "can", [0.25, 0.05, 0.0], p.getQuaternionFromEuler([math.pi / 2, 0, 0]))
+    w.step(120)
+    assert w.on("can", "table") and not w.upright("can")
+    # in the box (a container counts as a destination)
+    box, _ = w.pose("box")
+    _put(w, "apple", box + [0.0, 0.0, 0.01])
+    w.step(120)
+    assert w.on("apple", "box") and not w.on("apple", "table")
+
+
+def test_held_is_false_without_a_grasp(world):
+    assert not any(world.held(n) for n in world.objects)
+
+
+def test_poured_counts_the_particles_inside(world):
+    w = world
+    glass, _ = w.pose("glass")
+    assert w.poured("bottle", "glass") == 0.0
+    for k, b in enumerate(w.particles[:12]):       # drop 12 of 30 into the glass
+        a = 2 * math.pi * k / 6
+        pos = glass + [0.012 * math.cos(a), 0.012 * math.sin(a), 0.03 + 0.012 * (k // 6)]
+        p.resetBasePositionAndOrientation(b, pos.tolist(), [0, 0, 0, 1], physicsClientId=w.client)
+    w.step(120)
+    assert w.poured("bottle", "glass") == pytest.approx(12 / 30)
+    assert w.check("poured(bottle, glass)") == pytest.approx(0.4)
+    assert w.poured("bottle", "mug") == 0.0
+
+
+def test_wiped_is_the_fraction_under_the_sponge(world):
+    w = world
+    cx, cy = w.layout.dirt_centre
+    assert w.wiped("table") == 0.0
+    sx, _ = w.spec.dirt.size
+    # the sponge (90 x 60 mm) laid on the patch's -x half clears that half only
+    _put(w, "sponge", [cx - sx / 2 + 0.02, cy, 0.0])
+    w.step(2)
+    half = w.wiped("table")
+    assert 0.35 <= half <= 0.65
+    _put(w, "sponge", [cx + sx / 2 - 0.02, cy, 0.0])
+    w.step(2)
+    assert w.wiped("table") >= 0.9
+    # a lifted sponge wipes nothing: the fraction stays where it was
+    _put(w, "sponge", [0.2, 0.32, 0.0])
+    w.step(30)
+    assert w.check("wiped(table)") == pytest.approx(w.wiped("table"))
+
+
+def test_stirred_counts_turns_inside_the_container(world):
+    w = world
+    bowl, _ = w.pose("bowl")
+    assert w.stirred("bowl") == 0.0
+    from instruct2act.worlds.objects import CATALOGUE
+
+    tip = np.array(CATALOGUE["spoon"].tip)
+    pitch = p.getQuaternionFromEuler([0, math.radians(50), 0])
+    R = np.array(p.getMatrixFromQuaternion(pitch)).reshape(3, 3)
+    n = 96
+    for k in range(2 * n + 1):        # two turns of the tip around the bowl's axis, 3 cm out
+        a = 2 * math.pi * k / n
+        target = bowl + [0.03 * math.cos(a), 0.03 * math.sin(a), 0.03]
+        _put(w, "spoon", target - R @ tip, pitch)
+        w.step(1)
+    assert w.stirred("bowl") == pytest.approx(2.0, abs=0.03)
+    assert w.stirred("mug") == 0.0
+
+
+def test_given_when_released_in_the_zone(world):
+    w = world
+    centre, radius = w.hand_over_zone
+    assert not w.given("marker")
+    _put(w, "marker", centre)                       # let go in the zone: the person takes it
+    w.step(240)
+    pos, _ = w.pose("marker")
+    assert w.given("marker") and np.linalg.norm(pos - centre) < radius
+    assert w.check("given(marker)") and not w.given("can")
+    assert w.name_of(w.hand) == "person"
+
+
+@pytest.mark.parametrize("expr, match", [
+    ("levitate(can)", r"unknown check 'levitate' \(valid: on, upright, held, poured, wiped, stirred, given\)"),
+    ("on(can)", r"on takes 2 argument\(s\), got 1"),
+    ("on can tray", r"expected name\(arg, \.\.\.\)"),
+    ("upright(kettle)", r"object 'kettle' is not in this world .*canonical names: bottle"),
+    ("poured(bottle, spoon)", r"'spoon' is not a container \(valid: .*glass"),
+    ("wiped(floor)", r"wiped\(floor\): unknown surface \(valid: table\)"),
+])
+def test_bad_checks_are_world_errors(world, expr, match):
+    with pytest.raises(WorldError, match=match):
+        world.check(expr)
