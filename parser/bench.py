@@ -1,0 +1,216 @@
+"""`instruct2act bench parser [--json OUT]`: the paper's comparison table, on the test split and the dev set.
+
+For every trained model in parser/weights: step accuracy (every step string right, position
+by position), exact-plan accuracy (the whole plan right, or correctly unsupported),
+weighted F1 and weighted recall over the sub-action classes per position (``none`` where
+one plan is shorter), parameters and training time; plus the default model's parse
+latency after load and its start-up time to the first plan, and its confusion matrix.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from instruct2act.parser.train import DATA, WEIGHTS, load_jsonl
+
+DEV = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "parser_dev.jsonl"
+LABELS = ("reach", "grasp", "lift", "move", "tilt", "place", "release", "give", "wipe", "stir",
+          "retract", "none")
+
+
+def _dev_default() -> Path:
+    for p in (DEV, Path.cwd().parent / "shared" / "data" / "parser_dev.jsonl",
+              Path("/work/shared/data/parser_dev.jsonl")):
+        if p.exists():
+            return p
+    return DEV
+
+
+def aligned(gold: list[str], pred: list[str]) -> tuple[list[str], list[str], list[str], list[str]]:
+    """Gold/pred step strings and action labels position by position (empty plan = one ``none``)."""
+    n = max(len(gold), len(pred), 1)
+    g = gold + ["none"] * (n - len(gold))
+    p = pred + ["none"] * (n - len(pred))
+    act = lambda s: s.split("(")[0]  # noqa: E731
+    return g, p, [act(s) for s in g], [act(s) for s in p]
+
+
+def metrics(gold_plans: list[list[str]], pred_plans: list[list[str]]) -> dict:
+    steps_ok = steps = exact = 0
+    ga, pa = [], []
+    for g, p in zip(gold_plans, pred_plans):
+        exact += g == p
+        gs, ps, gl, pl = aligned(g, p)
+        steps += len(gs)
+        steps_ok += sum(a == b for a, b in zip(gs, ps))
+        ga += gl
+        pa += pl
+    f1 = rec = 0.0
+    for lab in set(ga):
+        tp = sum(1 for a, b in zip(ga, pa) if a == lab and b == lab)
+        sup = ga.count(lab)
+        npred = pa.count(lab)
+        r = tp / sup
+        pr = tp / npred if npred else 0.0
+        f1 += sup * (2 * pr * r / (pr + r) if pr + r else 0.0)
+        rec += sup * r
+    n = len(ga)
+    return {"step_accuracy": steps_ok / steps, "exact_plan_accuracy": exact / len(gold_plans),
+            "weighted_f1": f1 / n, "weighted_recall": rec / n, "n": len(gold_plans)}
+
+
+def confusion(gold_plans, pred_plans) -> np.ndarray:
+    idx = {lab: i for i, lab in enumerate(LABELS)}
+    m = np.zeros((len(LABELS), len(LABELS)), int)
+    for g, p in zip(gold_plans, pred_plans):
+        _, _, gl, pl = aligned(g, p)
+        for a, b in zip(gl, pl):
+            m[idx[a], idx[b]] += 1
+    return m
+
+
+def plot_confusion(mats: dict[str, np.ndarray], path: Path, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(mats), figsize=(6.5 * len(mats), 6))
+    axes = np.atleast_1d(axes)
+    for ax, (name, m) in zip(axes, mats.items()):
+        norm = m / np.maximum(m.sum(1, keepdims=True), 1)
+        ax.imshow(norm, cmap="Blues", vmin=0, vmax=1)
+        ax.set_xticks(range(len(LABELS)), LABELS, rotation=60, fontsize=8)
+        ax.set_yticks(range(len(LABELS)), LABELS, fontsize=8)
+        for i in range(len(LABELS)):
+            for j in range(len(LABELS)):
+                if m[i, j]:
+                    ax.text(j, i, m[i, j], ha="center", va="center", fontsize=6,
+                            color="white" if norm[i, j] > 0.5 else "black")
+        ax.set(xlabel="predicted", ylabel="true", title=f"{title}: {name}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def evaluate(model, embedded, rows) -> list[list[str]]:
+    from instruct2act.parser.decode import decode
+    from instruct2act.parser.inference import precheck
+    from instruct2act.parser.model import collate
+
+    E, toks = embedded
+    preds = []
+    for b in range(0, len(rows), 128):
+        idx = list(range(b, min(b + 128, len(rows))))
+        act, arg = model.predict(collate(E, toks, idx))
+        for j, i in enumerate(idx):
+            # the same input checks as `instruct2act parse`
+            preds.append([] if precheck(rows[i]["instruction"]) else decode(act[j].numpy(), arg[j].numpy()).plan)
+    return preds
+
+
+def timing(model_name: str, weights: Path, texts: list[str]) -> dict:
+    """Median parse latency after load (one instruction at a time) and start-up to first plan."""
+    from instruct2act.parser.inference import Parser
+
+    p = Parser(weights / f"{model_name}.pt")
+    p.parse(texts[0])
+    lat = []
+    for t in texts:
+        t0 = time.perf_counter()
+        p.parse(t)
+        lat.append((time.perf_counter() - t0) * 1000)
+    starts = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "instruct2act.executive.cli", "parse", texts[0],
+                        "--model", str(weights / f"{model_name}.pt")], check=True, capture_output=True)
+        starts.append(time.perf_counter() - t0)
+    return {"latency_ms_median": statistics.median(lat), "latency_ms_p95": float(np.percentile(lat, 95)),
+            "startup_s_median": statistics.median(starts)}
+
+
+def main(argv: list[str], prog: str) -> int:
+    ap = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    ap.add_argument("--json", metavar="OUT", help="also write the figures as JSON to OUT")
+    ap.add_argument("--weights", type=Path, default=WEIGHTS, help="folder with the trained models")
+    ap.add_argument("--models", nargs="+", help="models to compare (default: all in --weights)")
+    ap.add_argument("--data", type=Path, default=DATA, help="folder with test.jsonl")
+    ap.add_argument("--dev", type=Path, default=None, help="the outside dev set (parser_dev.jsonl)")
+    ap.add_argument("--out", type=Path, default=Path("runs/bench-parser"), help="folder for the PNG")
+    ap.add_argument("--limit", type=int, default=None, help="first N rows of each set (smoke runs)")
+    ap.add_argument("--no-timing", action="store_true", help="skip the latency and start-up figures")
+    args = ap.parse_args(argv)
+
+    import torch
+
+    from instruct2act.parser.embedder import Embedder, encode_cached
+    from instruct2act.parser.inference import InputError, default_model
+    from instruct2act.parser.model import load_checkpoint
+
+    torch.set_num_threads(2)
+    names = args.models or sorted(p.stem for p in args.weights.glob("*.pt"))
+    if not names:
+        raise InputError(f"no trained models in {args.weights} (train them: instruct2act train parser)")
+    dev = args.dev or _dev_default()
+    sets = {"test": load_jsonl(args.data / "test.jsonl"), "dev": load_jsonl(dev)}
+    if args.limit:
+        sets = {k: v[:args.limit] for k, v in sets.items()}
+    log_path = args.weights / "train_log.json"
+    log = json.loads(log_path.read_text()) if log_path.exists() else {}
+    embedders: dict[str, Embedder] = {}
+    result = {"test_set": str(args.data / "test.jsonl"), "dev_set": str(dev), "models": {}, "dev": {}}
+    preds_all: dict[str, dict[str, list]] = {}
+    for name in names:
+        path = args.weights / f"{name}.pt" if not str(name).endswith(".pt") else Path(name)
+        if not path.exists():
+            raise InputError(f"no weights {path} (available: {', '.join(p.stem for p in args.weights.glob('*.pt'))})")
+        model, meta = load_checkpoint(path)
+        emb_name = meta.get("embedder")
+        if emb_name not in embedders:
+            embedders[emb_name] = Embedder(None if emb_name == "all-MiniLM-L6-v2" else emb_name)
+        e = embedders[emb_name]
+        preds_all[name] = {}
+        for split, rows in sets.items():
+            emb = encode_cached(e, [r["instruction"] for r in rows], tag=f"bench-{split}")
+            preds = evaluate(model, emb, rows)
+            preds_all[name][split] = preds
+            m = metrics([r["plan"] for r in rows], preds)
+            m.update(params=model.n_params(), train_s=meta.get("train_s", log.get(name, {}).get("train_s")))
+            result["models" if split == "test" else "dev"][name] = m
+    best = default_model() if default_model() in names else names[-1]
+    args.out.mkdir(parents=True, exist_ok=True)
+    png = args.out / "confusion_matrix.png"
+    plot_confusion({f"{best} on {k}": confusion([r["plan"] for r in rows], preds_all[best][k])
+                    for k, rows in sets.items()}, png, "sub-actions")
+    result["confusion_png"] = str(png)
+    result["default_model"] = best
+    if not args.no_timing:
+        result["timing"] = timing(best, args.weights, [r["instruction"] for r in sets["test"][:100]])
+    # the table
+    hdr = f"{'model':<14}{'set':<6}{'step acc':>9}{'exact':>8}{'w. F1':>8}{'w. recall':>10}{'params':>9}{'train':>8}"
+    print(hdr)
+    print("-" * len(hdr))
+    for split, key in (("test", "models"), ("dev", "dev")):
+        for name in names:
+            m = result[key][name]
+            ts = f"{m['train_s']:.0f} s" if m.get("train_s") is not None else "-"
+            print(f"{name:<14}{split:<6}{100 * m['step_accuracy']:>8.1f}%{100 * m['exact_plan_accuracy']:>7.1f}%"
+                  f"{100 * m['weighted_f1']:>7.1f}%{100 * m['weighted_recall']:>9.1f}%"
+                  f"{m['params'] / 1e6:>8.2f}M{ts:>8}")
+    if "timing" in result:
+        t = result["timing"]
+        print(f"\n{best}: parse latency median {t['latency_ms_median']:.1f} ms (p95 {t['latency_ms_p95']:.1f} ms),"
+              f" start-up to first plan {t['startup_s_median']:.2f} s")
+    print(f"confusion matrix: {png}")
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(result, indent=1))
+    return 0

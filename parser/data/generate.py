@@ -1,0 +1,714 @@
+"""Generate the parser's instruction-plan dataset (train / validation / test JSONL).
+
+    python -m instruct2act.parser.data.generate [--seed 0] [--out DIR]
+
+Every row is ``{"id", "split", "category", "family", "instruction", "plan", "unsupported"}``.
+Sentences are composed from *phrasing families* (verb frames per template), object
+mentions (synonyms, colours, positions, possessives, distractor objects), chain
+connectives, politeness wrappers, rambling context and noise (typos, speech-to-text
+lower case). The test split is built only from held-out material: phrasing families,
+connective styles, politeness wrappers and out-of-domain requests that training and
+validation never contain, so it measures generalisation to new wordings.
+The validation split is a random 20 % of the development pool.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import random
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from instruct2act.parser.grammar import Frame, chain_ok, chain_steps, frame_ok
+
+N_TRAIN, N_VAL, N_TEST = 1792, 448, 570
+DATA_DIR = Path(__file__).resolve().parent
+
+# ---------------------------------------------------------------- object mentions
+NOUNS: dict[str, list[str]] = {
+    "bottle": ["bottle", "water bottle", "flask", "plastic bottle", "drink bottle"],
+    "glass": ["glass", "tumbler", "beaker", "drinking glass", "water glass"],
+    "mug": ["mug", "cup", "coffee cup", "cup of tea", "tea mug", "teacup"],
+    "bowl": ["bowl", "soup bowl", "deep dish", "cereal bowl", "mixing bowl"],
+    "spoon": ["spoon", "teaspoon", "tablespoon", "metal spoon"],
+    "sponge": ["sponge", "cloth", "rag", "dishcloth", "scrubber", "wipe", "cleaning cloth"],
+    "tray": ["tray", "serving tray", "tea tray"],
+    "plate": ["plate", "saucer", "flat dish", "dinner plate", "side plate"],
+    "box": ["box", "crate", "container", "bin", "storage box", "cardboard box"],
+    "can": ["can", "tin", "soda can", "coke can", "drink can", "tin can"],
+    "apple": ["apple", "green apple", "red apple", "piece of fruit"],
+    "marker": ["marker", "pen", "sharpie", "felt-tip", "felt tip pen", "marker pen"],
+}
+ADJ = ["red", "blue", "green", "white", "black", "yellow", "grey", "orange", "pink", "small",
+       "big", "large", "little", "tall", "short", "plastic", "metal", "ceramic", "empty",
+       "clean", "dirty", "old", "new", "purple", "shiny"]
+TEST_ADJ = ["brown", "silver", "striped", "chipped", "heavy"]
+PLACES = ["on the left", "on the right", "in front of you", "at the back", "near the edge",
+          "by the sink", "by the window", "in the middle", "closest to you", "over there",
+          "on the shelf", "at the far end"]
+TEST_PLACES = ["nearest the wall", "by the bed", "on the trolley"]
+RELPOS = ["next to the {x}", "beside the {x}", "behind the {x}", "near the {x}", "by the {x}",
+          "from the {x}"]
+TEST_RELPOS = ["to the left of the {x}", "left of the {x}"]
+POSS = ["my", "her", "his", "the patient's", "the nurse's", "your", "our"]
+PERSON = ["me", "the patient", "the nurse", "the doctor", "him", "her", "them", "us"]
+TEST_PERSON = ["the lady", "the gentleman", "the visitor", "my colleague"]
+SURFACES = ["table", "counter", "bench", "desk", "work surface", "tabletop", "countertop",
+            "kitchen table", "worktop", "bedside table"]
+LIQUIDS = ["water", "juice", "milk", "tea", "coffee", "soda", "lemonade", "orange juice"]
+CONTENTS = ["tea", "coffee", "soup", "sugar", "milk", "mixture", "porridge", "batter", "drink"]
+ON = {"tray": ["on", "onto", "on top of"], "plate": ["on", "onto", "on top of"],
+      "table": ["on", "onto", "back on", "down on"], "box": ["in", "into", "inside"],
+      "bowl": ["in", "into", "inside"], "mug": ["in", "into"], "glass": ["in", "into"],
+      "?": ["on", "in"]}
+VESSELS = ["bottle", "mug", "glass", "can", "bowl"]
+
+
+@dataclass
+class Ctx:
+    """What a generated sentence draws from: train/dev material or held-out test material."""
+
+    rng: random.Random
+    test: bool
+    held: bool = False  # set when a held-out item was used in the current sentence
+
+    def pick(self, train: list, test: list | None = None):
+        if not (self.test and test):
+            return self.rng.choice(train)
+        pool = test if self.rng.random() < 0.5 else train + test
+        x = self.rng.choice(pool)
+        self.held |= x in test
+        return x
+
+    def family(self, items: list):
+        """Choose among (name, held_out, ...) items; held-out ones only in the test split."""
+        if self.test and self.rng.random() < 0.6:
+            items = [x for x in items if x[1]] or items
+        elif not self.test:
+            items = [x for x in items if not x[1]]
+        x = self.rng.choice(items)
+        self.held |= bool(x[1])
+        return x
+
+
+def mention(ctx: Ctx, obj: str, bare: bool = False, det: bool = True) -> str:
+    """A noun phrase for a canonical object: synonym, maybe an adjective, a position, a possessive."""
+    r = ctx.rng
+    if obj == "table":
+        return "the " + r.choice(["table", "counter", "desk", "table top", "kitchen table"])
+    noun = r.choice(NOUNS[obj])
+    if bare:
+        return noun
+    words = []
+    if r.random() < 0.3 and " " not in noun:
+        words.append(ctx.pick(ADJ, TEST_ADJ))
+    np_ = " ".join(words + [noun])
+    u = r.random()
+    if u < 0.12:
+        other = r.choice([o for o in NOUNS if o != obj])
+        np_ += " " + ctx.pick(RELPOS, TEST_RELPOS).format(x=r.choice(NOUNS[other][:2]))
+    elif u < 0.25:
+        np_ += " " + ctx.pick(PLACES, TEST_PLACES)
+    if not det:
+        return np_
+    d = r.random()
+    if d < 0.1:
+        return r.choice(POSS) + " " + np_
+    if d < 0.17:
+        return "that " + np_
+    if d < 0.22:
+        return "this " + np_
+    return "the " + np_
+
+
+def person(ctx: Ctx) -> str:
+    return ctx.pick(PERSON, TEST_PERSON)
+
+
+def surface(ctx: Ctx) -> str:
+    return "the " + ctx.rng.choice(SURFACES)
+
+
+# ---------------------------------------------------------------- verb forms
+IRREGULAR = {"put": ("putting", "put"), "set": ("setting", "set"), "give": ("giving", "given"),
+             "take": ("taking", "taken"), "bring": ("bringing", "brought"),
+             "get": ("getting", "got"), "hold": ("holding", "held"), "lay": ("laying", "laid"),
+             "stick": ("sticking", "stuck"), "leave": ("leaving", "left"),
+             "drop": ("dropping", "dropped"), "grab": ("grabbing", "grabbed"),
+             "stir": ("stirring", "stirred"), "mop": ("mopping", "mopped"),
+             "pop": ("popping", "popped"), "tip": ("tipping", "tipped"),
+             "top": ("topping", "topped"), "shift": ("shifting", "shifted"),
+             "use": ("using", "used"), "place": ("placing", "placed"),
+             "move": ("moving", "moved"), "wipe": ("wiping", "wiped"),
+             "hand": ("handing", "handed"), "pass": ("passing", "passed"),
+             "lift": ("lifting", "lifted"), "raise": ("raising", "raised"),
+             "pick": ("picking", "picked"), "fill": ("filling", "filled"),
+             "pour": ("pouring", "poured"), "add": ("adding", "added"),
+             "clean": ("cleaning", "cleaned"), "mix": ("mixing", "mixed"),
+             "fetch": ("fetching", "fetched"), "scrub": ("scrubbing", "scrubbed"),
+             "polish": ("polishing", "polished"), "deliver": ("delivering", "delivered"),
+             "offer": ("offering", "offered"), "transfer": ("transferring", "transferred"),
+             "empty": ("emptying", "emptied"), "whisk": ("whisking", "whisked"),
+             "swirl": ("swirling", "swirled"), "load": ("loading", "loaded"),
+             "store": ("storing", "stored"), "relocate": ("relocating", "relocated"),
+             "decant": ("decanting", "decanted"), "serve": ("serving", "served"),
+             "splash": ("splashing", "splashed"), "grip": ("gripping", "gripped"),
+             "hoist": ("hoisting", "hoisted"), "seize": ("seizing", "seized"),
+             "collect": ("collecting", "collected"), "sponge": ("sponging", "sponged"),
+             "dust": ("dusting", "dusted"), "wash": ("washing", "washed"),
+             "blend": ("blending", "blended"), "return": ("returning", "returned"),
+             "carry": ("carrying", "carried"), "tidy": ("tidying", "tidied"),
+             "rest": ("resting", "rested"), "sit": ("sitting", "sat"),
+             "stand": ("standing", "stood"), "slide": ("sliding", "slid"),
+             "let": ("letting", "let"), "make": ("making", "made"),
+             "pack": ("packing", "packed"), "plonk": ("plonking", "plonked"),
+             "shove": ("shoving", "shoved"), "slip": ("slipping", "slipped"),
+             "toss": ("tossing", "tossed"), "chuck": ("chucking", "chucked"),
+             "refill": ("refilling", "refilled"), "freshen": ("freshening", "freshened"),
+             "give_": ("giving", "given"), "run": ("running", "run")}
+
+
+def conj(text: str, form: str) -> str:
+    """Inflect every ``<verb>`` marker: imperative, gerund ("putting") or perfect ("put")."""
+    def sub(m: re.Match) -> str:
+        v = m.group(1)
+        if form == "imp":
+            return v
+        ing, pp = IRREGULAR[v]
+        return ing if form == "ger" else pp
+    return re.sub(r"<(\w+)>", sub, text)
+
+
+# ---------------------------------------------------------------- phrasing families
+# Each family: (name, held_out, [patterns]). Slots: {o} {d} {c} {t} {p} {s} {liq} {in_d}
+# ({in_d} = preposition + destination), {cont}. <verb> is inflected by conj().
+FAMILIES: dict[str, list[tuple[str, bool, list[str]]]] = {
+    "pick_up": [
+        ("pickup", False, ["<pick> up {o}", "<pick> {o} up", "<pick> {o}"]),
+        ("grab", False, ["<grab> {o}", "<grab> hold of {o}", "<grab> {o} for me"]),
+        ("lift", False, ["<lift> {o}", "<lift> {o} up", "<raise> {o}", "<lift> {o} off the table"]),
+        ("take", False, ["<take> {o}", "<take> hold of {o}", "<take> {o} and <hold> it"]),
+        ("getcollect", False, ["<get> hold of {o}", "<collect> {o}", "<pick> {o} up and <hold> it"]),
+        ("hoist", True, ["<hoist> {o}", "<hoist> up {o}", "<seize> {o}"]),
+        ("grip", True, ["<grip> {o} and <lift> it", "<hold> {o} up in the air",
+                        "<take> {o} in your gripper"]),
+    ],
+    "pick_place": [
+        ("put", False, ["<put> {o} {in_d}", "<place> {o} {in_d}", "<put> {o} down {in_d}"]),
+        ("move", False, ["<move> {o} to {d}", "<move> {o} over to {d}", "<transfer> {o} to {d}",
+                         "<move> {o} {in_d}"]),
+        ("pickput", False, ["<pick> up {o} and <put> it {in_d}", "<grab> {o} and <place> it {in_d}",
+                            "<take> {o} and <put> it {in_d}", "<pick> {o} up and <set> it {in_d}"]),
+        ("set", False, ["<set> {o} {in_d}", "<set> {o} down {in_d}", "<rest> {o} {in_d}"]),
+        ("drop", False, ["<drop> {o} {in_d}", "<drop> {o} off {in_d}", "<toss> {o} {in_d}"]),
+        ("goes", False, ["{o} goes {in_d}", "{o} belongs {in_d}", "{o} needs to go {in_d}"]),
+        ("want", False, ["i want {o} {in_d}", "{o} should be {in_d}", "i need {o} {in_d}"]),
+        ("carry", False, ["<carry> {o} to {d}", "<take> {o} to {d}", "<take> {o} over to {d}"]),
+        ("stick", True, ["<stick> {o} {in_d}", "<plonk> {o} {in_d}", "<shove> {o} {in_d}"]),
+        ("relocate", True, ["<relocate> {o} to {d}", "<shift> {o} {in_d}", "<slide> {o} {in_d}"]),
+        ("store", True, ["<store> {o} {in_d}", "<pack> {o} {in_d}", "<lay> {o} {in_d}"]),
+        ("leave", True, ["<take> {o} off the shelf and <leave> it {in_d}",
+                         "<collect> {o} and <leave> it {in_d}", "let {o} sit {in_d}"]),
+    ],
+    "pour": [
+        ("pourliq", False, ["<pour> {liq} into {c}", "<pour> some {liq} in {c}",
+                            "<pour> a little {liq} into {c}"]),
+        ("fill", False, ["<fill> {c} with {liq}", "<fill> {c} up with {liq}", "<fill> up {c}",
+                         "<fill> {c}"]),
+        ("pourfrom", False, ["<pour> from {o} into {c}", "<pour> {o} into {c}",
+                             "<pour> the {liq} from {o} into {c}", "<pour> {o} out into {c}",
+                             "<empty> {o} into {c}"]),
+        ("add", False, ["<add> {liq} to {c}", "<add> some {liq} to {c}", "<top> up {c} with {liq}",
+                        "<top> {c} up"]),
+        ("tip", False, ["<tip> {o} into {c}", "<use> {o} to fill {c}", "<tip> the {liq} from {o} into {c}"]),
+        ("decant", True, ["<decant> {o} into {c}", "<transfer> the {liq} from {o} to {c}",
+                          "<splash> some {liq} into {c}"]),
+        ("serve", True, ["<serve> some {liq} in {c}", "<refill> {c} with {liq}",
+                         "<freshen> up {c} with some {liq}"]),
+    ],
+    "stir": [
+        ("stir", False, ["<stir> {c}", "<stir> {c} with {t}", "<stir> the {cont} in {c}",
+                         "<stir> the {cont} in {c} with {t}"]),
+        ("givestir", False, ["give {c} a stir", "give {c} a quick stir with {t}",
+                             "give the {cont} in {c} a good stir"]),
+        ("usestir", False, ["<use> {t} to stir {c}", "<take> {t} and <stir> {c}",
+                            "<grab> {t} and <stir> the {cont} in {c}"]),
+        ("mix", False, ["<mix> {c}", "<mix> the {cont} in {c}", "<mix> {c} with {t}",
+                        "<mix> up the {cont} in {c}"]),
+        ("whisk", True, ["<whisk> {c}", "<whisk> the {cont} in {c} with {t}",
+                         "<swirl> {t} around in {c}"]),
+        ("blend", True, ["<blend> the {cont} in {c}", "<stir> up {c} using {t}",
+                         "<run> {t} round {c} to mix it"]),
+    ],
+    "clean": [
+        ("wipe", False, ["<wipe> {s}", "<wipe> down {s}", "<wipe> {s} down"]),
+        ("clean", False, ["<clean> {s}", "<clean> up {s}", "<clean> off {s}"]),
+        ("wipewith", False, ["<wipe> {s} with {t}", "<use> {t} to wipe {s}",
+                             "<take> {t} and <clean> {s}", "<clean> {s} with {t}"]),
+        ("giveclean", False, ["give {s} a wipe", "give {s} a good clean", "give {s} a wipe with {t}"]),
+        ("scrub", True, ["<scrub> {s}", "<polish> {s}", "<scrub> {s} with {t}"]),
+        ("sponge", True, ["<mop> up the spill on {s}", "<dust> {s}", "<wash> down {s}",
+                          "<tidy> up the mess on {s}"]),
+    ],
+    "give": [
+        ("give", False, ["<give> {o} to {p}", "<give> {p} {o}", "<hand> {o} to {p}", "<hand> {p} {o}",
+                         "<hand> over {o}"]),
+        ("bring", False, ["<bring> {o} to {p}", "<bring> {p} {o}", "<bring> {o} over to {p}",
+                          "<bring> {o} here"]),
+        ("pass", False, ["<pass> {o} to {p}", "<pass> {p} {o}", "<pass> {o} over"]),
+        ("pickgive", False, ["<pick> up {o} and <hand> it to {p}", "<grab> {o} and <give> it to {p}",
+                             "<take> {o} and <bring> it to {p}", "<pick> {o} up and <pass> it to {p}"]),
+        ("need", False, ["can i have {o}", "i need {o}", "i want {o}", "may i have {o}"]),
+        ("fetch", False, ["<fetch> {o} for {p}", "<get> {p} {o}", "<get> {o} for {p}",
+                          "<fetch> {p} {o}"]),
+        ("deliver", True, ["<deliver> {o} to {p}", "<offer> {o} to {p}", "<let> {p} have {o}"]),
+        ("needs", True, ["{p} needs {o}", "{p} would like {o}", "<pass> over {o} to {p}",
+                         "<return> {o} to {p}"]),
+    ],
+}
+# pour-then-put: the put clause ({o2} = it / the vessel again)
+PUT_AFTER = [("put", False, ["<put> {o2} {in_d}", "<place> {o2} {in_d}", "<set> {o2} down {in_d}",
+                             "<leave> {o2} {in_d}"]),
+             ("store", True, ["<stick> {o2} {in_d}", "<rest> {o2} {in_d}", "<lay> {o2} {in_d}"])]
+PUT_LINK = [", then ", " and then ", " and ", " and after that ", ", and afterwards ", " then "]
+
+# Connectives: (name, held_out, pattern, reversed). A/B are clauses; forms in brackets.
+CONNECTIVES = [
+    ("then", False, "{A}, then {B}", False), ("andthen", False, "{A} and then {B}", False),
+    ("and", False, "{A} and {B}", False), ("afterthat", False, "{A}, and after that {B}", False),
+    ("firstthen", False, "first {A}, then {B}", False), ("dotthen", False, "{A}. then {B}", False),
+    ("followedby", False, "{A}, followed by {B}", False),
+    ("onceyouve", False, "once you've {A:perf}, {B}", False),
+    ("butfirst", False, "{B}, but first {A}", True), ("beforeyou", False, "before you {B}, {A}", True),
+    ("Bbeforeyou", False, "{A} before you {B}", False),
+    ("after", False, "after {A:ger}, {B}", False), ("afteryou", False, "{B} after you {A}", True),
+    ("thenplain", False, "{A} then {B}", False),
+    # held out for the test split
+    ("next", True, "{A}, next {B}", False), ("whendone", True, "{A}, and when you're done {B}", False),
+    ("afterwards", True, "{A}; afterwards {B}", False), ("oncedone", True, "{B} once you've {A:perf}", True),
+    ("beforethat", True, "{B}, but before that {A}", True), ("priorto", True, "before {B:ger}, {A}", True),
+    ("andalso", True, "{A} and also {B}", False),
+]
+CONNECT3 = [
+    ("then3", False, "{A}, then {B}, then {C}", (0, 1, 2)), ("andthen3", False, "{A}, {B} and then {C}", (0, 1, 2)),
+    ("first3", False, "first {A}, then {B}, and finally {C}", (0, 1, 2)),
+    ("and3", False, "{A} and {B} and {C}", (0, 1, 2)),
+    ("afterthat3", False, "{A}, after that {B}, then {C}", (0, 1, 2)),
+    ("butfirst3", False, "{B} and then {C}, but first {A}", (0, 1, 2)),
+    ("next3", True, "{A}, next {B}, and lastly {C}", (0, 1, 2)),
+    ("once3", True, "once you've {A:perf}, {B}, and after that {C}", (0, 1, 2)),
+    ("followed3", True, "{A} followed by {B} followed by {C}", (0, 1, 2)),
+]
+
+POLITE_PRE = ["please ", "could you ", "can you ", "would you ", "robot, ", "hey robot, ", "okay ",
+              "i'd like you to ", "i need you to ", "if you could ", "when you get a chance, ",
+              "go ahead and ", "um ", "so ", "now ", "right, ", "could you please ", "can you please "]
+POLITE_GER = ["would you mind ", "do you mind "]
+POLITE_POST = [" please", " thanks", " thank you", " for me", " now", " when you can",
+               " if you don't mind", " right away", " for me please"]
+TEST_PRE = ["would it be possible to ", "do me a favour and ", "be a dear and ", "kindly ",
+            "i was wondering if you could "]
+TEST_POST = [" cheers", " asap", " at your convenience", " would you", " ta"]
+RAMBLE = ["ok so ", "alright, um, ", "so basically ", "listen, ", "right so ",
+          "we're nearly done here, so ", "the patient is waiting, so ", "it's a bit of a mess here, ",
+          "before we finish up, ", "sorry to bother you but ", "i'm in a hurry, "]
+TEST_RAMBLE = ["ugh, long day. anyway, ", "i think lunch is ready so ", "quick thing, "]
+TAIL = [", that would be great", ", thanks a lot", ", i'd appreciate it", " so it's out of the way",
+        " when you have a moment", ", no rush"]
+
+# Out-of-domain requests (the empty plan).
+OOD = ["sing a song", "what time is it", "open the door", "open the bottle", "fold the towel",
+       "turn on the lights", "tell me a joke", "close the window", "water the plants",
+       "cut the apple", "peel the apple", "eat the apple", "throw the ball", "dance for me",
+       "wash the mug", "wipe the tray", "clean the plate", "cook some pasta", "play some music",
+       "what's the weather like", "how are you", "make the bed", "shut the fridge",
+       "unscrew the cap of the bottle", "shake the bottle", "break the glass",
+       "write a note with the marker", "draw a picture", "count the apples", "call my daughter",
+       "open the box", "read me the news", "turn off the tv", "wash the bowl", "wipe the plate",
+       "vacuum the floor", "charge your battery", "lock the door", "squash the can",
+       "open the window", "close the box", "what is your name", "take out the rubbish",
+       "iron my shirt", "wash the dishes", "crush the can", "heat up the soup", "slice the bread",
+       "feed the cat", "turn the tap on", "wipe the bowl", "clean the mug", "shake hands with me",
+       "switch off the oven", "find my glasses", "set an alarm", "walk the dog", "paint the box"]
+TEST_OOD = ["microwave my lunch", "tie my shoelaces", "book a taxi", "open the curtains",
+            "sweep the floor", "rinse the glass", "polish the spoon", "fix the chair",
+            "what day is it today", "empty the dishwasher", "make me a sandwich", "bake a cake"]
+FOREIGN = ["pon la lata en la caja", "mets la bouteille sur le plateau", "stell die tasse auf das tablett",
+           "metti la mela nel piatto", "coloca o copo na bandeja", "limpia la mesa", "nettoie la table",
+           "wisch den tisch ab", "dame el vaso por favor", "donne-moi la tasse",
+           "gib mir bitte den löffel", "versa l'acqua nel bicchiere", "pega a garrafa",
+           "remueve el té con la cuchara", "prends la pomme", "heb die dose auf",
+           "zet de mok op het dienblad", "podnieś jabłko", "passe-moi le stylo s'il te plaît",
+           "vierta el agua en el vaso", "leg den apfel in die schüssel", "puoi prendere la bottiglia",
+           "把杯子放在托盘上", "コップを取って", "возьми чашку", "ضع العلبة في الصندوق",
+           "컵을 쟁반에 놓아줘", "ले लो बोतल"]
+TEST_FOREIGN = ["ponga la botella en la mesa", "mets le gobelet dans la boîte",
+                "bring mir den becher", "prendi il cucchiaio", "sätt muggen på brickan",
+                "把苹果给我", "положи яблоко в миску"]
+NOISE = ["asdf qwer", "blah blah blah", "hmm", "hello", "thanks", "yes", "no", "okay", "the",
+         "uh", "test test", "good morning", "never mind", "stop", "nothing",
+         "12345", "what", "lalala"]
+TEST_NOISE = ["zzz", "testing one two", "hi there", "sorry", "whatever"]
+
+
+# ---------------------------------------------------------------- frames with text
+def rand_frame(ctx: Ctx, task: str) -> Frame:
+    """A random sensible frame for a template."""
+    r = ctx.rng
+    for _ in range(100):
+        if task in ("pick_up", "give"):
+            f = Frame(task, {"o": r.choice(list(NOUNS))})
+        elif task == "pick_place":
+            o = r.choice(list(NOUNS))
+            d = r.choice(["tray", "plate", "box", "bowl", "table"] + (["mug", "glass"] if o in ("spoon", "marker") else []))
+            f = Frame(task, {"o": o, "d": d})
+        elif task in ("pour", "pour_put"):
+            o = r.choice(VESSELS) if r.random() < 0.5 else "bottle"
+            args = {"o": o, "c": r.choice(["glass", "mug", "bowl"])}
+            if task == "pour_put":
+                args["d"] = r.choice(["tray", "plate", "box", "bowl"])
+            f = Frame(task, args)
+        elif task == "stir":
+            f = Frame(task, {"t": "marker" if r.random() < 0.15 else "spoon",
+                             "c": r.choice(["bowl", "mug", "glass"])})
+        else:
+            f = Frame("clean", {"t": "sponge"})
+        if frame_ok(f):
+            return f
+    raise RuntimeError(task)
+
+
+def in_d(ctx: Ctx, d: str) -> str:
+    prep = ctx.rng.choice(ON[d])
+    if d == "table":
+        return prep + " " + mention(ctx, "table")
+    return prep + " " + mention(ctx, d)
+
+
+def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = None,
+           pron: dict[str, str] | None = None) -> tuple[str, str]:
+    """Render one frame as a clause; returns (text, family name). ``missing`` slots become
+    "it/this/that"; ``pron`` slots are replaced by a pronoun referring back."""
+    r = ctx.rng
+    missing = missing or set()
+    pron = pron or {}
+    fam, _, pats = ctx.family(FAMILIES["pour" if f.task == "pour_put" else f.task])
+    a = f.args
+    pats = list(pats)
+    # Pattern constraints from the frame.
+    if f.task in ("pour", "pour_put"):
+        if a["o"] == "bottle" and "o" not in missing and "o" not in pron and r.random() < 0.6:
+            pats = [p for p in pats if "{o}" not in p] or pats
+        else:
+            pats = [p for p in pats if "{o}" in p] or None
+            if pats is None:
+                fam, _, pats = next(x for x in FAMILIES["pour"] if x[0] == "pourfrom")
+                pats = list(pats)
+    if f.task == "stir":
+        named = a.get("t") != "spoon" or r.random() < 0.5
+        keep = [p for p in pats if ("{t}" in p) == named]
+        pats = keep or pats
+    if f.task == "clean":
+        named = r.random() < 0.4
+        keep = [p for p in pats if ("{t}" in p) == named]
+        pats = keep or pats
+    for slot in missing | set(pron):
+        need = ("{in_d}", "{d}") if slot == "d" else ("{" + slot + "}",)
+        pats = [p for p in pats if any(n in p for n in need)] or pats
+    pat = r.choice(pats)
+    if form != "imp" and not pat.startswith("<"):
+        pat = r.choice([p for fam_ in FAMILIES["pour" if f.task == "pour_put" else f.task]
+                        for p in fam_[2] if p.startswith("<") and not fam_[1]])
+        if f.task in ("pour", "pour_put") and a["o"] != "bottle" and "{o}" not in pat:
+            pat = "<pour> {o} into {c}"
+        if f.task == "stir" and "{t}" not in pat and a.get("t") == "marker":
+            pat = "<stir> {c} with {t}"
+    if form == "imp" and not pat.startswith("<") and "{p}" not in pat and f.task != "give" \
+            and not pat.startswith("give"):
+        form = "imp"
+
+    def np(slot: str, obj: str) -> str:
+        if slot in missing:
+            return r.choice(["it", "it", "this", "that", "that one", "this one"])
+        if slot in pron:
+            return pron[slot]
+        return mention(ctx, obj)
+
+    vals = {
+        "o": np("o", a.get("o", "?")) if "o" in a else "",
+        "c": np("c", a.get("c", "?")) if "c" in a else "",
+        "t": np("t", a.get("t", "spoon")) if "t" in a else "",
+        "p": person(ctx), "s": surface(ctx), "liq": r.choice(LIQUIDS), "cont": r.choice(CONTENTS),
+    }
+    if "d" in a and f.task == "pick_place":
+        if "d" in missing:
+            vals["in_d"] = r.choice(["over there", "there", "somewhere", "in it", "on that",
+                                     "on there", "in there"])
+            vals["d"] = r.choice(["there", "over there", "somewhere else", "that one"])
+        else:
+            vals["in_d"] = in_d(ctx, a["d"])
+            vals["d"] = mention(ctx, a["d"])
+    text = conj(pat.format(**vals), form)
+    if f.task == "pour_put":
+        pfam, _, ppats = ctx.family(PUT_AFTER)
+        # "it" only when the vessel was named: after "fill the glass", "it" would be the glass
+        named_o = "{o}" in pat and "o" not in missing
+        o2 = r.choice(["it", "it", "the " + r.choice(NOUNS[a["o"]][:3])]) if named_o \
+            else "the " + r.choice(NOUNS[a["o"]][:3])
+        put = conj(r.choice(ppats).format(o2=o2, in_d=in_d(ctx, a["d"])), form)
+        text = text + r.choice(PUT_LINK) + put
+        fam += "+" + pfam
+    return text, fam
+
+
+def style(ctx: Ctx, text: str, form_ok: bool = True) -> tuple[str, str]:
+    """Wrap a clause in politeness / rambling / terse style and surface noise."""
+    r = ctx.rng
+    u = r.random()
+    tag = "plain"
+    # a request wrapper ("could you ...") only fits a clause that starts with a verb
+    imperative = text.split(" ")[0] in set(IRREGULAR) | {"first", "before", "after", "once"}
+    if u < 0.35 and not imperative:
+        u = 0.4
+    if u < 0.35:
+        if ctx.test and r.random() < 0.6:
+            text = r.choice(TEST_PRE) + text
+            tag = "polite_test"
+            ctx.held = True
+        else:
+            text = r.choice(POLITE_PRE) + text
+            tag = "polite"
+    elif u < 0.5:
+        text = text + ctx.pick(POLITE_POST, TEST_POST)
+        tag = "polite_post"
+    elif u < 0.62:
+        text = ctx.pick(RAMBLE, TEST_RAMBLE) + text + (r.choice(TAIL) if r.random() < 0.5 else "")
+        tag = "rambling"
+    return text, tag
+
+
+def typo(r: random.Random, text: str) -> str:
+    words = text.split(" ")
+    idx = [i for i, w in enumerate(words) if len(w) >= 4 and w.isalpha()]
+    if not idx:
+        return text
+    i = r.choice(idx)
+    w = words[i]
+    k = r.randrange(1, len(w) - 1)
+    op = r.random()
+    if op < 0.3:
+        w = w[:k] + w[k + 1:]
+    elif op < 0.6:
+        w = w[:k - 1] + w[k] + w[k - 1] + w[k + 1:]
+    elif op < 0.8:
+        w = w[:k] + w[k] + w[k:]
+    else:
+        w = w[:k] + r.choice("aeiouy") + w[k + 1:]
+    words[i] = w
+    text = " ".join(words)
+    return text.replace(" the ", " teh ", 1) if r.random() < 0.1 else text
+
+
+def surface_form(r: random.Random, text: str) -> str:
+    """Punctuation and case: speech-to-text lower case, or written with capital and mark."""
+    text = re.sub(r"\s+", " ", text).strip()
+    if r.random() < 0.2:
+        text = typo(r, text)
+    u = r.random()
+    if u < 0.4:
+        return re.sub(r"[.,;!?]", "", text).lower()
+    end = "?" if re.match(r"(could|can|would|may|do|mind|i was)", text) else r.choice([".", ".", "!", ""])
+    return text[0].upper() + text[1:] + end
+
+
+# ---------------------------------------------------------------- categories
+def single(ctx: Ctx, task: str) -> dict:
+    f = rand_frame(ctx, task)
+    text, fam = clause(ctx, f)
+    text, tag = style(ctx, text)
+    return _row(ctx, text, [f], task, fam + "/" + tag)
+
+
+def chain(ctx: Ctx, n: int) -> dict:
+    r = ctx.rng
+    while True:
+        tasks = tuple(r.choice(list(FAMILIES) + ["pour_put", "pick_place", "give"]) for _ in range(n))
+        if chain_ok(tasks) and (n < 3 or len(set(tasks)) > 1):
+            break
+    frames = [rand_frame(ctx, t) for t in tasks]
+    for i in range(1, n):  # "pour from o ..., then put o on d" is the pour-then-put template
+        while (frames[i - 1].task in ("pour", "pour_put") and frames[i].task == "pick_place"
+               and frames[i].args["o"] == frames[i - 1].args["o"]):
+            frames[i] = rand_frame(ctx, "pick_place")
+    # list style: "put the can on the tray and the apple in the bowl"
+    if n >= 2 and all(t == "pick_place" for t in tasks) and r.random() < 0.5:
+        verb = r.choice(["put", "place", "move", "set"])
+        parts = [f"{mention(ctx, f.args['o'])} {in_d(ctx, f.args['d'])}" for f in frames]
+        text = f"{verb} " + (", ".join(parts[:-1]) + " and " + parts[-1])
+        text, tag = style(ctx, text)
+        return _row(ctx, text, frames, f"chain{n}", "list/" + tag)
+    if n >= 2 and all(t == "give" for t in tasks) and r.random() < 0.5:
+        verb = r.choice(["give me", "hand me", "bring me", "pass me"])
+        parts = [mention(ctx, f.args["o"]) for f in frames]
+        text = f"{verb} " + (", ".join(parts[:-1]) + " and " + parts[-1])
+        text, tag = style(ctx, text)
+        return _row(ctx, text, frames, f"chain{n}", "list/" + tag)
+    # pronoun back-reference: pour into c, then stir it; place o, then give it
+    pron: list[dict[str, str]] = [{} for _ in frames]
+    for i in range(1, n):
+        prev, cur = frames[i - 1], frames[i]
+        if r.random() < 0.35:
+            if prev.task in ("pour", "pour_put") and cur.task == "stir":
+                frames[i] = Frame("stir", {"t": cur.args["t"], "c": prev.args["c"]})
+                pron[i] = {"c": "it"}
+            elif prev.task == "pick_place" and cur.task in ("give", "pick_up"):
+                frames[i] = Frame(cur.task, {"o": prev.args["o"]})
+                pron[i] = {"o": "it"}
+    if n == 2:
+        name, _, pat, rev = ctx.family(CONNECTIVES)
+        if rev and any(pron):  # a back-reference must follow its antecedent in the words
+            name, _, pat, rev = next(c for c in CONNECTIVES if c[0] == "then")
+        forms = {k: f for k, f in re.findall(r"\{([AB]):(\w+)\}", pat)}
+        ta, fa = clause(ctx, frames[0], forms.get("A", "imp"), pron=pron[0])
+        tb, fb = clause(ctx, frames[1], forms.get("B", "imp"), pron=pron[1])
+        text = pat.replace("{A:perf}", "{A}").replace("{A:ger}", "{A}").replace("{B:ger}", "{B}")
+        text = text.replace("{A}", ta).replace("{B}", tb)
+        fam = f"{fa}|{fb}|{name}"
+    else:
+        name, _, pat, _ = ctx.family(CONNECT3)
+        if name == "butfirst3" and any(pron):
+            name, _, pat, _ = CONNECT3[0]
+        forms = {k: f for k, f in re.findall(r"\{([ABC]):(\w+)\}", pat)}
+        parts = [clause(ctx, f, forms.get(k, "imp"), pron=p) for k, f, p in zip("ABC", frames, pron)]
+        text = re.sub(r"\{([ABC])(:\w+)?\}", lambda m: parts["ABC".index(m.group(1))][0], pat)
+        fam = "|".join(p[1] for p in parts) + "|" + name
+    text, tag = style(ctx, text)
+    return _row(ctx, text, frames, f"chain{n}", fam + "/" + tag)
+
+
+def missing(ctx: Ctx) -> dict:
+    r = ctx.rng
+    task = r.choice(["pick_place", "pick_place", "pour", "give", "pick_up", "stir", "pick_place"])
+    f = rand_frame(ctx, task)
+    slot = {"pick_place": r.choice(["o", "d", "o"]), "pour": r.choice(["o", "c"]), "give": "o",
+            "pick_up": "o", "stir": "c"}[task]
+    if task == "pour" and slot == "o":
+        f = Frame("pour", {"o": r.choice(["mug", "glass", "can"]), "c": f.args["c"]})
+    args = dict(f.args)
+    args[slot] = "?"
+    text, fam = clause(ctx, f, missing={slot})
+    fr = Frame(task, args)
+    if task == "stir":
+        fr = Frame("stir", {"t": f.args["t"], "c": "?"})
+    frames = [fr]
+    if task != "pick_up" and r.random() < 0.3:  # the other templates of a chain stay
+        other = rand_frame(ctx, r.choice(["clean", "give", "pick_place"]))
+        t2, f2 = clause(ctx, other)
+        text, frames = (text + r.choice([", then ", " and then ", " and "]) + t2, [fr, other])
+        fam += "|" + f2
+    text, tag = style(ctx, text)
+    return _row(ctx, text, frames, "missing", fam + "/" + tag)
+
+
+def unsupported(ctx: Ctx) -> dict:
+    r = ctx.rng
+    u = r.random()
+    if u < 0.4:
+        text = ctx.pick(OOD, TEST_OOD)
+        text, tag = style(ctx, text)
+        fam = "ood/" + tag
+    elif u < 0.7:  # supported in part: still the empty plan
+        f = rand_frame(ctx, r.choice(list(FAMILIES)))
+        ta, fa = clause(ctx, f)
+        ood = ctx.pick(OOD, TEST_OOD)
+        text = r.choice([f"{ta} and {ood}", f"{ood}, then {ta}", f"{ta}, then {ood}",
+                         f"{ood} and {ta}", f"first {ood}, then {ta}"])
+        text, tag = style(ctx, text)
+        fam = "partial/" + fa
+    elif u < 0.88:
+        text, fam = ctx.pick(FOREIGN, TEST_FOREIGN), "foreign"
+    else:
+        text, fam = ctx.pick(NOISE, TEST_NOISE), "noise"
+    return _row(ctx, text, [], "unsupported", fam, unsupported=True)
+
+
+def _row(ctx: Ctx, text: str, frames: list[Frame], category: str, family: str,
+         unsupported: bool = False) -> dict:
+    text = surface_form(ctx.rng, text)
+    return {"category": category, "family": family, "instruction": text,
+            "plan": chain_steps(frames), "unsupported": unsupported}
+
+
+MIX = [("pick_up", 0.07), ("pick_place", 0.15), ("pour", 0.09), ("pour_put", 0.05), ("stir", 0.07),
+       ("clean", 0.07), ("give", 0.12), ("chain2", 0.15), ("chain3", 0.07), ("missing", 0.07),
+       ("unsupported", 0.09)]
+
+
+def sample(ctx: Ctx) -> dict:
+    u, acc = ctx.rng.random(), 0.0
+    for cat, w in MIX:
+        acc += w
+        if u < acc:
+            break
+    if cat == "chain2":
+        return chain(ctx, 2)
+    if cat == "chain3":
+        return chain(ctx, 3)
+    if cat == "missing":
+        return missing(ctx)
+    if cat == "unsupported":
+        return unsupported(ctx)
+    return single(ctx, cat)
+
+
+def generate(seed: int = 0) -> dict[str, list[dict]]:
+    """The three splits, deterministic for a seed; no sentence occurs twice anywhere."""
+    seen: set[str] = set()
+    dev_ctx, test_ctx = Ctx(random.Random(seed), False), Ctx(random.Random(seed + 1), True)
+    pool: list[dict] = []
+    while len(pool) < N_TRAIN + N_VAL:
+        row = sample(dev_ctx)
+        key = re.sub(r"[^a-z ]", "", row["instruction"].lower())
+        if key not in seen:
+            seen.add(key)
+            pool.append(row)
+    test: list[dict] = []
+    while len(test) < N_TEST:
+        test_ctx.held = False
+        row = sample(test_ctx)
+        key = re.sub(r"[^a-z ]", "", row["instruction"].lower())
+        if key not in seen and test_ctx.held:
+            seen.add(key)
+            test.append(row)
+    random.Random(seed + 2).shuffle(pool)
+    splits = {"train": pool[:N_TRAIN], "val": pool[N_TRAIN:], "test": test}
+    for name, rows in splits.items():
+        for i, row in enumerate(rows):
+            row["id"] = f"{name}{i:04d}"
+            row["split"] = name
+    return splits
+
+
+def write(splits: dict[str, list[dict]], out: Path) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    keys = ("id", "split", "category", "family", "instruction", "plan", "unsupported")
+    for name, rows in splits.items():
+        with open(out / f"{name}.jsonl", "w") as fh:
+            for row in rows:
+                fh.write(json.dumps({k: row[k] for k in keys}) + "\n")
+
+
+def main(argv: list[str] | None = None, prog: str = "generate") -> int:
+    ap = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", type=Path, default=DATA_DIR)
+    args = ap.parse_args(argv)
+    splits = generate(args.seed)
+    write(splits, args.out)
+    print(", ".join(f"{k}: {len(v)}" for k, v in splits.items()), "->", args.out)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,130 @@
+"""Load the shipped parser once, then turn instructions into plans.
+
+    from instruct2act.parser.inference import Parser
+    p = Parser()                       # default weights (parser/weights/DEFAULT) and embedder
+    r = p.parse("put the can in the box")
+    r.plan, r.unsupported, r.uncertain, r.step_confidence
+
+Input the models cannot read is answered before they run: no words (punctuation only)
+and non-Latin script are ``unsupported`` with a ``reason``; text longer than the
+embedder's window is ``unsupported`` with the reason "too long"; empty text is an
+:class:`InputError` (exit code 2).
+"""
+from __future__ import annotations
+
+import re
+import time
+import unicodedata
+from dataclasses import dataclass, field
+from pathlib import Path
+
+WEIGHTS = Path(__file__).resolve().parent / "weights"
+UNCERTAIN_BELOW = 0.5   # a step less likely than this marks the plan uncertain
+
+
+class InputError(ValueError):
+    exit_code = 2
+
+
+@dataclass
+class ParseResult:
+    instruction: str
+    plan: list[str]
+    unsupported: bool
+    uncertain: bool = False
+    confidence: float = 1.0
+    step_confidence: list[float] = field(default_factory=list)
+    reason: str | None = None
+    latency_ms: float = 0.0
+
+    def to_json(self) -> dict:
+        d = {"instruction": self.instruction, "plan": self.plan, "unsupported": self.unsupported,
+             "uncertain": self.uncertain, "confidence": round(self.confidence, 4),
+             "step_confidence": [round(c, 4) for c in self.step_confidence],
+             "latency_ms": round(self.latency_ms, 2)}
+        if self.reason:
+            d["reason"] = self.reason
+        return d
+
+
+def default_model() -> str:
+    f = WEIGHTS / "DEFAULT"
+    return f.read_text().strip() if f.exists() else "instruct2act"
+
+
+def precheck(text: str) -> str | None:
+    """Why ``text`` cannot be an instruction (or None): no words, or not in Latin script."""
+    letters = [c for c in text if c.isalpha()]
+    if not letters:
+        return "no words in the instruction"
+    latin = sum(1 for c in letters if "LATIN" in unicodedata.name(c, ""))
+    if latin < 0.8 * len(letters):
+        return "not English (non-Latin script)"
+    return None
+
+
+class Parser:
+    """The embedder plus one trained model; ``parse`` / ``parse_many`` give :class:`ParseResult`."""
+
+    def __init__(self, model: str | Path | None = None, embedder: str | None = None,
+                 threads: int = 1, threshold: float = UNCERTAIN_BELOW):
+        import torch
+
+        from instruct2act.parser.embedder import DEFAULT, Embedder, EmbedderError
+        from instruct2act.parser.model import load_checkpoint
+
+        path = Path(model) if model and Path(model).suffix == ".pt" else WEIGHTS / f"{model or default_model()}.pt"
+        if not path.exists():
+            names = sorted(p.stem for p in WEIGHTS.glob("*.pt"))
+            raise InputError(f"no parser weights {path} (available: {', '.join(names) or 'none'}; "
+                             "train them with: instruct2act train parser)")
+        torch.set_num_threads(threads)
+        self.model, self.meta = load_checkpoint(path)
+        self.name = path.stem
+        self.embedder = Embedder(embedder)
+        trained = self.meta.get("embedder", DEFAULT)
+        if self.embedder.name != trained:
+            raise EmbedderError(f"weights {path.name} were trained with embedder {trained!r}, not "
+                                f"{self.embedder.name!r}; train matching weights with: instruct2act "
+                                f"train parser --embedder {embedder} --out DIR")
+        self.threshold = threshold
+
+    def parse(self, text: str) -> ParseResult:
+        return self.parse_many([text])[0]
+
+    def parse_many(self, texts: list[str], batch_size: int = 64) -> list[ParseResult]:
+        """Plans for many instructions; embeds and runs the model in batches, keeps the order."""
+        from instruct2act.parser.decode import decode
+        from instruct2act.parser.model import collate
+
+        out: list[ParseResult | None] = [None] * len(texts)
+        todo = []
+        for i, raw in enumerate(texts):
+            text = re.sub(r"\s+", " ", raw).strip()
+            if not text:
+                raise InputError(f"instruction {i + 1} is empty (give an English instruction)")
+            why = precheck(text)
+            if why is None and self.embedder.n_tokens(text) > self.embedder.window:
+                why = (f"too long: {self.embedder.n_tokens(text)} word pieces, the embedder reads at "
+                       f"most {self.embedder.window}")
+            if why:
+                out[i] = ParseResult(raw, [], True, reason=why)
+            else:
+                todo.append(i)
+        for b in range(0, len(todo), batch_size):
+            idx = todo[b:b + batch_size]
+            t0 = time.perf_counter()
+            E, toks = self.embedder.encode([texts[i] for i in idx], batch_size=batch_size)
+            act, arg = self.model.predict(collate(E, toks))
+            act, arg = act.numpy(), arg.numpy()
+            for j, i in enumerate(idx):
+                d = decode(act[j], arg[j])
+                conf = min(d.step_confidence) if d.step_confidence else float(d.confidence)
+                out[i] = ParseResult(texts[i], d.plan, not d.plan, confidence=conf,
+                                     step_confidence=d.step_confidence,
+                                     uncertain=conf < self.threshold,
+                                     reason=None if d.plan else "outside the robot's skills")
+            ms = (time.perf_counter() - t0) * 1000 / len(idx)
+            for i in idx:
+                out[i].latency_ms = ms
+        return out  # type: ignore[return-value]

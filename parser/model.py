@@ -1,0 +1,266 @@
+"""Instruct2Act: instruction embedding -> sub-action sequence, as in the paper.
+
+Notation follows the paper's implementation section:
+
+    E_i in R^d          sentence embedding of instruction T (here all-MiniLM-L6-v2, d = 384;
+                        the paper's BERT-large has d = 1024)
+    R_i,t = E_i         tiled to the plan length L (t = 1..L)
+    h_bi  = BiLSTM_256(R)                         (B, L, 512)
+    H~    = concat_j softmax(Q_j K_j^T / sqrt(d_k)) V_j  W_O,   h = 8, d_k = 256
+                                                  (B, L, 2048) -> (B, L, 512)
+    H_ff  = LayerNorm(BiLSTM_128(H~))  = B        (B, L, 256)
+    Z     = BiLSTM_64(B)                          (B, L, 128)   latent (bottleneck)
+    B^    = BiLSTM_128(Z)                         (B, L, 256)   reconstruction
+    P_t   = softmax(W b^_t + b)                   (B, L, C)     C = 11 actions + END
+    loss  = sum_t CE(P_t, y_t) + lambda * MSE(B, B^)
+
+Objects. The paper's network predicts only the action of each step, and a mean-pooled
+sentence vector does not keep which object goes where ("the can in the box" and "the
+box ... the can" pool to nearly the same vector). So each step also has two argument
+heads, one per argument position, built as a pointer-generator: a query from the
+step's state b^_t attends over the instruction's own word pieces (their contextual and
+input embeddings, read by a small token BiLSTM), and the object is read off the word it
+points at (a per-token classifier over the object vocabulary, shared by all steps);
+a gate mixes this with a plain classifier over the argument vocabulary, which carries
+the values that no word names: ``?`` (the instruction left it out), the defaults
+``spoon``/``sponge``, ``table`` after a pour, ``person``, or no argument. Pointing
+separates *which* mention fills a slot (order, roles) from *what* the mention is
+(synonyms, typos), so both generalise from few examples.
+
+The output is always a valid plan: :mod:`instruct2act.parser.decode` scores every chain
+of grammar templates under these per-step distributions and fills each template slot
+once (the same object in reach, grasp, lift, ...), restricted to sensible values.
+
+Architectures (``ParserConfig.arch``), all with the same argument heads and decoder:
+``lstm``, ``bilstm``, ``bilstm_mha`` (the paper's baselines), ``instruct2act`` (the
+paper's model) and ``i2a_grounded``: the paper's network whose attention block attends
+from the steps to the instruction's tokens instead of to the tiled copies of one vector,
+with a step-position embedding added to R (our design, for word order and chains).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import torch
+import torch.nn as nn
+import torch.nn.functional as F
+from torch.nn.utils.rnn import pack_padded_sequence, pad_packed_sequence
+
+from instruct2act.parser.grammar import ACTIONS, MAX_STEPS, VALUES
+
+END = len(ACTIONS)          # action class after the last step
+NONE = len(VALUES)          # argument class "no argument at this position"
+N_OBJ = len(VALUES) - 1     # values a word can name (all but "?")
+ARCHS = ("lstm", "bilstm", "bilstm_mha", "instruct2act", "i2a_grounded")
+
+
+@dataclass
+class ParserConfig:
+    arch: str = "instruct2act"
+    d: int = 384                # sentence embedding size (embedder hidden size)
+    L: int = MAX_STEPS          # plan length after padding
+    C: int = len(ACTIONS) + 1   # sub-action classes + END
+    V: int = len(VALUES) + 1    # argument values + NONE
+    n_lstm: int = 256           # first (Bi)LSTM units per direction
+    n_head: int = 8
+    d_k: int = 256
+    d_out: int = 512            # W_O output
+    n_ff: int = 128             # feed-forward BiLSTM units per direction
+    n_z: int = 64               # autoencoder encoder units per direction (latent 128)
+    n_dec: int = 128            # autoencoder decoder units per direction (back to 256)
+    n_tok: int = 128            # token BiLSTM units per direction (argument pointer memory)
+    lam: float = 0.5            # weight of the reconstruction term
+    dropout: float = 0.1
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+class BiLSTM(nn.Module):
+    def __init__(self, n_in: int, n_hidden: int, bidirectional: bool = True):
+        super().__init__()
+        self.rnn = nn.LSTM(n_in, n_hidden, batch_first=True, bidirectional=bidirectional)
+
+    def forward(self, x: torch.Tensor, lengths: torch.Tensor | None = None) -> torch.Tensor:
+        if lengths is None:
+            return self.rnn(x)[0]
+        packed = pack_padded_sequence(x, lengths.cpu(), batch_first=True, enforce_sorted=False)
+        return pad_packed_sequence(self.rnn(packed)[0], batch_first=True, total_length=x.shape[1])[0]
+
+
+class MultiHeadAttention(nn.Module):
+    """h heads of size d_k on inputs of size n_in; concat (h*d_k) -> W_O -> d_out."""
+
+    def __init__(self, n_q: int, n_kv: int, n_head: int, d_k: int, d_out: int):
+        super().__init__()
+        self.n_head, self.d_k = n_head, d_k
+        self.W_Q = nn.Linear(n_q, n_head * d_k)
+        self.W_K = nn.Linear(n_kv, n_head * d_k)
+        self.W_V = nn.Linear(n_kv, n_head * d_k)
+        self.W_O = nn.Linear(n_head * d_k, d_out)
+
+    def forward(self, x: torch.Tensor, mem: torch.Tensor | None = None,
+                mask: torch.Tensor | None = None) -> torch.Tensor:
+        mem = x if mem is None else mem
+        B, Lq, _ = x.shape
+        Lk = mem.shape[1]
+        q = self.W_Q(x).view(B, Lq, self.n_head, self.d_k).transpose(1, 2)    # (B, h, Lq, d_k)
+        k = self.W_K(mem).view(B, Lk, self.n_head, self.d_k).transpose(1, 2)  # (B, h, Lk, d_k)
+        v = self.W_V(mem).view(B, Lk, self.n_head, self.d_k).transpose(1, 2)
+        att = q @ k.transpose(-2, -1) / math.sqrt(self.d_k)                   # (B, h, Lq, Lk)
+        if mask is not None:
+            att = att.masked_fill(~mask[:, None, None, :], float("-inf"))
+        y = F.softmax(att, dim=-1) @ v                                        # (B, h, Lq, d_k)
+        return self.W_O(y.transpose(1, 2).reshape(B, Lq, self.n_head * self.d_k))  # (B, Lq, d_out)
+
+
+class TokenMemory(nn.Module):
+    """The instruction's word pieces, read by a BiLSTM: what the argument pointer points at."""
+
+    def __init__(self, cfg: ParserConfig):
+        super().__init__()
+        self.proj = nn.Linear(2 * cfg.d, 2 * cfg.n_tok)
+        self.rnn = BiLSTM(2 * cfg.n_tok, cfg.n_tok)
+        self.drop = nn.Dropout(cfg.dropout)
+
+    def forward(self, tokens: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+        x = self.drop(torch.tanh(self.proj(tokens)))                          # (B, T, 2 n_tok)
+        return self.rnn(x, mask.sum(1))                                       # (B, T, 2 n_tok)
+
+
+class ArgumentHeads(nn.Module):
+    """Pointer-generator over the argument vocabulary for the two argument positions of a step."""
+
+    def __init__(self, cfg: ParserConfig, n_state: int):
+        super().__init__()
+        n_mem = 2 * cfg.n_tok
+        self.word_value = nn.Linear(n_mem, N_OBJ)           # what a word names
+        self.query = nn.Linear(n_state, 2 * n_mem)          # one pointer query per argument
+        self.gen = nn.Linear(n_state, 2 * cfg.V)            # values no word names
+        self.gate = nn.Linear(n_state, 2)
+        self.V, self.n_mem = cfg.V, n_mem
+
+    def forward(self, s: torch.Tensor, mem: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+        with torch.autocast(s.device.type, enabled=False):  # probabilities in fp32 under bf16 training
+            return self._forward(s.float(), mem.float(), mask)
+
+    def _forward(self, s: torch.Tensor, mem: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+        B, L, _ = s.shape
+        q = self.query(s).view(B, L, 2, self.n_mem)                           # (B, L, 2, M)
+        att = torch.einsum("blkm,btm->blkt", q, mem) / math.sqrt(self.n_mem)  # (B, L, 2, T)
+        att = att.masked_fill(~mask[:, None, None, :], float("-inf"))
+        p_word = F.softmax(self.word_value(mem), dim=-1)                      # (B, T, N_OBJ)
+        p_ptr = torch.einsum("blkt,btv->blkv", F.softmax(att, -1), p_word)    # (B, L, 2, N_OBJ)
+        p_ptr = F.pad(p_ptr, (0, self.V - N_OBJ))                             # (B, L, 2, V)
+        p_gen = F.softmax(self.gen(s).view(B, L, 2, self.V), dim=-1)
+        g = torch.sigmoid(self.gate(s)).unsqueeze(-1)                         # (B, L, 2, 1)
+        return torch.log(g * p_ptr + (1 - g) * p_gen + 1e-9)                  # log-probs (B, L, 2, V)
+
+
+class Instruct2Act(nn.Module):
+    """All five architectures; ``forward(x, targets=None) -> ((action_logits, arg_logp), loss)``.
+
+    ``x`` is a dict: ``E`` (B, d) sentence embeddings, ``tokens`` (B, T, 2d) token features,
+    ``mask`` (B, T) bool. ``targets``: ``actions`` (B, L) and ``args`` (B, L, 2) class ids.
+    """
+
+    def __init__(self, cfg: ParserConfig):
+        super().__init__()
+        if cfg.arch not in ARCHS:
+            raise ValueError(f"unknown architecture {cfg.arch!r} (valid: {', '.join(ARCHS)})")
+        self.cfg = cfg
+        a, n = cfg.arch, cfg.n_lstm
+        self.drop = nn.Dropout(cfg.dropout)
+        self.memory = TokenMemory(cfg)
+        if a == "i2a_grounded":
+            self.pos = nn.Parameter(torch.zeros(cfg.L, cfg.d))
+        self.bilstm = BiLSTM(cfg.d, n, bidirectional=a != "lstm")
+        width = n if a == "lstm" else 2 * n
+        if a in ("bilstm_mha", "instruct2act", "i2a_grounded"):
+            n_kv = 2 * cfg.n_tok if a == "i2a_grounded" else 2 * n
+            self.mha = MultiHeadAttention(2 * n, n_kv, cfg.n_head, cfg.d_k, cfg.d_out)
+            width = cfg.d_out
+        if a in ("instruct2act", "i2a_grounded"):
+            self.ff = BiLSTM(cfg.d_out, cfg.n_ff)
+            self.ln = nn.LayerNorm(2 * cfg.n_ff)
+            self.encoder = BiLSTM(2 * cfg.n_ff, cfg.n_z)
+            self.decoder = BiLSTM(2 * cfg.n_z, cfg.n_dec)
+            width = 2 * cfg.n_dec
+        self.head = nn.Linear(width, cfg.C)   # time-distributed dense (softmax in the loss)
+        self.args = ArgumentHeads(cfg, width)
+
+    def forward(self, x: dict, targets: dict | None = None):
+        cfg = self.cfg
+        mask = x["mask"]
+        mem = self.memory(x["tokens"], mask)                                  # (B, T, 256)
+        R = x["E"].unsqueeze(1).expand(-1, cfg.L, -1)                         # (B, L, d)
+        if cfg.arch == "i2a_grounded":
+            R = R + self.pos
+        h = self.drop(self.bilstm(R))                                         # (B, L, 512)
+        rec = None
+        if cfg.arch == "bilstm_mha":
+            h = self.mha(h)                                                   # (B, L, 512)
+        elif cfg.arch in ("instruct2act", "i2a_grounded"):
+            if cfg.arch == "i2a_grounded":
+                Ht = self.mha(h, mem, mask)                                   # steps attend to words
+            else:
+                Ht = self.mha(h)                                              # (B, L, 512)
+            Bf = self.ln(self.ff(self.drop(Ht)))                              # (B, L, 256) = B
+            Z = self.encoder(Bf)                                              # (B, L, 128)
+            h = self.decoder(Z)                                               # (B, L, 256) = B^
+            rec = F.mse_loss(h.float(), Bf.float())
+        logits = self.head(self.drop(h))                                      # (B, L, C)
+        arg_logp = self.args(h, mem, mask)                                    # (B, L, 2, V)
+        loss = None
+        if targets is not None:
+            ce = F.cross_entropy(logits.float().reshape(-1, cfg.C), targets["actions"].reshape(-1))
+            arg = F.nll_loss(arg_logp.reshape(-1, cfg.V), targets["args"].reshape(-1))
+            loss = ce + arg + (cfg.lam * rec if rec is not None else 0.0)
+            self.last_losses = {"ce": float(ce.detach()), "arg": float(arg.detach()),
+                                "rec": float(rec.detach()) if rec is not None else 0.0}
+        return (logits, arg_logp), loss
+
+    @torch.no_grad()
+    def predict(self, x: dict) -> tuple[torch.Tensor, torch.Tensor]:
+        """Per-step log-probabilities: actions (B, L, C), arguments (B, L, 2, V)."""
+        self.eval()
+        (logits, arg_logp), _ = self(x)
+        return F.log_softmax(logits.float(), -1), arg_logp
+
+    def n_params(self) -> int:
+        return sum(p.numel() for p in self.parameters())
+
+
+def collate(E, tokens: list, idx=None) -> dict:
+    """Batch dict from sentence embeddings (N, d) and a list of (T_i, 2d) token arrays."""
+    import numpy as np
+
+    idx = range(len(tokens)) if idx is None else idx
+    idx = list(idx)
+    T = max(len(tokens[i]) for i in idx)
+    D = tokens[idx[0]].shape[1]
+    buf = np.zeros((len(idx), T, D), np.float32)
+    mask = np.zeros((len(idx), T), bool)
+    for j, i in enumerate(idx):
+        n = len(tokens[i])
+        buf[j, :n] = tokens[i]
+        mask[j, :n] = True
+    return {"E": torch.as_tensor(np.asarray(E)[idx], dtype=torch.float32),
+            "tokens": torch.from_numpy(buf), "mask": torch.from_numpy(mask)}
+
+
+def save_checkpoint(model: Instruct2Act, path, meta: dict) -> None:
+    """Config + fp16 weights + vocabulary + whatever ``meta`` holds (embedder, metrics, seed)."""
+    state = {k: v.half() if v.is_floating_point() else v for k, v in model.state_dict().items()}
+    torch.save({"config": model.cfg.to_dict(), "state_dict": state, "actions": list(ACTIONS),
+                "values": list(VALUES), "meta": meta}, path)
+
+
+def load_checkpoint(path) -> tuple[Instruct2Act, dict]:
+    ck = torch.load(path, map_location="cpu", weights_only=True)
+    if ck["actions"] != list(ACTIONS) or ck["values"] != list(VALUES):
+        raise ValueError(f"{path}: checkpoint vocabulary differs from this grammar; retrain it")
+    model = Instruct2Act(ParserConfig(**ck["config"]))
+    model.load_state_dict({k: v.float() for k, v in ck["state_dict"].items()})
+    return model.eval(), ck["meta"]

@@ -1,0 +1,201 @@
+"""`instruct2act train parser`: train the parser models and write the shipped weights.
+
+Adam (lr 1e-4), batch 64, early stopping on the validation loss (patience 5, min delta
+1e-6) with the best weights restored, learning-rate reduction on plateau, up to 300
+epochs, a fixed seed. The embeddings of each split are computed once and cached.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from instruct2act.parser.grammar import ACTIONS, MAX_STEPS, VALUES, parse_step
+
+HERE = Path(__file__).resolve().parent
+DATA = HERE / "data"
+WEIGHTS = HERE / "weights"
+SPLITS = ("train", "val", "test")
+DEFAULT_ARCHS = ("lstm", "bilstm", "bilstm_mha", "instruct2act", "i2a_grounded")
+
+
+class DataError(ValueError):
+    exit_code = 2
+
+
+def load_jsonl(path: Path) -> list[dict]:
+    if not path.exists():
+        raise DataError(f"{path}: no such file (regenerate with python -m instruct2act.parser.data.generate)")
+    rows = []
+    with open(path) as fh:
+        for n, line in enumerate(fh, 1):
+            if line.strip():
+                try:
+                    row = json.loads(line)
+                    row["instruction"], row["plan"]
+                except (json.JSONDecodeError, KeyError) as exc:
+                    raise DataError(f"{path}:{n}: bad row ({exc})") from exc
+                rows.append(row)
+    return rows
+
+
+def targets(rows: list[dict], L: int = MAX_STEPS) -> tuple[np.ndarray, np.ndarray]:
+    """Action ids (N, L) with END padding and argument ids (N, L, 2) with NONE padding."""
+    END, NONE = len(ACTIONS), len(VALUES)
+    acts = np.full((len(rows), L), END, np.int64)
+    args = np.full((len(rows), L, 2), NONE, np.int64)
+    for i, r in enumerate(rows):
+        for t, step in enumerate(r["plan"]):
+            a, xs = parse_step(step)
+            acts[i, t] = ACTIONS.index(a)
+            for k, x in enumerate(xs):
+                args[i, t, k] = VALUES.index(x)
+    return acts, args
+
+
+def embed_splits(embedder, splits: dict[str, list[dict]]) -> dict[str, tuple]:
+    from instruct2act.parser.embedder import encode_cached
+
+    return {k: encode_cached(embedder, [r["instruction"] for r in rows], tag=k) for k, rows in splits.items()}
+
+
+def fit(arch: str, emb: dict, rows: dict, d: int, seed: int = 0, epochs: int = 300,
+        lr: float = 1e-4, batch: int = 64, patience: int = 5, min_delta: float = 1e-6,
+        progress: bool = True, bf16: bool = True, **cfg_kw):
+    """Train one architecture; returns (model, history, train seconds).
+
+    ``bf16``: mixed precision (bf16 matrix products, fp32 weights and losses), about three
+    times faster on CPUs with AMX / AVX-512 bf16."""
+    import torch
+    from tqdm import tqdm
+
+    from instruct2act.parser.model import Instruct2Act, ParserConfig, collate
+
+    torch.manual_seed(seed)
+    rng = np.random.default_rng(seed)
+    model = Instruct2Act(ParserConfig(arch=arch, d=d, **cfg_kw))
+    opt = torch.optim.Adam(model.parameters(), lr=lr)
+    sched = torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=0.5, patience=2, min_lr=1e-6)
+    (E_tr, T_tr), (E_va, T_va) = emb["train"], emb["val"]
+    ya_tr, yg_tr = targets(rows["train"])
+    ya_va, yg_va = targets(rows["val"])
+    val_batches = [list(range(i, min(i + 256, len(T_va)))) for i in range(0, len(T_va), 256)]
+    hist: dict[str, list[float]] = {k: [] for k in ("train", "val", "train_rec", "val_rec", "lr")}
+    best, best_state, bad = float("inf"), None, 0
+    t0 = time.time()
+    bar = tqdm(range(epochs), desc=f"train {arch}", disable=not progress, leave=True)
+    for _ in bar:
+        model.train()
+        perm = rng.permutation(len(T_tr))
+        tot = rec = 0.0
+        for i in range(0, len(perm), batch):
+            idx = perm[i:i + batch]
+            x = collate(E_tr, T_tr, idx)
+            y = {"actions": torch.from_numpy(ya_tr[idx]), "args": torch.from_numpy(yg_tr[idx])}
+            with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+                _, loss = model(x, y)
+            opt.zero_grad()
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(model.parameters(), 5.0)
+            opt.step()
+            tot += float(loss) * len(idx)
+            rec += model.last_losses["rec"] * len(idx)
+        model.eval()
+        vtot = vrec = 0.0
+        with torch.no_grad():
+            for idx in val_batches:
+                y = {"actions": torch.from_numpy(ya_va[idx]), "args": torch.from_numpy(yg_va[idx])}
+                with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+                    _, loss = model(collate(E_va, T_va, idx), y)
+                vtot += float(loss) * len(idx)
+                vrec += model.last_losses["rec"] * len(idx)
+        tl, vl = tot / len(T_tr), vtot / len(T_va)
+        for k, v in zip(hist, (tl, vl, rec / len(T_tr), vrec / len(T_va), opt.param_groups[0]["lr"])):
+            hist[k].append(v)
+        sched.step(vl)
+        bar.set_postfix(train=f"{tl:.4f}", val=f"{vl:.4f}")
+        if vl < best - min_delta:
+            best, bad = vl, 0
+            best_state = {k: v.detach().clone() for k, v in model.state_dict().items()}
+        else:
+            bad += 1
+            if bad >= patience:
+                break
+    model.load_state_dict(best_state)
+    return model.eval(), hist, time.time() - t0
+
+
+def plot_losses(histories: dict[str, dict], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for name, h in histories.items():
+        line = axes[0].plot(h["train"], label=f"{name} train")[0]
+        axes[0].plot(h["val"], "--", color=line.get_color(), label=f"{name} val")
+        if max(h["train_rec"]) > 0:
+            axes[1].plot(h["train_rec"], color=line.get_color(), label=f"{name} train")
+            axes[1].plot(h["val_rec"], "--", color=line.get_color(), label=f"{name} val")
+    axes[0].set(title="loss (CE + argument NLL + λ·MSE)", xlabel="epoch", yscale="log")
+    axes[1].set(title="autoencoder reconstruction MSE", xlabel="epoch", yscale="log")
+    for ax in axes:
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv: list[str], prog: str) -> int:
+    ap = argparse.ArgumentParser(prog=prog, description="Train the instruction parser models on the "
+                                 "parser/data splits and write parser/weights (reproduces the shipped weights).")
+    ap.add_argument("--arch", nargs="+", default=list(DEFAULT_ARCHS), choices=DEFAULT_ARCHS,
+                    help="architectures to train (default: all)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--epochs", type=int, default=300, help="most epochs (early stopping ends sooner)")
+    ap.add_argument("--lr", type=float, default=1e-4)
+    ap.add_argument("--batch", type=int, default=64)
+    ap.add_argument("--data", type=Path, default=DATA, help="folder with train/val/test.jsonl")
+    ap.add_argument("--embedder", default=None, help="local path or cached name (default all-MiniLM-L6-v2)")
+    ap.add_argument("--out", type=Path, default=WEIGHTS)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--precision", choices=("bf16", "fp32"), default="bf16",
+                    help="matrix-product precision during training (weights stay fp32)")
+    ap.add_argument("--limit", type=int, default=None, help="first N rows of train and val (smoke runs)")
+    ap.add_argument("--no-progress", action="store_true")
+    args = ap.parse_args(argv)
+    if args.epochs < 1:
+        raise DataError(f"--epochs must be at least 1 (got {args.epochs})")
+
+    import torch
+
+    from instruct2act.parser.embedder import Embedder
+    from instruct2act.parser.model import save_checkpoint
+
+    torch.set_num_threads(args.threads)
+    rows = {k: load_jsonl(args.data / f"{k}.jsonl")[:args.limit] for k in ("train", "val")}
+    embedder = Embedder(args.embedder)
+    emb = embed_splits(embedder, rows)
+    args.out.mkdir(parents=True, exist_ok=True)
+    log_path = args.out / "train_log.json"
+    log = json.loads(log_path.read_text()) if log_path.exists() else {}
+    hists = {}
+    for arch in args.arch:
+        model, hist, secs = fit(arch, emb, rows, embedder.dim, seed=args.seed, epochs=args.epochs,
+                                lr=args.lr, batch=args.batch, progress=not args.no_progress,
+                                bf16=args.precision == "bf16")
+        meta = {"embedder": embedder.name, "seed": args.seed, "epochs_run": len(hist["train"]),
+                "train_s": round(secs, 1), "best_val_loss": min(hist["val"]), "lr": args.lr,
+                "batch": args.batch, "precision": args.precision, "n_train": len(rows["train"])}
+        save_checkpoint(model, args.out / f"{arch}.pt", meta)
+        log[arch] = {**meta, "params": model.n_params(), "history": hist}
+        hists[arch] = hist
+        print(f"{arch}: {meta['epochs_run']} epochs, {secs:.0f} s, best val loss {meta['best_val_loss']:.4f},"
+              f" {model.n_params() / 1e6:.2f} M params -> {args.out / (arch + '.pt')}")
+    log_path.write_text(json.dumps(log, indent=1))
+    plot_losses({k: v["history"] for k, v in log.items()}, args.out / "loss_curves.png")
+    return 0
