@@ -16,8 +16,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-# (kind, dims, position, yaw): kind "box" dims = half extents; "cyl" dims = (radius, length); "sphere" dims = (radius,)
-Part = tuple[str, tuple[float, ...], tuple[float, float, float], float]
+# (kind, dims, position, yaw[, pitch]): kind "box" dims = half extents; "cyl" dims = (radius, length);
+# "sphere" dims = (radius,); the part is turned by yaw about z, then pitch about its own y
+Part = tuple
 
 
 @dataclass(frozen=True)
@@ -62,18 +63,23 @@ def _ring(r_in: float, t: float, h: float, z0: float, n: int) -> list[Part]:
 
 
 def _disc(r_out: float, t: float) -> list[Part]:
-    """A flat bottom inside a ring wall from two squares (0 and 45 degrees) whose corners touch
-    the wall's outside; box contacts are far cheaper than cylinder ones, and the small gaps
-    left at the wall are narrower than a water particle."""
+    """A flat bottom under a ring wall from two squares (0 and 45 degrees) whose corners reach
+    the wall's outside; box contacts are far cheaper than cylinder ones, only the bottom
+    touches the table, and the small gaps left under the wall are narrower than a water
+    particle."""
     a = r_out / math.sqrt(2)
     return [("box", (a, a, t / 2), (0, 0, t / 2), yaw) for yaw in (0.0, math.pi / 4)]
 
 
-def _annulus(r_in: float, r_out: float, t: float, z0: float, n: int) -> list[Part]:
-    """A flat ring (a bottle's shoulder): n radial boxes."""
-    w = 2 * r_out * math.tan(math.pi / n)
+def _cone(r_in: float, r_out: float, rise: float, t: float, z0: float, n: int) -> list[Part]:
+    """A sloped ring (a bottle's shoulder) from r_out at z0 up to r_in at z0 + rise: n radial
+    boxes pitched down towards the outside, so water slides from the wall to the neck."""
+    w = 2 * r_out * math.tan(math.pi / n) * 1.05
+    pitch = math.atan2(rise, r_out - r_in)
+    length = math.hypot(rise, r_out - r_in) + t
     rc = (r_in + r_out) / 2
-    return [("box", ((r_out - r_in) / 2, w / 2, t / 2), (rc * math.cos(a), rc * math.sin(a), z0 + t / 2), a)
+    zc = z0 + rise / 2 + t / 2 * math.cos(pitch)
+    return [("box", (length / 2, w / 2, t / 2), (rc * math.cos(a), rc * math.sin(a), zc), a, pitch)
             for a in (2 * math.pi * k / n for k in range(n))]
 
 
@@ -87,34 +93,35 @@ def _box_walls(hx: float, hy: float, h: float, t: float, z0: float) -> list[Part
 # ------------------------------------------------------------------------ the catalogue
 PARTICLE_RADIUS = 0.005       # m; ~30 of these stand in for the water in the bottle
 PARTICLE_MASS = 0.0005        # kg, water density
-PARTICLE_FRICTION = 0.05      # water-like: slides, does not stick
+PARTICLE_FRICTION = 0.2       # slides once the bottle is steep, without shooting out
 
-_BOTTLE = dict(r_in=0.028, t=0.004, body_h=0.16, bottom=0.004, neck_r_in=0.019, neck_t=0.003, neck_h=0.035)
+_BOTTLE = dict(r_in=0.028, t=0.004, body_h=0.15, bottom=0.004, neck_r_in=0.019, neck_t=0.003, neck_h=0.03,
+               shoulder_rise=0.022)
 
 
 def _bottle() -> ObjectModel:
     b = _BOTTLE
     r_out = b["r_in"] + b["t"]
     z_sh = b["bottom"] + b["body_h"]
-    parts = _disc(r_out, b["bottom"]) + _ring(b["r_in"], b["t"], b["body_h"] + b["bottom"], 0.0, 12)
-    parts += _annulus(b["neck_r_in"], r_out, 0.004, z_sh, 12)
-    parts += _ring(b["neck_r_in"], b["neck_t"], b["neck_h"], z_sh + 0.004, 12)
-    top = z_sh + 0.004 + b["neck_h"]
-    return ObjectModel("bottle", tuple(parts), mass=0.06, friction=0.6, colour=(0.15, 0.45, 0.95, 1),
+    parts = _disc(r_out, b["bottom"]) + _ring(b["r_in"], b["t"], b["body_h"], b["bottom"], 12)
+    parts += _cone(b["neck_r_in"] + b["neck_t"] / 2, r_out, b["shoulder_rise"], 0.004, z_sh, 12)
+    parts += _ring(b["neck_r_in"], b["neck_t"], b["neck_h"], z_sh + b["shoulder_rise"], 12)
+    top = z_sh + b["shoulder_rise"] + b["neck_h"]
+    return ObjectModel("bottle", tuple(parts), mass=0.06, friction=1.0, colour=(0.15, 0.45, 0.95, 1),
                        height=top, com=(0, 0, 0.07),
                        inner=Inner("cylinder", (b["r_in"], b["r_in"]), b["bottom"], top),
                        extra={"mouth": (0.0, 0.0, top), "neck_radius": b["neck_r_in"], "radius": r_out})
 
 
 def _glass() -> ObjectModel:
-    parts = _disc(0.035, 0.006) + _ring(0.031, 0.004, 0.10, 0.0, 14)
+    parts = _disc(0.035, 0.006) + _ring(0.031, 0.004, 0.094, 0.006, 14)
     return ObjectModel("glass", tuple(parts), mass=0.22, friction=0.4, colour=(0.65, 0.92, 0.95, 1),
                        height=0.10, com=(0, 0, 0.035), inner=Inner("cylinder", (0.031, 0.031), 0.006, 0.10),
                        extra={"radius": 0.035})
 
 
 def _mug() -> ObjectModel:
-    parts = _disc(0.036, 0.007) + _ring(0.032, 0.004, 0.095, 0.0, 14)
+    parts = _disc(0.036, 0.007) + _ring(0.032, 0.004, 0.088, 0.007, 14)
     # the handle sticks out along +x: two arms and a grip bar
     parts += [("box", (0.012, 0.006, 0.005), (0.046, 0, 0.025), 0.0),
               ("box", (0.012, 0.006, 0.005), (0.046, 0, 0.075), 0.0),
@@ -193,7 +200,7 @@ CATALOGUE: dict[str, ObjectModel] = {m.name: m for m in (
 def _footprint(m: ObjectModel) -> float:
     """Radius of the smallest circle about the object's origin that covers it seen from above."""
     r = 0.0
-    for kind, dims, pos, yaw in m.parts:
+    for kind, dims, pos, yaw, *_ in m.parts:
         if kind == "box":
             c, s = math.cos(yaw), math.sin(yaw)
             for sx in (-1, 1):
@@ -220,13 +227,13 @@ def _yaw_quat(yaw: float) -> tuple[float, float, float, float]:
 def _shape_arrays(p, parts: tuple[Part, ...], com: tuple[float, float, float], client: int):
     kinds = {"box": p.GEOM_BOX, "cyl": p.GEOM_CYLINDER, "sphere": p.GEOM_SPHERE}
     types, radii, halves, lengths, poss, orns = [], [], [], [], [], []
-    for kind, dims, pos, yaw in parts:
+    for kind, dims, pos, yaw, *pitch in parts:
         types.append(kinds[kind])
         radii.append(dims[0] if kind in ("cyl", "sphere") else 0.0)
         halves.append(list(dims) if kind == "box" else [0.0, 0.0, 0.0])
         lengths.append(dims[1] if kind == "cyl" else 0.0)
         poss.append([pos[0], pos[1], pos[2]])
-        orns.append(list(_yaw_quat(yaw)))
+        orns.append(list(p.getQuaternionFromEuler([0.0, pitch[0] if pitch else 0.0, yaw])))
     col = p.createCollisionShapeArray(types, radii=radii, halfExtents=halves, lengths=lengths,
                                       collisionFramePositions=poss, collisionFrameOrientations=orns,
                                       physicsClientId=client)
@@ -236,18 +243,37 @@ def _shape_arrays(p, parts: tuple[Part, ...], com: tuple[float, float, float], c
     return col, vis
 
 
+MAX_SHAPES_PER_LINK = 16      # PyBullet keeps at most 16 children in one link's compound shape
+
+
 def build_object(client: int, name: str, x: float, y: float, yaw: float) -> int:
-    """Create object ``name`` resting with its bottom centre at (x, y, 0); returns the body id."""
+    """Create object ``name`` resting with its bottom centre at (x, y, 0); returns the body id.
+
+    One rigid body. PyBullet holds at most 16 primitives per link, so a bigger object
+    (bottle, mug, bowl) gets further links welded to the first by fixed joints.
+    """
     import pybullet as p
 
     m = CATALOGUE[name]
-    col, vis = _shape_arrays(p, m.parts, m.com, client)
-    body = p.createMultiBody(m.mass, col, vis, basePosition=[x, y, 0.0], baseOrientation=_yaw_quat(yaw),
-                             baseInertialFramePosition=list(m.com), physicsClientId=client)
-    p.changeVisualShape(body, -1, rgbaColor=list(m.colour), physicsClientId=client)
-    # resting bodies may sleep (a touch wakes them): a still table costs almost nothing to simulate
-    p.changeDynamics(body, -1, lateralFriction=m.friction, spinningFriction=0.001, rollingFriction=0.0001,
-                     restitution=0.0, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING, physicsClientId=client)
+    chunks = [m.parts[i:i + MAX_SHAPES_PER_LINK] for i in range(0, len(m.parts), MAX_SHAPES_PER_LINK)]
+    shapes = [_shape_arrays(p, chunk, m.com, client) for chunk in chunks]
+    masses = [m.mass * len(chunk) / len(m.parts) for chunk in chunks]
+    extra = len(chunks) - 1
+    body = p.createMultiBody(masses[0], shapes[0][0], shapes[0][1], basePosition=[x, y, 0.0],
+                             baseOrientation=_yaw_quat(yaw), baseInertialFramePosition=list(m.com),
+                             linkMasses=masses[1:], linkCollisionShapeIndices=[s[0] for s in shapes[1:]],
+                             linkVisualShapeIndices=[s[1] for s in shapes[1:]],
+                             linkPositions=[[0, 0, 0]] * extra, linkOrientations=[[0, 0, 0, 1]] * extra,
+                             linkInertialFramePositions=[list(m.com)] * extra,
+                             linkInertialFrameOrientations=[[0, 0, 0, 1]] * extra,
+                             linkParentIndices=[0] * extra, linkJointTypes=[p.JOINT_FIXED] * extra,
+                             linkJointAxis=[[0, 0, 1]] * extra, physicsClientId=client)
+    for link in range(-1, extra):
+        p.changeVisualShape(body, link, rgbaColor=list(m.colour), physicsClientId=client)
+        # resting bodies may sleep (a touch wakes them): a still table costs almost nothing to simulate
+        p.changeDynamics(body, link, lateralFriction=m.friction, spinningFriction=0.001, rollingFriction=0.0001,
+                         restitution=0.0, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
+                         physicsClientId=client)
     return body
 
 
@@ -273,8 +299,10 @@ def build_particles(client: int, bottle_xy: tuple[float, float], yaw: float, n: 
     ids = []
     for q in pos:
         b = p.createMultiBody(PARTICLE_MASS, col, vis, basePosition=q, physicsClientId=client)
-        p.changeDynamics(b, -1, lateralFriction=PARTICLE_FRICTION, rollingFriction=0.0, spinningFriction=0.0,
-                         restitution=0.0, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING, physicsClientId=client)
+        # a falling particle moves more than a wall's thickness per step: sweep it (CCD) so it cannot tunnel
+        p.changeDynamics(b, -1, lateralFriction=PARTICLE_FRICTION, rollingFriction=0.002, spinningFriction=0.001,
+                         restitution=0.0, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
+                         ccdSweptSphereRadius=0.8 * r, physicsClientId=client)
         ids.append(b)
     return ids
 

@@ -24,6 +24,8 @@ from .world import World
 PAD_OFFSET = 0.0103        # the pads' centre lies this far beyond the tool frame along the tool axis
 PAD_HALF = 0.01875         # half the pad length along the tool axis
 TABLE_CLEARANCE = 0.004    # keep the pad tips this far above the table
+SAFE_Z = 0.26              # tool height at which an empty gripper clears everything on the table
+TRANSIT_SPEED = 0.3        # m/s peak for moves high above the table
 
 
 def _minjerk(s: np.ndarray) -> np.ndarray:
@@ -138,9 +140,22 @@ class Oracle:
         dur = max(d / (speed or self.linear_speed), ang / 0.8, 0.2)
         self.follow(qs, max(jd / dur, 1e-3))
 
-    def move_to(self, T_goal: np.ndarray, speed: float | None = None) -> None:
-        """A free joint-space move to the IK solution of ``T_goal`` nearest the current joints."""
-        self.move_q(self.ik(T_goal), speed)
+    def move_to(self, T_goal: np.ndarray, speed: float | None = None, safe_z: float = SAFE_Z) -> None:
+        """Go to ``T_goal`` over the top: rise to ``safe_z``, cross at that height, come down.
+
+        Each leg is a straight tool line (IK waypoints followed in joint space), so nothing
+        sweeps through the objects on the table.
+        """
+        cur = self.tool()
+        if cur[2, 3] < safe_z - 0.01:
+            up = cur.copy()
+            up[2, 3] = safe_z
+            self.line(up, speed=0.2)
+        above = T_goal.copy()
+        above[2, 3] = max(T_goal[2, 3], safe_z)
+        self.line(above, speed=speed or TRANSIT_SPEED)
+        if T_goal[2, 3] < above[2, 3] - 1e-4:
+            self.line(T_goal, speed=0.15)
 
     def wait(self, seconds: float) -> None:
         self.world.step(int(round(seconds / self.world.dt)))
@@ -177,7 +192,13 @@ class Oracle:
             axis = pos + R[:, 2] * 0.10
             radial = axis[:2] / np.linalg.norm(axis[:2])
             tangent = np.array([-radial[1], radial[0]])
+            yaw = math.atan2(R[1, 0], R[0, 0])
+            step = 2 * math.pi / 12                     # the wall's twelve faces
             for a in (tangent, -tangent, radial, (radial + tangent) / 1.414, (radial - tangent) / 1.414):
+                # snap to a face normal, so both pads land flat on a face, not on an edge
+                ang = math.atan2(a[1], a[0])
+                ang = yaw + step * round((ang - yaw) / step)
+                a = np.array([math.cos(ang), math.sin(ang)])
                 Rt = side_on(a)
                 Tg = _pose(Rt, axis - Rt[:, 2] * PAD_OFFSET)
                 if self.reachable([self._pregrasp(name, Tg), Tg]):
@@ -290,6 +311,10 @@ class Oracle:
         self.line(back, speed=0.15)
 
     def retract(self) -> None:
+        cur = self.tool()
+        if cur[2, 3] < SAFE_Z - 0.01:
+            cur[2, 3] = SAFE_Z
+            self.line(cur, speed=0.2)
         self.move_q(self._wrapped(RETRACT))
 
     def _wrapped(self, q_named: np.ndarray) -> np.ndarray:
@@ -340,7 +365,7 @@ class Oracle:
         rows = max(1, int(math.ceil(sy / (2 * hy * 0.8))))
         ys = np.linspace(cy - sy / 2 + hy * 0.7, cy + sy / 2 - hy * 0.7, rows) if rows > 1 else [cy]
         x0, x1 = cx - sx / 2 - 0.005, cx + sx / 2 + 0.005
-        press = -0.002                     # press the sponge 2 mm into the table top
+        press = 0.0                        # the sponge just touching the table top
         def at(x, y, z):
             return self.tool_for(_pose(_rotz(yaw), [x, y, z]), T_obj)
         self.move_to(at(x0, ys[0], 0.03))
@@ -399,7 +424,11 @@ class Oracle:
             R_b = _axis_angle(h, -s * math.radians(theta_deg)) @ R_b0
             # the mouth just above the rim, set back against the way the water leaves it
             out = R_b[:2, 2] / max(np.linalg.norm(R_b[:2, 2]), 1e-9)
-            M = rim + np.array([-0.012 * out[0], -0.012 * out[1], 0.03])
+            # while the bottle still points up, its body hangs below the mouth: lift the mouth so
+            # the body clears the rim, down to 3 cm above it once the water runs
+            e = math.radians(max(0.0, 90.0 - theta_deg))
+            dz = 0.028 + 0.075 * math.tan(e) + 0.032 * (1 / math.cos(e) - 1)
+            M = rim + np.array([-0.016 * out[0], -0.016 * out[1], dz])
             return self.tool_for(_pose(R_b, M - R_b @ mouth_local), T_obj)
 
         tilts = [60.0, 75.0] + list(np.arange(85.0, tilt_deg + 1e-6, 5.0))
@@ -415,15 +444,18 @@ class Oracle:
         if plan is None:
             raise TaskFailed(f"tilt({o}, {c}): no pouring pose over the {c} is reachable")
         h, s, qs = plan
-        self.move_q(qs[0], speed=0.6)
-        self.follow(qs[1:3], self._rate(qs[1:3], 1.0))
+        self.move_to(tool_at(h, s, tilts[0]))
+        qs = self.reachable([tool_at(h, s, th) for th in tilts])    # the same plan, from where the arm is now
+        if qs is None:
+            raise TaskFailed(f"tilt({o}, {c}): the pouring pose went out of reach")
+        self.follow(qs[1:3], self._rate(qs[1:3], 2.0))
         self.follow(qs[3:], self._rate(qs[3:], 3.5))    # slowly past the angle where the water starts to run
         self.wait(hold_s)
         back = qs[::-1][1:]
         self.follow(back, self._rate(back, 1.5))
         # upright again, high, then down where it was picked from
         R_up = side_on(h) @ T_obj[:3, :3]
-        self.move_to(self.tool_for(_pose(R_up, [start[0], start[1], 0.16]), T_obj), speed=0.6)
+        self.move_to(self.tool_for(_pose(R_up, [start[0], start[1], 0.16]), T_obj))
         self.line(self.tool_for(_pose(R_up, [start[0], start[1], 0.006]), T_obj), speed=0.08)
         self.release_and_back()
         self.retract()
@@ -442,11 +474,18 @@ class Task:
     after_s: float = 0.5          # let things settle before checking
 
 
-def _pick_up_hold(o: Oracle, name: str) -> None:
+def _pick_up_hold(o: Oracle, name: str, height: float = 0.10, hold_s: float = 2.0, slip: float = 0.005) -> None:
+    """Pick ``name`` up and hold it still for ``hold_s``: it must stay ``height`` clear and not slip."""
     o.pick_up(name)
-    o._slip_start = np.linalg.inv(o.tool()) @ o.world.transform(name)
-    o.wait(2.0)
-    o._slip_end = np.linalg.inv(o.tool()) @ o.world.transform(name)
+    before = np.linalg.inv(o.tool()) @ o.world.transform(name)
+    o.wait(hold_s)
+    after = np.linalg.inv(o.tool()) @ o.world.transform(name)
+    moved = float(np.linalg.norm(after[:3, 3] - before[:3, 3]))
+    z = float(o.world.pose(name)[0][2])
+    if z < height - 0.002:
+        raise TaskFailed(f"lift({name}): its bottom is {z:.3f} m above the table, short of {height} m")
+    if moved > slip:
+        raise TaskFailed(f"lift({name}): it slipped {1000 * moved:.1f} mm in the gripper in {hold_s} s")
 
 
 TASKS: dict[str, Task] = {

@@ -62,8 +62,10 @@ class World:
         self.client = p.connect(p.GUI if gui else p.DIRECT)
         c = self.client
         p.resetSimulation(physicsClientId=c)
+        # contactERP 0.5: contacts push out penetration quickly, so a light object squeezed between
+        # the pads (marker, spoon, sponge) keeps its width instead of sinking into them
         p.setPhysicsEngineParameter(fixedTimeStep=self.dt, numSolverIterations=int(solver_iterations), numSubSteps=0,
-                                    deterministicOverlappingPairs=1, physicsClientId=c)
+                                    contactERP=0.5, deterministicOverlappingPairs=1, physicsClientId=c)
         p.setGravity(0, 0, -9.81, physicsClientId=c)
         if gui:
             p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, physicsClientId=c)

@@ -1,0 +1,43 @@
+"""Physics feasibility: the scripted oracle completes every task on 5 seeds with friction grasps.
+
+The oracle knows the true poses and moves with IK and joint-space motions; objects are
+only ever moved by the robot's pads (or the person's hand). This proves the world allows
+each task before perception or learning runs on it.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pybullet as p
+import pytest
+
+from instruct2act.worlds.scripted import TASKS, run_task
+from instruct2act.worlds.world import World
+
+SEEDS = range(5)
+
+
+def _constraints_on_robot(w: World) -> list[int]:
+    """Constraints that attach anything to the robot (there must never be one)."""
+    out = []
+    for i in range(p.getNumConstraints(physicsClientId=w.client)):
+        cid = p.getConstraintUniqueId(i, physicsClientId=w.client)
+        info = p.getConstraintInfo(cid, physicsClientId=w.client)
+        if w.robot.body in (info[0], info[2]):
+            out.append(cid)
+    return out
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+@pytest.mark.parametrize("task", list(TASKS))
+def test_oracle_completes_task(task, seed):
+    with World("tabletop", seed=seed) as w:
+        bowl0 = w.pose("bowl")[0]
+        ok, values, reason = run_task(w, task)
+        assert ok, f"{task} seed {seed}: {reason or values}"
+        assert not _constraints_on_robot(w)
+        if task == "pick_up":
+            assert w.held("can") and w.pose("can")[0][2] >= 0.098
+        if task == "stir":                       # stirred, not shoved
+            assert np.linalg.norm(w.pose("bowl")[0][:2] - bowl0[:2]) < 0.02
+        if task == "give":
+            assert not w.held("can")
