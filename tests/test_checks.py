@@ -40,7 +40,8 @@ def test_on_and_upright(world):
     assert not w.on("can", "table") and not w.on("can", "plate")
     assert w.check("on(can, tray)") is True and w.check(" upright( can ) ") is True
     # knocked over on the table: on the table, not upright
-    _put(w, "can", [0.25, 0.05, 0.0], p.getQuaternionFromEuler([math.pi / 2, 0, 0]))
+    x, y, _ = w.layout.poses["can"]
+    _put(w, "can", [x - 0.06, y, 0.034], p.getQuaternionFromEuler([0, math.pi / 2, 0]))
     w.step(120)
     assert w.on("can", "table") and not w.upright("can")
     # in the box (a container counts as a destination)
@@ -78,8 +79,9 @@ def test_wiped_is_the_fraction_under_the_sponge(world):
     w.step(2)
     half = w.wiped("table")
     assert 0.35 <= half <= 0.65
-    _put(w, "sponge", [cx + sx / 2 - 0.02, cy, 0.0])
-    w.step(2)
+    for dx, dy in ((-1, -1), (-1, 1), (1, -1), (1, 1)):     # four dabs cover the whole patch
+        _put(w, "sponge", [cx + dx * (sx / 2 - 0.02), cy + dy * 0.012, 0.0])
+        w.step(2)
     assert w.wiped("table") >= 0.9
     # a lifted sponge wipes nothing: the fraction stays where it was
     _put(w, "sponge", [0.2, 0.32, 0.0])
