@@ -408,7 +408,17 @@ class Oracle:
         self.line(at(2 * math.pi * n / 24, 0.10), speed=0.08)
         self.log.append(f"stirred {c}")
 
+    def held_in_tool(self, name: str) -> np.ndarray:
+        """The held object's true pose in the tool frame now (it may have slipped since the grasp)."""
+        return np.linalg.inv(self.tool()) @ self.world.transform(name)
+
     def pour(self, o: str, c: str, tilt_deg: float = 135.0, hold_s: float = 2.5) -> None:
+        """Carry ``o`` over ``c``, tip it about a horizontal axis with its mouth held just above
+        ``c``'s rim until the water has run out, tip it back and put it down where it was.
+
+        The oracle re-reads the bottle's true pose in the gripper at every waypoint, so a grasp
+        that creeps under the shifting water still lands the mouth over the container.
+        """
         w = self.world
         start = w.pose(o)[0][:2].copy()
         T_obj = self.pick(o, lift=0.12)
@@ -418,45 +428,44 @@ class Oracle:
         radial = np.array([G[0], G[1], 0.0]) / np.linalg.norm(G[:2])
         tangent = np.cross([0, 0, 1.0], radial)
 
-        def tool_at(h: np.ndarray, s: float, theta_deg: float) -> np.ndarray:
-            # the tool side-on along h; the bottle rolls with the wrist about h, its top towards s * (z x h)
-            R_b0 = side_on(h) @ T_obj[:3, :3]
-            R_b = _axis_angle(h, -s * math.radians(theta_deg)) @ R_b0
-            # the mouth just above the rim, set back against the way the water leaves it
+        def bottle_at(h: np.ndarray, s: float, theta_deg: float) -> np.ndarray:
+            # upright as grasped with the tool side-on along h, then tipped about h, top towards s * (z x h)
+            R_b = _axis_angle(h, -s * math.radians(theta_deg)) @ side_on(h) @ T_obj[:3, :3]
+            # the mouth just above the rim, set back against the way the water leaves it; while the
+            # bottle still points up its body hangs below the mouth, so the mouth rides higher
             out = R_b[:2, 2] / max(np.linalg.norm(R_b[:2, 2]), 1e-9)
-            # while the bottle still points up, its body hangs below the mouth: lift the mouth so
-            # the body clears the rim, down to 3 cm above it once the water runs
             e = math.radians(max(0.0, 90.0 - theta_deg))
             dz = 0.028 + 0.075 * math.tan(e) + 0.032 * (1 / math.cos(e) - 1)
             M = rim + np.array([-0.016 * out[0], -0.016 * out[1], dz])
-            return self.tool_for(_pose(R_b, M - R_b @ mouth_local), T_obj)
+            return _pose(R_b, M - R_b @ mouth_local)
 
         tilts = [60.0, 75.0] + list(np.arange(85.0, tilt_deg + 1e-6, 5.0))
         plan = None
         for h in (tangent, -tangent, radial):
             for s in (1.0, -1.0):
-                qs = self.reachable([tool_at(h, s, th) for th in tilts])
-                if qs is not None:
-                    plan = (h, s, qs)
+                if self.reachable([self.tool_for(bottle_at(h, s, th), T_obj) for th in tilts]) is not None:
+                    plan = (h, s)
                     break
             if plan:
                 break
         if plan is None:
             raise TaskFailed(f"tilt({o}, {c}): no pouring pose over the {c} is reachable")
-        h, s, qs = plan
-        self.move_to(tool_at(h, s, tilts[0]))
-        qs = self.reachable([tool_at(h, s, th) for th in tilts])    # the same plan, from where the arm is now
-        if qs is None:
-            raise TaskFailed(f"tilt({o}, {c}): the pouring pose went out of reach")
-        self.follow(qs[1:3], self._rate(qs[1:3], 2.0))
-        self.follow(qs[3:], self._rate(qs[3:], 3.5))    # slowly past the angle where the water starts to run
+        h, s = plan
+        self.move_to(self.tool_for(bottle_at(h, s, tilts[0]), T_obj))
+
+        def tip(angles: list[float], seconds: float) -> None:
+            for th in angles:
+                q = self.ik(self.tool_for(bottle_at(h, s, th), self.held_in_tool(o)))
+                self.follow([q], self._rate([q], seconds / len(angles)), settle=0.0)
+
+        tip(tilts[1:3], 2.0)
+        tip(tilts[3:], 3.5)             # slowly past the angle where the water starts to run
         self.wait(hold_s)
-        back = qs[::-1][1:]
-        self.follow(back, self._rate(back, 1.5))
+        tip(tilts[::-1][1:], 2.0)
         # upright again, high, then down where it was picked from
         R_up = side_on(h) @ T_obj[:3, :3]
-        self.move_to(self.tool_for(_pose(R_up, [start[0], start[1], 0.16]), T_obj))
-        self.line(self.tool_for(_pose(R_up, [start[0], start[1], 0.006]), T_obj), speed=0.08)
+        self.move_to(self.tool_for(_pose(R_up, [start[0], start[1], 0.16]), self.held_in_tool(o)))
+        self.line(self.tool_for(_pose(R_up, [start[0], start[1], 0.006]), self.held_in_tool(o)), speed=0.08)
         self.release_and_back()
         self.retract()
 
