@@ -160,6 +160,7 @@ class JointLimiter:
 class Reference(Protocol):
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray]: ...   # position, velocity at time t (from 0)
     def finished(self, t: float) -> bool: ...
+    def set_goal(self, goal: np.ndarray) -> None: ...
 
 
 class TrajectoryReference:

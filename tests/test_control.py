@@ -6,7 +6,7 @@ import pytest
 from instruct2act.primitives.control import (CartesianTracker, DatrnReference, JointLimiter, JointMove, Limits,
                                              TrajectoryReference, dls, rotation_error)
 from instruct2act.primitives.datrn import DATRN
-from instruct2act.worlds.robot import HOME, RETRACT, Gen3
+from instruct2act.worlds.robot import RETRACT, Gen3
 
 DT = 1.0 / 240.0
 
