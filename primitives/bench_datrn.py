@@ -146,10 +146,10 @@ def run(shapes: list[str], methods: tuple[str, ...] = METHODS, ga_population: in
     rows, curves = _evaluate_all(lasa, methods, builders, bar)
     report = summarise(rows, methods)
     if robot:
-        robot_rows, _ = _evaluate_all(robot, methods, builders, bar)
+        robot_rows, robot_curves = _evaluate_all(robot, methods, builders, bar)
         report["robot_demos"] = summarise(robot_rows, methods, dataset="robot_demos")
     bar.close()
-    return {"report": report, "curves": curves}
+    return {"report": report, "curves": curves, "robot_curves": robot_curves if robot else {}}
 
 
 def summarise(rows: list[dict], methods: tuple[str, ...], dataset: str = "lasa") -> dict:
@@ -196,60 +196,82 @@ def table(report: dict, title: str = "LASA") -> str:
     return "\n".join(lines)
 
 
+COLOURS = ("tab:red", "tab:blue", "tab:green", "tab:purple")
+
+
+def _overlays(plt, report: dict, curves: dict, path: Path, three_d: bool = False) -> Path:
+    methods = list(report["methods"])
+    colours = dict(zip(methods, COLOURS))
+    names = [r["name"] for r in report["shapes"]]
+    cols = min(6, len(names))
+    rows = int(np.ceil(len(names) / cols))
+    fig = plt.figure(figsize=(3 * cols, 3 * rows))
+    for i, name in enumerate(names):
+        ax = fig.add_subplot(rows, cols, i + 1, **({"projection": "3d"} if three_d else {}))
+        c = curves[name]
+        xyz = slice(0, 3 if three_d else 2)
+        ax.plot(*c["y"][:, xyz].T, color="k", lw=2.5, alpha=0.35, label="demonstration")
+        for m in methods:
+            ax.plot(*c[m][0][:, xyz].T, color=colours[m], lw=1, label=m)
+        if "datrn" in c:
+            ax.plot(*c["datrn"][1][:, xyz].T, color=colours["datrn"], lw=1, ls="--", label="datrn, shifted goal")
+            ax.plot(*c["goal_shifted"][xyz, None], "x", color=colours["datrn"])
+        ax.set_title(name, fontsize=9)
+        if three_d:                 # a cube around the data, so millimetre wiggles do not look like metres
+            pts = np.vstack([c["y"], c["datrn"][1]]) if "datrn" in c else c["y"]
+            mid, half = (pts.max(0) + pts.min(0)) / 2, (pts.max(0) - pts.min(0)).max() / 2
+            ax.set(xlim=(mid[0] - half, mid[0] + half), ylim=(mid[1] - half, mid[1] + half),
+                   zlim=(mid[2] - half, mid[2] + half))
+        else:
+            ax.set_aspect("equal", "datalim")
+        ax.tick_params(labelsize=6)
+    handles, labels = fig.axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8)
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
+def _axis_bars(plt, report: dict, path: Path, title: str) -> Path:
+    methods = list(report["methods"])
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    n_axes = len(report["methods"][methods[0]]["mse_axis_median"])
+    width = 0.8 / len(methods)
+    for i, (m, colour) in enumerate(zip(methods, COLOURS)):
+        s = report["methods"][m]
+        x = np.arange(n_axes) + (i - (len(methods) - 1) / 2) * width
+        med = np.array(s["mse_axis_median"])
+        err = np.array([med - np.array(s["mse_axis_q25"]), np.array(s["mse_axis_q75"]) - med])
+        ax.bar(x, med, width, yerr=err, capsize=3, color=colour, label=m)
+    ax.set_xticks(np.arange(n_axes), ["XYZ"[k] if k < 3 else str(k) for k in range(n_axes)])
+    ax.set_yscale("log")
+    ax.set_ylabel("position MSE (mm$^2$)\nmedian, quartiles")
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
 def plot(result: dict, out_dir: Path) -> list[Path]:
-    """Trajectory overlays per shape and per-axis MSE bars with error bars."""
+    """Trajectory overlays per shape and per-axis MSE bars (the paper's two figures), LASA and robot demos."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    report, curves = result["report"], result["curves"]
-    methods = list(report["methods"])
+    report = result["report"]
     out_dir.mkdir(parents=True, exist_ok=True)
-    names = [r["name"] for r in report["shapes"]]
-    cols = min(6, len(names))
-    rows = int(np.ceil(len(names) / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(3 * cols, 3 * rows), squeeze=False)
-    colours = dict(zip(methods, ["tab:red", "tab:blue", "tab:green", "tab:purple"]))
-    for ax, name in zip(axes.flat, names):
-        c = curves[name]
-        ax.plot(c["y"][:, 0], c["y"][:, 1], color="k", lw=2.5, alpha=0.35, label="demonstration")
-        for m in methods:
-            ax.plot(c[m][0][:, 0], c[m][0][:, 1], color=colours[m], lw=1, label=m)
-        if "datrn" in c:
-            ax.plot(c["datrn"][1][:, 0], c["datrn"][1][:, 1], color=colours["datrn"], lw=1, ls="--",
-                    label="datrn, shifted goal")
-            ax.plot(*c["goal_shifted"][:2], "x", color=colours["datrn"])
-        ax.set_title(name, fontsize=9)
-        ax.set_aspect("equal", "datalim")
-        ax.tick_params(labelsize=6)
-    for ax in list(axes.flat)[len(names):]:
-        ax.axis("off")
-    handles, labels = axes.flat[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8)
-    fig.tight_layout(rect=(0, 0.04, 1, 1))
-    p1 = out_dir / "datrn_overlays.png"
-    fig.savefig(p1, dpi=90)
-    plt.close(fig)
-
-    fig, ax = plt.subplots(figsize=(6, 3.5))
-    n_axes = len(report["methods"][methods[0]]["mse_axis_median"])
-    width = 0.8 / len(methods)
-    for i, m in enumerate(methods):
-        s = report["methods"][m]
-        x = np.arange(n_axes) + (i - (len(methods) - 1) / 2) * width
-        med = np.array(s["mse_axis_median"])
-        err = np.array([med - np.array(s["mse_axis_q25"]), np.array(s["mse_axis_q75"]) - med])
-        ax.bar(x, med, width, yerr=err, capsize=3, color=colours[m], label=m)
-    ax.set_xticks(np.arange(n_axes), ["XYZ"[k] if k < 3 else str(k) for k in range(n_axes)])
-    ax.set_yscale("log")
-    ax.set_ylabel("position MSE (mm$^2$)\nmedian, quartiles over shapes")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    p2 = out_dir / "datrn_axis_mse.png"
-    fig.savefig(p2, dpi=100)
-    plt.close(fig)
-    return [p1, p2]
+    paths = [_overlays(plt, report, result["curves"], out_dir / "datrn_overlays.png"),
+             _axis_bars(plt, report, out_dir / "datrn_axis_mse.png", "LASA, per axis")]
+    if "robot_demos" in report:
+        paths += [_overlays(plt, report["robot_demos"], result["robot_curves"],
+                            out_dir / "datrn_overlays_robot.png", three_d=True),
+                  _axis_bars(plt, report["robot_demos"], out_dir / "datrn_axis_mse_robot.png",
+                             "robot demonstrations, per axis")]
+    return paths
 
 
 def main(argv: list[str], prog: str) -> int:
