@@ -56,6 +56,8 @@ def test_smoke_bench_json_table_and_figures(tmp_path, capsys):
     assert "DATRN MSE below movement_primitives_dmp on 3 of 3 shapes" in text and "CShape" in text
     assert (tmp_path / "fig" / "datrn_overlays.png").stat().st_size > 10_000
     assert (tmp_path / "fig" / "datrn_axis_mse.png").stat().st_size > 5_000
+    assert (tmp_path / "fig" / "datrn_overlays_robot.png").stat().st_size > 10_000
+    assert (tmp_path / "fig" / "datrn_axis_mse_robot.png").stat().st_size > 5_000
 
 
 def test_unknown_shape_is_exit_2(capsys):
