@@ -17,12 +17,13 @@ SEEDS = range(5)
 
 
 def _constraints_on_robot(w: World) -> list[int]:
-    """Constraints that attach anything to the robot (there must never be one)."""
+    """Constraints that attach another body to the robot (there must never be one; the
+    gripper's own finger coupling joins the robot to itself and does not count)."""
     out = []
     for i in range(p.getNumConstraints(physicsClientId=w.client)):
         cid = p.getConstraintUniqueId(i, physicsClientId=w.client)
-        info = p.getConstraintInfo(cid, physicsClientId=w.client)
-        if w.robot.body in (info[0], info[2]):
+        parent, child = p.getConstraintInfo(cid, physicsClientId=w.client)[0:3:2]
+        if w.robot.body in (parent, child) and parent != child:
             out.append(cid)
     return out
 

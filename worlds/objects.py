@@ -176,7 +176,8 @@ def _marker() -> ObjectModel:
 
 
 def _sponge() -> ObjectModel:
-    return ObjectModel("sponge", (("box", (0.045, 0.03, 0.0175), (0, 0, 0.0175), 0.0),), mass=0.02,
+    # a damp kitchen sponge (a dry one weighs 20 g)
+    return ObjectModel("sponge", (("box", (0.045, 0.03, 0.0175), (0, 0, 0.0175), 0.0),), mass=0.05,
                        friction=1.0, colour=(1.0, 0.88, 0.2, 1), height=0.035, com=(0, 0, 0.0175),
                        extra={"half": (0.045, 0.03)})
 
