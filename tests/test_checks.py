@@ -76,12 +76,12 @@ def test_wiped_is_the_fraction_under_the_sponge(world):
     sx, _ = w.spec.dirt.size
     # the sponge (90 x 60 mm) laid on the patch's -x half clears that half only
     _put(w, "sponge", [cx - sx / 2 + 0.02, cy, 0.0])
-    w.step(2)
+    w.step(8)
     half = w.wiped("table")
     assert 0.35 <= half <= 0.65
     for dx, dy in ((-1, -1), (-1, 1), (1, -1), (1, 1)):     # four dabs cover the whole patch
         _put(w, "sponge", [cx + dx * (sx / 2 - 0.02), cy + dy * 0.012, 0.0])
-        w.step(2)
+        w.step(8)
     assert w.wiped("table") >= 0.9
     # a lifted sponge wipes nothing: the fraction stays where it was
     _put(w, "sponge", [0.2, 0.32, 0.0])
@@ -99,12 +99,12 @@ def test_stirred_counts_turns_inside_the_container(world):
     pitch = p.getQuaternionFromEuler([0, math.radians(50), 0])
     R = np.array(p.getMatrixFromQuaternion(pitch)).reshape(3, 3)
     n = 96
-    for k in range(2 * n + 1):        # two turns of the tip around the bowl's axis, 3 cm out
+    for k in range(2 * n + 4):        # two turns (and a step) of the tip around the bowl's axis, 3 cm out
         a = 2 * math.pi * k / n
         target = bowl + [0.03 * math.cos(a), 0.03 * math.sin(a), 0.03]
         _put(w, "spoon", target - R @ tip, pitch)
         w.step(1)
-    assert w.stirred("bowl") == pytest.approx(2.0, abs=0.03)
+    assert w.stirred("bowl") == pytest.approx(2.0, abs=0.05)
     assert w.stirred("mug") == 0.0
 
 

@@ -4,7 +4,8 @@ The real-time factor is simulated seconds per wall second, headless, for the ful
 scene (twelve objects, the bottle's 30 water particles, the dirt, the person), with
 the arm sweeping through a joint-space motion above the table the whole time:
 
-* ``physics``: ``World.step`` only (physics plus the world's bookkeeping);
+* ``physics``: ``World.step`` only (physics plus the world's bookkeeping), after the
+  water has come to rest in the bottle;
 * ``camera_10hz``: the same with one wrist-camera frame (RGB, depth, segmentation)
   every 0.1 simulated seconds;
 * ``water_awake``: physics with the bottle carried and tilted, so every particle
@@ -93,6 +94,7 @@ def main(argv: list[str], prog: str) -> int:
     steps = tqdm(total=5, desc="bench world", leave=False)
     with World("tabletop", seed=args.seed) as w:
         out["particles"] = len(w.particles)
+        w.step(int(2.5 / w.dt))        # the water comes to rest in the bottle (resting bodies sleep)
         out["rtf_physics"] = _sweep(w, args.seconds)
         steps.update()
         out["rtf_camera_10hz"] = _sweep(w, args.seconds, camera_hz=10.0)

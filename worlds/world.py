@@ -26,7 +26,8 @@ from .scene import OBJECT_NAMES, SceneSpec, load_scene
 
 UPRIGHT_TOL = math.radians(15.0)     # tilt of an object's +z from vertical that still counts as upright
 WIPE_HEIGHT = 0.006                  # the sponge's bottom within this of the table top counts as touching it
-TAKE_AFTER = 6                       # steps (25 ms) an object must stay free in the zone before the person takes it
+BOOKKEEPING_EVERY = 4                # the dirt, stirring and person bookkeeping runs at 60 Hz
+TAKE_AFTER = 2                       # bookkeeping ticks (33 ms) an object must stay free in the zone before it is taken
 HAND_GRIP_FORCE = 60.0               # N the person's hold can exert
 CHECKS = ("on", "upright", "held", "poured", "wiped", "stirred", "given")
 _ARITY = {"on": 2, "upright": 1, "held": 1, "poured": 2, "wiped": 1, "stirred": 1, "given": 1}
@@ -96,6 +97,7 @@ class World:
         self._last_angle: dict[tuple[str, str], float | None] = {}
         self.camera = WristCamera(c, self.robot, Intrinsics.gen3(*camera)) if camera is not None else None
         self.t = 0.0
+        self._steps = 0
         # let the water settle in the bottle before time starts (the robot holds HOME)
         for _ in range(int(round(settle_s / self.dt))):
             p.stepSimulation(physicsClientId=c)
@@ -118,9 +120,11 @@ class World:
         for _ in range(int(n)):
             p.stepSimulation(physicsClientId=c)
             self.t += self.dt
-            self._wipe()
-            self._stir()
-            self._person()
+            self._steps += 1
+            if self._steps % BOOKKEEPING_EVERY == 0:
+                self._wipe()
+                self._stir()
+                self._person()
 
     # -------------------------------------------------------------------- ground truth
     def _obj(self, name: str) -> int:
