@@ -2,10 +2,32 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import os
+import sys
 import time
 
 from .errors import WorldError
+
+
+@contextlib.contextmanager
+def _quiet_stdout(active: bool):
+    """Send file descriptor 1 to /dev/null (C-level prints included) while active."""
+    if not active:
+        yield
+        return
+    sys.stdout.flush()
+    saved = os.dup(1)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 1)
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(devnull)
 
 
 def demo_main(argv: list[str], prog: str) -> int:
@@ -25,13 +47,15 @@ def demo_main(argv: list[str], prog: str) -> int:
     if args.task not in TASKS:
         raise WorldError(f"world demo: unknown task '{args.task}' (valid: {', '.join(TASKS)})")
 
-    from .scripted import run_task
-    from .world import World
-
     t0 = time.perf_counter()
-    with World(args.scene, seed=args.seed, gui=args.gui) as w:
-        ok, values, reason = run_task(w, args.task)
-        sim_s = w.t
+    # PyBullet's C code prints banners to stdout; keep stdout clean for --json
+    with _quiet_stdout(args.json):
+        from .scripted import run_task
+        from .world import World
+
+        with World(args.scene, seed=args.seed, gui=args.gui) as w:
+            ok, values, reason = run_task(w, args.task)
+            sim_s = w.t
     wall_s = time.perf_counter() - t0
     if args.json:
         print(json.dumps({"task": args.task, "seed": args.seed, "success": ok, "checks": values,

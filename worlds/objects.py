@@ -326,7 +326,9 @@ def build_table(client: int, size: tuple[float, float, float], centre: tuple[flo
     p.changeVisualShape(table, -1, rgbaColor=list(TABLE_COLOUR), physicsClientId=client)
     p.changeDynamics(table, -1, lateralFriction=friction, physicsClientId=client)
     plane = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client)
-    pvis = p.createVisualShape(p.GEOM_PLANE, rgbaColor=[0.5, 0.5, 0.52, 1], physicsClientId=client)
+    # a plane has no visual of its own in PyBullet: a large flat box shows the floor
+    pvis = p.createVisualShape(p.GEOM_BOX, halfExtents=[3, 3, 0.001], rgbaColor=[0.5, 0.5, 0.52, 1],
+                               physicsClientId=client)
     floor = p.createMultiBody(0.0, plane, pvis, basePosition=[0, 0, floor_z], physicsClientId=client)
     return table, floor
 
