@@ -94,7 +94,8 @@ class World:
         self._containers = [n for n in self.objects if CATALOGUE[n].inner is not None and n != "bottle"]
         self._tools = [n for n in self.objects if CATALOGUE[n].tip is not None]
         self._turns = {n: 0.0 for n in self._containers}
-        self._last_angle: dict[tuple[str, str], float | None] = {}
+        self._last_angle: dict[tuple[str, str], float] = {}
+        self._last_raw: dict[str, tuple] = {}
         self.camera = WristCamera(c, self.robot, Intrinsics.gen3(*camera)) if camera is not None else None
         self.t = 0.0
         self._steps = 0
@@ -122,9 +123,7 @@ class World:
             self.t += self.dt
             self._steps += 1
             if self._steps % BOOKKEEPING_EVERY == 0:
-                self._wipe()
-                self._stir()
-                self._person()
+                self._bookkeeping()
 
     # -------------------------------------------------------------------- ground truth
     def _obj(self, name: str) -> int:
@@ -172,16 +171,27 @@ class World:
         return len(self._p.getContactPoints(bodyA=a, bodyB=b, physicsClientId=self.client)) > 0
 
     # -------------------------------------------------------------------- bookkeeping
+    def _bookkeeping(self) -> None:
+        """One pass over the objects' raw poses; only what moved since the last tick is looked at."""
+        get = self._p.getBasePositionAndOrientation
+        now = {n: get(b, physicsClientId=self.client) for n, b in self.objects.items()}
+        moved = {n for n, pq in now.items() if self._last_raw.get(n) != pq}
+        self._last_raw = now
+        if "sponge" in moved:
+            self._wipe()
+        if moved.intersection(self._tools) or self._last_angle:
+            self._stir()
+        self._person(now)
+
     def _wipe(self) -> None:
-        if "sponge" not in self.objects or not self._dirt_left.any():
+        if not self._dirt_left.any():
             return
         T = self.transform("sponge")
         if T[2, 3] > WIPE_HEIGHT or T[2, 2] < math.cos(UPRIGHT_TOL):
             return
         hx, hy = CATALOGUE["sponge"].extra["half"]
         idx = np.flatnonzero(self._dirt_left)
-        d = self._dirt_xy[idx] - T[:2, 3]
-        local = d @ T[:2, :2]
+        local = (self._dirt_xy[idx] - T[:2, 3]) @ T[:2, :2]
         under = (np.abs(local[:, 0]) <= hx) & (np.abs(local[:, 1]) <= hy)
         for i in idx[under]:
             self._dirt_left[i] = False
@@ -190,7 +200,7 @@ class World:
                                                     physicsClientId=self.client)
 
     def _stir(self) -> None:
-        if not self._tools or not self._containers:
+        if not self._containers:
             return
         tips = {t: self.tip(t) for t in self._tools}
         for cname in self._containers:
@@ -199,8 +209,8 @@ class World:
             for tname, tp in tips.items():
                 local = (tp - T[:3, 3]) @ T[:3, :3]
                 key = (tname, cname)
-                if not inner.contains(local)[0]:
-                    self._last_angle[key] = None
+                if not (inner.z0 <= local[2] <= inner.z1 and local[0] ** 2 + local[1] ** 2 <= inner.half[0] ** 2):
+                    self._last_angle.pop(key, None)
                     continue
                 a = math.atan2(local[1], local[0])
                 last = self._last_angle.get(key)
@@ -208,20 +218,22 @@ class World:
                     self._turns[cname] += (a - last + math.pi) % (2 * math.pi) - math.pi
                 self._last_angle[key] = a
 
-    def _person(self) -> None:
+    def _person(self, raw: dict) -> None:
         """The person takes an object that is held out in the zone and let go by the gripper."""
-        centre, radius = self.hand_over_zone
-        held = self.robot.gripper.holding()
-        for name, body in self.objects.items():
-            if name in self._given:
+        (cx, cy, cz), radius = self.hand_over_zone[0].tolist(), self.hand_over_zone[1]
+        held = None
+        for name, ((x, y, z), _) in raw.items():
+            if name in self._given or (x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2 > radius ** 2:
+                self._free_in_zone.pop(name, None)
                 continue
-            pos = np.asarray(self._p.getBasePositionAndOrientation(body, physicsClientId=self.client)[0])
-            if np.linalg.norm(pos - centre) > radius or held == body:
+            if held is None:
+                held = self.robot.gripper.holding() or -2
+            if held == self.objects[name]:
                 self._free_in_zone.pop(name, None)
                 continue
             self._free_in_zone[name] = self._free_in_zone.get(name, 0) + 1
             if self._free_in_zone[name] >= TAKE_AFTER:
-                self._take(name, body)
+                self._take(name, self.objects[name])
 
     def _take(self, name: str, body: int) -> None:
         p, c = self._p, self.client
