@@ -107,7 +107,7 @@ def main(argv: list[str], prog: str) -> int:
     steps.update()
     steps.close()
     for k, v in out.items():
-        print(f"{k:20s} {v:.2f}" if isinstance(v, float) else f"{k:20s} {v}")
+        print(f"{k:20s} {v:.4g}" if isinstance(v, float) else f"{k:20s} {v}")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(out, f, indent=2)

@@ -271,10 +271,10 @@ class Oracle:
         """The tool pose that puts a held object (``T_tool_obj`` in the tool frame) at ``T_obj_goal``."""
         return T_obj_goal @ np.linalg.inv(T_tool_obj)
 
-    def upright_goal(self, name: str, xy, z: float) -> np.ndarray:
-        """The held object's current yaw, upright, with its bottom centre at (xy, z)."""
+    def upright_goal(self, name: str, xy, z: float, turn: float = 0.0) -> np.ndarray:
+        """The held object upright at its current yaw (plus ``turn``), its bottom centre at (xy, z)."""
         R = self.world.transform(name)[:3, :3]
-        yaw = math.atan2(R[1, 0], R[0, 0])
+        yaw = math.atan2(R[1, 0], R[0, 0]) + turn
         return _pose(_rotz(yaw), [xy[0], xy[1], z])
 
     def support_height(self, dest: str) -> tuple[np.ndarray, float]:
@@ -287,14 +287,25 @@ class Oracle:
 
     def carry(self, name: str, T_tool_obj: np.ndarray, xy, z_bottom: float, carry_z: float = 0.16) -> None:
         """Carry the held object high, over to (xy) and down until its bottom is at ``z_bottom``."""
-        above = self.tool_for(self.upright_goal(name, xy, max(z_bottom, carry_z)), T_tool_obj)
+        turn = 0.0
+        if name == "bottle":
+            # round, held side-on: turn it about its axis so the arm reaches the destination side-on
+            cur = self.tool()[:3, 2]
+            here = math.atan2(cur[1], cur[0])
+            radial = math.atan2(xy[1], xy[0])
+            for want in (radial + math.pi / 2, radial - math.pi / 2, radial, radial + math.pi / 4, radial - math.pi / 4):
+                turn = want - here
+                poses = [self.tool_for(self.upright_goal(name, xy, z, turn), T_tool_obj) for z in (carry_z, z_bottom)]
+                if self.reachable(poses) is not None:
+                    break
+        above = self.tool_for(self.upright_goal(name, xy, max(z_bottom, carry_z), turn), T_tool_obj)
         cur = self.tool()
         if cur[2, 3] < above[2, 3] - 0.01:
             up = cur.copy()
             up[2, 3] = above[2, 3]
             self.line(up, speed=0.15)
-        self.move_to(above)
-        self.line(self.tool_for(self.upright_goal(name, xy, z_bottom), T_tool_obj), speed=0.08)
+        self.move_to(above, safe_z=above[2, 3])
+        self.line(self.tool_for(self.upright_goal(name, xy, z_bottom, turn), T_tool_obj), speed=0.08)
 
     def release_and_back(self, distance: float = 0.10) -> None:
         """Open, back off along the approach, and rise clear of everything before any free move."""
@@ -334,7 +345,8 @@ class Oracle:
     def pick_place(self, o: str, d: str) -> None:
         T_obj = self.pick(o)
         xy, z = self.support_height(d)
-        self.carry(o, T_obj, xy, z + 0.012)
+        # a bottle held side-on hangs its full height below the wrist: carry it lower, within reach
+        self.carry(o, T_obj, xy, z + 0.012, carry_z=0.13 if o == "bottle" else 0.16)
         self.release_and_back()
         self.retract()
 
@@ -499,6 +511,8 @@ def _pick_up_hold(o: Oracle, name: str, height: float = 0.10, hold_s: float = 2.
 
 TASKS: dict[str, Task] = {
     "pick_place": Task("pick_place", lambda o: o.pick_place("can", "tray"), ("on(can, tray)", "upright(can)")),
+    "pick_place_bottle": Task("pick_place_bottle", lambda o: o.pick_place("bottle", "tray"),
+                              ("on(bottle, tray)", "upright(bottle)")),
     "pick_up": Task("pick_up", lambda o: _pick_up_hold(o, "can"), ("held(can)",), after_s=0.0),
     "give": Task("give", lambda o: o.give("can"), ("given(can)",)),
     "wipe": Task("wipe", lambda o: o.wipe("sponge"), ("wiped(table) >= 0.9",)),
