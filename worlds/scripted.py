@@ -416,9 +416,14 @@ class Oracle:
             qs.append(q)
         circumference = 2 * math.pi * r * turns
         jd = np.abs(np.diff(np.vstack([self.robot.q] + qs), axis=0)).max(axis=1).sum()
-        self.follow(qs, jd / (circumference / 0.10))
-        self.line(at(2 * math.pi * n / 24, 0.10), speed=0.08)
+        self.follow(qs, 1.875 * jd / (circumference / 0.10))     # the tip at about 0.1 m/s
         self.log.append(f"stirred {c}")
+        # release(tool): leave it leaning in the container, then retract()
+        self.open()
+        up = self.tool()
+        up[:3, 3] -= up[:3, 2] * 0.06               # back off along the fingers first
+        self.line(up, speed=0.1)
+        self.retract()
 
     def held_in_tool(self, name: str) -> np.ndarray:
         """The held object's true pose in the tool frame now (it may have slipped since the grasp)."""
