@@ -18,7 +18,7 @@ from typing import Callable
 import numpy as np
 
 from .objects import CATALOGUE
-from .robot import HOME, RETRACT
+from .robot import RETRACT
 from .world import World
 
 PAD_OFFSET = 0.0103        # the pads' centre lies this far beyond the tool frame along the tool axis
@@ -485,9 +485,6 @@ class Oracle:
         self.line(self.tool_for(_pose(R_up, [start[0], start[1], 0.006]), self.held_in_tool(o)), speed=0.08)
         self.release_and_back()
         self.retract()
-
-    def upright_goal_yaw(self, xy, z: float, yaw: float) -> np.ndarray:
-        return _pose(_rotz(yaw), [xy[0], xy[1], z])
 
 
 @dataclass(frozen=True)
