@@ -42,3 +42,5 @@ def test_oracle_completes_task(task, seed):
             assert np.linalg.norm(w.pose("bowl")[0][:2] - bowl0[:2]) < 0.02
         if task == "give":
             assert not w.held("can")
+        if task == "pick_place_bottle":          # carried upright: the water stays in
+            assert w.inside(w.particle_positions(), "bottle").mean() >= 0.9
