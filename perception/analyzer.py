@@ -86,6 +86,19 @@ class EnvironmentAnalyzer:
         self.offsets = load_centre_offsets() if centre_offsets is None else centre_offsets
         self.patch = patch
 
+    @classmethod
+    def for_world(cls, world, backend: str = "yolo", conf: float = 0.5, weights=None) -> "EnvironmentAnalyzer":
+        """The analyzer on ``world``'s wrist camera; ``backend`` "yolo" (default) or "oracle" (ablations)."""
+        from .detector import DEFAULT_WEIGHTS, DetectorError, OracleDetector, YoloDetector
+
+        if backend == "yolo":
+            det = YoloDetector(weights or DEFAULT_WEIGHTS)
+        elif backend == "oracle":
+            det = OracleDetector(world.name_of)
+        else:
+            raise DetectorError(f"unknown detector backend '{backend}' (valid: yolo, oracle)")
+        return cls(world.camera.capture, det, conf=conf)
+
     # -- one frame ---------------------------------------------------------
     def choose(self, o: str, detections: Sequence[Detection], frame, hint: np.ndarray | None = None
                ) -> Located | None:
@@ -282,14 +295,14 @@ def observation_pose(kin, target_xy: tuple[float, float], distance: float = OBSE
     return kin.ik(eye, g.look_at(target - eye), q0=q0, frame="camera", tol=2e-3, rot_tol=2e-2)
 
 
-_POSES: dict[int, list[np.ndarray]] = {}
+_POSES: dict[object, list[np.ndarray]] = {}
 
 
 def observation_poses(robot, targets: Sequence[tuple[float, float]] = OBSERVATION_TARGETS) -> list[np.ndarray]:
     """The scan's observation poses (IK once per kinematics model, then cached); unreachable ones are left out."""
     from instruct2act.worlds.errors import UnreachableError
 
-    key = id(robot.kin)
+    key = getattr(robot, "urdf_path", None) or id(robot.kin)  # same arm model, same poses
     if key not in _POSES:
         poses, q = [], None
         for t in targets:

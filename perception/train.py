@@ -39,6 +39,8 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     p.add_argument("--resume", action="store_true", help="continue the interrupted run from its last.pt")
     p.add_argument("--init", default=None, help="start from these local weights instead of random (longer schedules)")
     p.add_argument("--out", default=str(DEFAULT_WEIGHTS), help="where the best weights are copied")
+    p.add_argument("--run", default=str(DATA_DIR / "runs" / RUN_NAME), help="ultralytics run directory (checkpoints)")
+    p.add_argument("--calib-scenes", type=int, default=60, help="scenes for the analyzer's centre correction")
     p.add_argument("--no-card", action="store_true", help="do not rewrite MODEL_CARD.md beside --out")
     return p
 
@@ -84,7 +86,7 @@ def _metrics(run_dir: Path) -> dict:
     if not rows:
         return {}
     row = {k.strip(): v for k, v in rows[-1].items()}
-    return {"epochs": int(float(row["epoch"])) + (0 if float(row["epoch"]) >= len(rows) else 1),
+    return {"epochs": len(rows),
             "map50": float(row["metrics/mAP50(B)"]), "map50_95": float(row["metrics/mAP50-95(B)"]),
             "precision": float(row["metrics/precision(B)"]), "recall": float(row["metrics/recall(B)"])}
 
@@ -99,13 +101,19 @@ def main(argv: list[str], prog: str) -> int:
     info = json.loads((root / "info.json").read_text())
     t0 = time.time()
     run_dir = train(root / "data.yaml", epochs=a.epochs, imgsz=a.imgsz, batch=a.batch, workers=a.workers,
-                    seed=a.seed, device=a.device, minutes=a.minutes, resume=a.resume, init=a.init)
+                    seed=a.seed, device=a.device, minutes=a.minutes, resume=a.resume, init=a.init,
+                    project=Path(a.run).parent, name=Path(a.run).name)
     wall = time.time() - t0
     best = run_dir / "weights" / "best.pt"
     out = Path(a.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(best, out)
     m = _metrics(run_dir)
+    if not a.no_card:
+        # the analyzer's per-class centre correction: geometry only (oracle boxes on training scenes)
+        from .analyzer import OFFSETS_FILE, calibrate_centre_offsets
+
+        calibrate_centre_offsets(n_scenes=a.calib_scenes, views=4, seed=a.seed, path=out.parent / OFFSETS_FILE.name)
     print(f"weights: {out} ({out.stat().st_size / 1e6:.1f} MB); val mAP50 {m.get('map50', float('nan')):.3f}, "
           f"mAP50-95 {m.get('map50_95', float('nan')):.3f} after {m.get('epochs')} epochs, {wall / 60:.1f} min")
     if not a.no_card:
@@ -136,7 +144,8 @@ initialisation, no pretrained weights) on renders of this project's own world.
 | val precision / recall | {m.get('precision', float('nan')):.3f} / {m.get('recall', float('nan')):.3f} |
 | size | {weights.stat().st_size / 1e6:.1f} MB |
 
-Command (regenerates these weights; the data are rendered first if missing):
+Command (regenerates these weights and `centre_offsets.json`, the analyzer's per-class
+centre correction; the data are rendered first if missing):
 
     {cmd}
 

@@ -144,3 +144,12 @@ def test_scan_in_the_world_finds_an_object_out_of_view_and_reports_a_missing_one
         missing = a.scan(w, "plate" if "plate" not in w.objects else "nothing")
         assert not missing.found and "after scanning" in missing.reason
         assert missing.views == 1 + len(an.observation_poses(w.robot))
+
+
+def test_for_world_backends(rw):
+    from instruct2act.perception.detector import DetectorError, YoloDetector
+
+    assert isinstance(an.EnvironmentAnalyzer.for_world(rw).detector, YoloDetector)
+    assert isinstance(an.EnvironmentAnalyzer.for_world(rw, "oracle").detector, OracleDetector)
+    with pytest.raises(DetectorError, match="unknown detector backend 'sam' \\(valid: yolo, oracle\\)"):
+        an.EnvironmentAnalyzer.for_world(rw, "sam")

@@ -1,0 +1,23 @@
+"""`instruct2act bench perception`: the figures' keys and ranges on a smoke-sized held-out set."""
+import json
+
+import numpy as np
+
+from instruct2act.executive import cli
+
+
+def test_bench_smoke_writes_the_interface_keys_and_a_grid(tmp_path, capsys):
+    out = tmp_path / "perception.json"
+    assert cli.main(["bench", "perception", "--scenes", "3", "--views", "3", "--json", str(out)]) == 0
+    res = json.loads(out.read_text())
+    for key in ("map50", "map50_95", "loc_err_cm_median", "loc_err_cm_p95", "detect_ms_median"):
+        assert isinstance(res[key], float) and np.isfinite(res[key]), key
+    assert 0.0 <= res["map50_95"] <= res["map50"] <= 1.0
+    assert 0.0 < res["detect_ms_median"] < 1000.0
+    assert res["loc_err_cm_median"] <= res["loc_err_cm_p95"]
+    assert res["views"] == 9 and res["objects_in_view"] >= res["located"] > 0
+    # geometry alone (oracle boxes) is at least as good as with the detector's boxes, give or take
+    assert res["oracle_loc_err_cm_median"] < 2.0
+    png = tmp_path / "perception.png"
+    assert png.is_file() and png.stat().st_size > 10_000
+    assert "map50" in capsys.readouterr().out
