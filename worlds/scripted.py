@@ -305,7 +305,8 @@ class Oracle:
             up[2, 3] = above[2, 3]
             self.line(up, speed=0.15)
         self.move_to(above, safe_z=above[2, 3])
-        self.line(self.tool_for(self.upright_goal(name, xy, z_bottom, turn), T_tool_obj), speed=0.08)
+        # the object may have crept in the grasp on the way: put it down from where it really is
+        self.line(self.tool_for(self.upright_goal(name, xy, z_bottom, turn), self.held_in_tool(name)), speed=0.08)
 
     def release_and_back(self, distance: float = 0.10) -> None:
         """Open, back off along the approach, and rise clear of everything before any free move."""
@@ -314,18 +315,32 @@ class Oracle:
         back = self.tool()
         if approach[2] < -0.5:                      # top-down: straight up
             back[2, 3] += distance
-        else:                                       # side-on: back out, then up
+        else:                                       # side-on: back out (if the arm can), then up
             back[:3, 3] -= approach * distance
-            self.line(back, speed=0.12)
+            try:
+                self.line(back, speed=0.12)
+            except ValueError:                      # at the edge of reach: the open pads clear it upwards
+                pass
             back = self.tool()
             back[2, 3] += 0.12
         self.line(back, speed=0.15)
 
     def retract(self) -> None:
-        cur = self.tool()
-        if cur[2, 3] < SAFE_Z - 0.01:
-            cur[2, 3] = SAFE_Z
-            self.line(cur, speed=0.2)
+        """Rise clear, carry the tool along a line to the retract pose's, then settle the joints there."""
+        for z in (0.34, SAFE_Z):
+            cur = self.tool()
+            if cur[2, 3] >= z - 0.01:
+                break
+            cur[2, 3] = z
+            try:
+                self.line(cur, speed=0.2)
+                break
+            except ValueError:
+                continue
+        try:
+            self.line(self.robot.kin.fk(RETRACT, "tool"), speed=TRANSIT_SPEED)
+        except ValueError:
+            pass                                    # no straight way: the joint move alone
         self.move_q(self._wrapped(RETRACT))
 
     def _wrapped(self, q_named: np.ndarray) -> np.ndarray:
@@ -346,7 +361,7 @@ class Oracle:
         T_obj = self.pick(o)
         xy, z = self.support_height(d)
         # a bottle held side-on hangs its full height below the wrist: carry it lower, within reach
-        self.carry(o, T_obj, xy, z + 0.012, carry_z=0.13 if o == "bottle" else 0.16)
+        self.carry(o, T_obj, xy, z + (0.005 if o == "bottle" else 0.012), carry_z=0.13 if o == "bottle" else 0.16)
         self.release_and_back()
         self.retract()
 
