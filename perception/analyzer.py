@@ -8,7 +8,7 @@ the kinematics): that is ``Located.surface``, the visible point under the box
 centre. The object's centre lies behind and below it (and inside a hollow
 glass the centre ray meets the far wall or the bottom), so ``Located.position``
 comes from the object's own pixels: those of the box that are above the table
-plane (z = 0 of the base frame) and depth-connected to the centre pixel. The
+plane (z = 0 of the base frame), in the largest depth-continuous region. The
 middle of their horizontal extent and the top of them, shifted by a per-class
 correction fitted on training renders (:func:`calibrate_centre_offsets`),
 give the centre.
@@ -116,7 +116,7 @@ class EnvironmentAnalyzer:
 
         ``surface`` is the paper's point: the robust depth at the box centre,
         back-projected. ``position`` is the object's centre: the box's pixels
-        that are above the table and depth-connected to the centre (one
+        that are above the table, in their largest depth-continuous region (one
         object, not its neighbours) are back-projected; the middle of their
         horizontal extent and their top height, corrected per class
         (:func:`fit_centre_offsets`), give it. With too few such pixels the
@@ -144,7 +144,7 @@ class EnvironmentAnalyzer:
         ray = T[:3, :3] @ g.pixel_ray(u, v, K)
         rh = ray[:2] / max(np.linalg.norm(ray[:2]), 1e-9)                 # horizontal viewing direction
         a, b = self.offsets.get(det.name, (0.0, 0.0))
-        cluster = _object_pixels(dep, above, int(np.floor(v)) - y1, int(np.floor(u)) - x1, d)
+        cluster = _object_pixels(dep, above)
         if cluster is not None and cluster.sum() >= 8:
             p = pts[cluster]
             c_xy = _mid_extent(p[:, :2], rh)
@@ -225,26 +225,32 @@ class EnvironmentAnalyzer:
         return result
 
 
-def _object_pixels(depth: np.ndarray, valid: np.ndarray, r: int, c: int, d: float,
-                   step: float = 0.015) -> np.ndarray | None:
-    """Pixels of ``valid`` depth-connected (neighbour jumps < ``step`` m) to the one near (r, c) whose depth is ``d``."""
+def _object_pixels(depth: np.ndarray, valid: np.ndarray, step: float = 0.015) -> np.ndarray | None:
+    """The largest depth-continuous region of ``valid`` pixels: the detected object, not its neighbours.
+
+    Neighbouring pixels whose depths differ by ``step`` m or more are cut apart
+    (a silhouette edge), so another object in the box, or the bottom seen
+    through a glass's mouth, is a separate region; the box is mostly its
+    object, so the largest region is taken.
+    """
     import cv2
 
-    h, w = depth.shape
-    rows, cols = np.nonzero(valid)
-    if rows.size == 0:
+    d = np.where(valid, depth, np.nan)
+    cut = np.zeros(valid.shape, bool)
+    jx = ~(np.abs(np.diff(d, axis=1)) < step)  # NaN (an invalid neighbour) counts as a cut
+    jy = ~(np.abs(np.diff(d, axis=0)) < step)
+    cut[:, 1:] |= jx
+    cut[:, :-1] |= jx
+    cut[1:, :] |= jy
+    cut[:-1, :] |= jy
+    core = (valid & ~cut).astype(np.uint8)
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(core, connectivity=4)
+    if n <= 1:
         return None
-    # seed: the valid pixel nearest the box centre among those close to the robust depth
-    near = np.abs(depth[rows, cols] - d) < step
-    if near.any():
-        rows, cols = rows[near], cols[near]
-    k = int(np.argmin((rows - r) ** 2 + (cols - c) ** 2))
-    mask = np.ones((h + 2, w + 2), np.uint8)
-    mask[1:-1, 1:-1][valid] = 0  # floodFill does not cross non-zero mask pixels
-    img = np.ascontiguousarray(depth, dtype=np.float32)
-    cv2.floodFill(img, mask, (int(cols[k]), int(rows[k])), 0.0, step, step,
-                  4 | cv2.FLOODFILL_MASK_ONLY | (2 << 8))
-    return mask[1:-1, 1:-1] == 2
+    k = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    region = (labels == k).astype(np.uint8)
+    # give back the region's own edge pixels, which the cut removed
+    return cv2.dilate(region, np.ones((3, 3), np.uint8)).astype(bool) & valid
 
 
 def _mid_extent(xy: np.ndarray, rh: np.ndarray, q: float = 3.0) -> np.ndarray:
