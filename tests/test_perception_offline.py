@@ -5,7 +5,8 @@ import sys
 import textwrap
 
 
-def test_build_train_predict_without_network(tmp_path):
+def test_build_and_predict_without_network(tmp_path):
+    # (training offline is covered by test_perception_train)
     # a fresh interpreter, so ultralytics' import-time probes are covered too
     script = textwrap.dedent(f"""
         import socket, json
@@ -24,8 +25,10 @@ def test_build_train_predict_without_network(tmp_path):
         YOLO = offline.yolo_class()
         from ultralytics.utils import SETTINGS
         import ultralytics.utils as uu
+        from ultralytics.nn.tasks import DetectionModel
+        net = DetectionModel("yolov8n.yaml", nc=3, verbose=False)  # architecture only, three classes
+        assert net.model[-1].nc == 3
         model = YOLO("yolov8n.yaml", task="detect")
-        model.model.nc = 3
         img = (np.random.default_rng(0).random((240, 320, 3)) * 255).astype(np.uint8)
         res = model.predict(img, imgsz=320, device="cpu", verbose=False)
         from ultralytics.utils.checks import check_font, check_pip_update_available
