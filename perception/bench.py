@@ -58,7 +58,7 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
     """Run the benchmark and return its figures (the JSON object)."""
     from tqdm import tqdm
 
-    from .dataset import _write_view, class_names, iter_views
+    from .dataset import write_view, class_names, iter_views
 
     det = YoloDetector(weights)
     names = class_names()
@@ -73,7 +73,7 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
                             unit="view", disable=not progress):
             f = view.frame
             f.rgb = view.rgb  # the jittered image is what the detector sees
-            _write_view(root, "val", f"v{k:05d}", view)
+            write_view(root, "val", f"v{k:05d}", view)
             k += 1
             t0 = time.perf_counter()
             dets = det.detect(f)

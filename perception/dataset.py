@@ -6,9 +6,10 @@ mission) or spread over the whole reachable table with random yaw, plus 0-3
 distractor blocks of no class. Each scene is seen from several wrist-camera
 views the arm really takes:
 
-- ``observe``: the home pose panned about the base joint, with joint noise;
-- ``above``: the camera 0.22-0.45 m above a point of the table, tilted up to
-  35 degrees (the start of an approach);
+- ``observe``: the camera 0.40-0.62 m from a point of the table, tilted 20-50
+  degrees from the vertical (like the scan's observation poses);
+- ``above``: the camera 0.22-0.42 m above a point of the table or an object,
+  tilted up to 35 degrees (the start of an approach);
 - ``close``: 0.10-0.22 m from one object with the gripper at a random opening,
   so the fingers partly hide the view (the end of an approach).
 
@@ -16,8 +17,8 @@ Light and colour are jittered per view (object tints in the renderer, gain,
 gamma and noise on the image). Boxes are read off the segmentation mask.
 Whole scenes go to one split, never both. On disk: the YOLO layout
 (``images/{train,val}/*.png``, ``labels/{train,val}/*.txt``, ``data.yaml``)
-plus ``info.json`` and, for the localisation benchmark, ``truth/*.json``
-(camera pose, intrinsics, object centres).
+plus ``info.json``. :func:`iter_views` yields the same views in memory with
+their depth, segmentation, camera pose and true object centres (benchmark).
 """
 from __future__ import annotations
 
@@ -400,7 +401,7 @@ def iter_views(n_scenes: int, views: int, seed: int, world=None, lit: bool = Tru
             world.close()
 
 
-def _write_view(root: Path, split: str, stem: str, view: View) -> None:
+def write_view(root: Path, split: str, stem: str, view: View) -> None:
     import cv2
 
     h, w = view.rgb.shape[:2]
@@ -432,7 +433,7 @@ def render_dataset(root: str | Path, n_scenes: int, n_val_scenes: int, views: in
         k = 0
         bar = tqdm(total=n * views, desc=f"render {split}", unit="img", disable=not progress)
         for scene, view in iter_views(n, views, s):
-            _write_view(root, split, f"s{scene:04d}_{k:05d}", view)
+            write_view(root, split, f"s{scene:04d}_{k:05d}", view)
             k += 1
             bar.update(1)
         bar.close()
