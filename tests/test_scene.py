@@ -128,3 +128,13 @@ def test_same_seed_same_physics_bit_for_bit():
     a, b = run(2), run(2)
     assert a.shape == b.shape and np.array_equal(a, b)
     assert not np.array_equal(a, run(3))
+
+
+def test_world_with_a_mission_override():
+    with World("tabletop", seed=0, overrides={"only": ["can", "tray"], "objects": {"can": {"x": 0.5, "y": 0.2}}},
+               camera=None) as w:
+        assert set(w.objects) == {"can", "tray"} and w.particles == []
+        pos, _ = w.pose("can")
+        assert np.allclose(pos[:2], [0.5, 0.2], atol=2e-3)
+        with pytest.raises(WorldError, match=r"object 'bottle' is not in this world \(present: "):
+            w.check("upright(bottle)")
