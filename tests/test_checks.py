@@ -66,6 +66,7 @@ def test_poured_counts_the_particles_inside(world):
     w.step(120)
     assert w.poured("bottle", "glass") == pytest.approx(12 / 30)
     assert w.check("poured(bottle, glass)") == pytest.approx(0.4)
+    assert w.check("poured(bottle, glass) >= 0.4") is True and w.check("poured(bottle, glass) > 0.5") is False
     assert w.poured("bottle", "mug") == 0.0
 
 
@@ -124,6 +125,8 @@ def test_given_when_released_in_the_zone(world):
     ("levitate(can)", r"unknown check 'levitate' \(valid: on, upright, held, poured, wiped, stirred, given\)"),
     ("on(can)", r"on takes 2 argument\(s\), got 1"),
     ("on can tray", r"expected name\(arg, \.\.\.\)"),
+    ("wiped(table) >= lots", r"expected name\(arg, \.\.\.\)"),
+    ("wiped(table) >= 1.2.3", r"'1\.2\.3' is not a number"),
     ("upright(kettle)", r"object 'kettle' is not in this world .*canonical names: bottle"),
     ("poured(bottle, spoon)", r"'spoon' is not a container \(valid: .*glass"),
     ("wiped(floor)", r"wiped\(floor\): unknown surface \(valid: table\)"),

@@ -540,14 +540,13 @@ TASKS: dict[str, Task] = {
 
 
 def evaluate(world: World, checks: tuple[str, ...]) -> dict[str, object]:
-    """Each check's value; a check written ``expr >= k`` also gets a pass/fail entry."""
+    """Each check's value; a check written ``expr >= k`` also reports the value of ``expr``."""
     out: dict[str, object] = {}
     for chk in checks:
-        expr, _, bound = chk.partition(">=")
-        value = world.check(expr.strip())
-        out[chk] = bool(value >= float(bound)) if bound else bool(value)
-        if bound:
-            out[expr.strip()] = float(value)
+        out[chk] = world.check(chk)
+        expr, op, _ = chk.partition(">=")
+        if op:
+            out[expr.strip()] = float(world.check(expr))
     return out
 
 

@@ -31,7 +31,8 @@ TAKE_AFTER = 2                       # bookkeeping ticks (33 ms) an object must 
 HAND_GRIP_FORCE = 60.0               # N the person's hold can exert
 CHECKS = ("on", "upright", "held", "poured", "wiped", "stirred", "given")
 _ARITY = {"on": 2, "upright": 1, "held": 1, "poured": 2, "wiped": 1, "stirred": 1, "given": 1}
-_EXPR = re.compile(r"^\s*([a-z_]+)\s*\(\s*([^()]*?)\s*\)\s*$")
+_EXPR = re.compile(r"^\s*([a-z_]+)\s*\(\s*([^()]*?)\s*\)\s*(?:(>=|<=|>|<|==)\s*([-+0-9.eE]+)\s*)?$")
+_COMPARE = {">=": float.__ge__, "<=": float.__le__, ">": float.__gt__, "<": float.__lt__, "==": float.__eq__}
 
 
 def _rot(quat) -> np.ndarray:
@@ -329,7 +330,8 @@ class World:
         return o in self._given
 
     def check(self, expr: str):
-        """Evaluate a check written as a string, e.g. ``"on(bottle, tray)"`` or ``"poured(bottle, glass)"``."""
+        """Evaluate a check written as a string: ``"on(bottle, tray)"`` gives its value,
+        ``"poured(bottle, glass) >= 0.8"`` compares it (``>=, <=, >, <, ==``) and gives a bool."""
         m = _EXPR.match(expr)
         if not m:
             raise WorldError(f"check '{expr}': expected name(arg, ...) (valid names: {', '.join(CHECKS)})")
@@ -338,7 +340,14 @@ class World:
             raise WorldError(f"check '{expr}': unknown check '{name}' (valid: {', '.join(CHECKS)})")
         if len(args) != _ARITY[name]:
             raise WorldError(f"check '{expr}': {name} takes {_ARITY[name]} argument(s), got {len(args)}")
-        return getattr(self, name)(*args)
+        value = getattr(self, name)(*args)
+        if m.group(3) is None:
+            return value
+        try:
+            bound = float(m.group(4))
+        except ValueError:
+            raise WorldError(f"check '{expr}': '{m.group(4)}' is not a number") from None
+        return bool(_COMPARE[m.group(3)](float(value), bound))
 
     # -------------------------------------------------------------------- views
     def state(self) -> np.ndarray:
