@@ -101,7 +101,6 @@ def plot_confusion(mats: dict[str, np.ndarray], path: Path, title: str) -> None:
 
 
 def evaluate(model, embedded, rows) -> list[list[str]]:
-    from instruct2act.parser.decode import decode
     from instruct2act.parser.inference import precheck
     from instruct2act.parser.model import collate
 
@@ -109,10 +108,9 @@ def evaluate(model, embedded, rows) -> list[list[str]]:
     preds = []
     for b in range(0, len(rows), 128):
         idx = list(range(b, min(b + 128, len(rows))))
-        act, arg = model.predict(collate(E, toks, idx))
-        for j, i in enumerate(idx):
+        for i, d in zip(idx, model.plans(collate(E, toks, idx))):
             # the same input checks as `instruct2act parse`
-            preds.append([] if precheck(rows[i]["instruction"]) else decode(act[j].numpy(), arg[j].numpy()).plan)
+            preds.append([] if precheck(rows[i]["instruction"]) else d.plan)
     return preds
 
 
@@ -147,6 +145,7 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--out", type=Path, default=Path("runs/bench-parser"), help="folder for the PNG")
     ap.add_argument("--limit", type=int, default=None, help="first N rows of each set (smoke runs)")
     ap.add_argument("--no-timing", action="store_true", help="skip the latency and start-up figures")
+    ap.add_argument("--threads", type=int, default=2)
     args = ap.parse_args(argv)
 
     import torch
@@ -155,7 +154,7 @@ def main(argv: list[str], prog: str) -> int:
     from instruct2act.parser.inference import InputError, default_model
     from instruct2act.parser.model import load_checkpoint
 
-    torch.set_num_threads(2)
+    torch.set_num_threads(args.threads)
     names = args.models or sorted(p.stem for p in args.weights.glob("*.pt"))
     if not names:
         raise InputError(f"no trained models in {args.weights} (train them: instruct2act train parser)")

@@ -16,7 +16,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from instruct2act.parser.grammar import (ACTIONS, MAX_STEPS, TEMPLATES, VALUES, Frame,
+from instruct2act.parser.grammar import (ACTIONS, MAX_STEPS, TASKS, TEMPLATES, VALUES, Frame,
                                          chain_steps, frame_ok, skeletons, slot_values)
 
 END = len(ACTIONS)
@@ -116,3 +116,33 @@ def decode(act_logp: np.ndarray, arg_logp: np.ndarray, top_k: int = 8) -> Decode
     sc = np.array([r[0] for r in results])
     rel = float(1.0 / np.exp(sc - total).sum())
     return Decoded(frames, plan, conf, rel)
+
+
+def decode_frames(type_logp: np.ndarray, slot_logp: np.ndarray, top_k: int = 8) -> Decoded:
+    """Frame-level version: ``type_logp`` (3, 8) over the templates + none, ``slot_logp``
+    (3, 4, V) over the values of slots o, c, d, t -> best valid chain of templates."""
+    from instruct2act.parser.model import SLOTS
+
+    none = len(TASKS)
+    chains = skeletons()
+    scores = np.empty(len(chains))
+    for i, ch in enumerate(chains):
+        sc = sum(type_logp[f, TASKS.index(t)] for f, t in enumerate(ch))
+        scores[i] = sc + type_logp[len(ch):, none].sum()
+    results = []
+    for i in np.argsort(-scores)[:top_k]:
+        total, frames, fconf = scores[i], [], []
+        for f, task in enumerate(chains[i]):
+            names, table = combos(task)
+            score = np.zeros(len(table))
+            for j, name in enumerate(names):
+                score += slot_logp[f, SLOTS.index(name)][table[:, j]]
+            c = int(np.argmax(score))
+            total += score[c]
+            frames.append(Frame(task, {n: VALUES[v] for n, v in zip(names, table[c])}))
+            fconf.append(float(np.exp(type_logp[f, TASKS.index(task)] + score[c])))
+        results.append((total, frames, fconf))
+    total, frames, fconf = max(results, key=lambda r: r[0])
+    conf = [c for f, c in zip(frames, fconf) for _ in f.steps()]
+    sc = np.array([r[0] for r in results])
+    return Decoded(frames, chain_steps(frames), conf, float(1.0 / np.exp(sc - total).sum()))

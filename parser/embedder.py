@@ -67,50 +67,128 @@ def resolve(name_or_path: str | None) -> tuple[str, Path]:
     return name_or_path.split("/")[-1], Path(folder)
 
 
-class Embedder:
-    """A frozen transformer encoder on the CPU. ``encode(texts)`` -> (sentences, tokens)."""
+class _FastBert:
+    """The BERT encoder forward (as ``transformers.BertModel``, inference only) on the same
+    local weights, with the ``tokenizers`` tokenizer of the same folder. It avoids importing
+    transformers' modelling stack, which alone takes seconds, so ``instruct2act parse``
+    gives its first plan quickly; ``tests/test_parser_model.py`` checks it against
+    transformers' own model."""
 
-    def __init__(self, name_or_path: str | None = None, threads: int | None = None):
-        _offline()
+    def __init__(self, path: Path):
+        import json
+
         import torch
-        from transformers import AutoModel, AutoTokenizer
-        from transformers.utils import logging as hf_logging
+        from safetensors.torch import load_file
+        from tokenizers import Tokenizer
 
-        hf_logging.set_verbosity_error()
-        hf_logging.disable_progress_bar()
+        self.cfg = json.loads((path / "config.json").read_text())
+        self.w = {k: v.float() for k, v in load_file(str(path / "model.safetensors")).items()}
+        self.w = {k.removeprefix("bert."): v for k, v in self.w.items()}
+        self.tok = Tokenizer.from_file(str(path / "tokenizer.json"))
+        self.tok.no_padding()
+        self.tok.no_truncation()
+        self.torch = torch
+
+    def input_ids(self, texts: list[str], window: int):
+        enc = self.tok.encode_batch(texts)
+        T = min(max(len(e.ids) for e in enc), window)
+        ids = np.zeros((len(texts), T), np.int64)
+        mask = np.zeros((len(texts), T), np.int64)
+        for i, e in enumerate(enc):
+            n = min(len(e.ids), T)
+            ids[i, :n] = e.ids[:n]
+            if len(e.ids) > T:  # truncated: keep [SEP] last, as transformers does
+                ids[i, n - 1] = e.ids[-1]
+            mask[i, :n] = 1
+        return self.torch.from_numpy(ids), self.torch.from_numpy(mask)
+
+    def __call__(self, ids, mask):
+        """(last hidden state (B, T, d), input word-piece embeddings (B, T, d))."""
+        torch, F, w, c = self.torch, self.torch.nn.functional, self.w, self.cfg
+        eps, H = c["layer_norm_eps"], c["num_attention_heads"]
+        B, T = ids.shape
+        static = F.embedding(ids, w["embeddings.word_embeddings.weight"])
+        x = static + w["embeddings.position_embeddings.weight"][:T] + w["embeddings.token_type_embeddings.weight"][0]
+        x = F.layer_norm(x, x.shape[-1:], w["embeddings.LayerNorm.weight"], w["embeddings.LayerNorm.bias"], eps)
+        bias = (1.0 - mask[:, None, None, :].float()) * torch.finfo(torch.float32).min
+        d = x.shape[-1]
+        for i in range(c["num_hidden_layers"]):
+            p = f"encoder.layer.{i}."
+            lin = lambda t, n: F.linear(t, w[p + n + ".weight"], w[p + n + ".bias"])  # noqa: E731
+            q, k, v = (lin(x, f"attention.self.{n}").view(B, T, H, d // H).transpose(1, 2)
+                       for n in ("query", "key", "value"))
+            a = F.scaled_dot_product_attention(q, k, v, attn_mask=bias)
+            a = lin(a.transpose(1, 2).reshape(B, T, d), "attention.output.dense")
+            x = F.layer_norm(x + a, (d,), w[p + "attention.output.LayerNorm.weight"],
+                             w[p + "attention.output.LayerNorm.bias"], eps)
+            h = lin(F.gelu(lin(x, "intermediate.dense")), "output.dense")
+            x = F.layer_norm(x + h, (d,), w[p + "output.LayerNorm.weight"], w[p + "output.LayerNorm.bias"], eps)
+        return x, static
+
+
+class Embedder:
+    """A frozen transformer encoder on the CPU. ``encode(texts)`` -> (sentences, tokens).
+
+    ``fast=True`` runs a BERT-family model through :class:`_FastBert` instead of
+    ``transformers.AutoModel`` (same weights, same numbers to float precision)."""
+
+    def __init__(self, name_or_path: str | None = None, threads: int | None = None, fast: bool = False):
+        _offline()
+        import json
+
+        import torch
+
         if threads:
             torch.set_num_threads(threads)
         self.name, self.path = resolve(name_or_path)
-        try:
-            self.tokenizer = AutoTokenizer.from_pretrained(self.path, local_files_only=True)
-            self.model = AutoModel.from_pretrained(self.path, local_files_only=True).eval()
-        except Exception as exc:  # noqa: BLE001
-            raise EmbedderError(f"cannot load embedder from {self.path}: {exc}".splitlines()[0]) from exc
-        self.dim = int(self.model.config.hidden_size)
-        window = int(getattr(self.model.config, "max_position_embeddings", 512))
-        tok_max = getattr(self.tokenizer, "model_max_length", window) or window
-        self.window = min(window, tok_max if tok_max < 10**6 else window,
-                          256 if self.name == DEFAULT else window)
+        cfg = json.loads((self.path / "config.json").read_text())
+        self.fast = None
+        if fast and cfg.get("model_type") == "bert" and (self.path / "model.safetensors").exists() \
+                and (self.path / "tokenizer.json").exists():
+            self.fast = _FastBert(self.path)
+        else:
+            from transformers import AutoModel, AutoTokenizer
+            from transformers.utils import logging as hf_logging
+
+            hf_logging.set_verbosity_error()
+            hf_logging.disable_progress_bar()
+            try:
+                self.tokenizer = AutoTokenizer.from_pretrained(self.path, local_files_only=True)
+                self.model = AutoModel.from_pretrained(self.path, local_files_only=True).eval()
+            except Exception as exc:  # noqa: BLE001
+                raise EmbedderError(f"cannot load embedder from {self.path}: {exc}".splitlines()[0]) from exc
+        self.dim = int(cfg["hidden_size"])
+        window = int(cfg.get("max_position_embeddings", 512))
+        self.window = min(window, 256) if self.name == DEFAULT else window
 
     def n_tokens(self, text: str) -> int:
         """Word pieces of ``text`` including the special tokens."""
+        if self.fast is not None:
+            return len(self.fast.tok.encode(text).ids)
         return len(self.tokenizer(text, add_special_tokens=True)["input_ids"])
+
+    def _forward(self, texts: list[str]):
+        if self.fast is not None:
+            ids, mask = self.fast.input_ids(texts, self.window)
+            out, static = self.fast(ids, mask)
+            return out, static, mask
+        batch = self.tokenizer(texts, padding=True, truncation=True, max_length=self.window, return_tensors="pt")
+        out = self.model(**batch).last_hidden_state
+        return out, self.model.get_input_embeddings()(batch["input_ids"]), batch["attention_mask"]
 
     def encode(self, texts: list[str], batch_size: int = 64) -> tuple[np.ndarray, list[np.ndarray]]:
         """Sentence embeddings ``(N, d)`` and token features, one ``(T_i, 2d)`` array per text."""
         import torch
 
         sents, toks = [], []
-        emb = self.model.get_input_embeddings()
         with torch.inference_mode():
             for i in range(0, len(texts), batch_size):
-                batch = self.tokenizer(texts[i:i + batch_size], padding=True, truncation=True,
-                                       max_length=self.window, return_tensors="pt")
-                out = self.model(**batch).last_hidden_state  # (B, T, d)
+                out, static, attn = self._forward(texts[i:i + batch_size])  # (B, T, d) each
+                batch = {"attention_mask": attn}
                 m = batch["attention_mask"].unsqueeze(-1).float()
                 e = (out * m).sum(1) / m.sum(1).clamp(min=1.0)
                 sents.append(torch.nn.functional.normalize(e, dim=-1).numpy())
-                static = emb(batch["input_ids"])  # (B, T, d): which word piece, before context
+                # static: which word piece, before context
                 feats = torch.cat([out, static], -1).numpy()
                 for j, n in enumerate(batch["attention_mask"].sum(1).tolist()):
                     toks.append(feats[j, :n].astype(np.float16))

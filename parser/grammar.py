@@ -123,7 +123,7 @@ def frame_ok(frame: Frame) -> bool:
         if frame.task == "pour_put" and (o not in POUR_FROM or c not in POUR_INTO
                                          or d == "table"):
             return False
-        ok_d = d in PLACE_ON or (d in PLACE_IN_CUP and o in LONG_THIN)
+        ok_d = d in PLACE_ON or (d in PLACE_IN_CUP and o in LONG_THIN | {MISSING})
         return o in MOVABLE and ok_d and (o != d or o == MISSING)
     if frame.task == "pour":
         return o in POUR_FROM and c in POUR_INTO and (o != c or o == MISSING)

@@ -81,7 +81,7 @@ class Parser:
         torch.set_num_threads(threads)
         self.model, self.meta = load_checkpoint(path)
         self.name = path.stem
-        self.embedder = Embedder(embedder)
+        self.embedder = Embedder(embedder, fast=True)
         trained = self.meta.get("embedder", DEFAULT)
         if self.embedder.name != trained:
             raise EmbedderError(f"weights {path.name} were trained with embedder {trained!r}, not "
@@ -94,7 +94,6 @@ class Parser:
 
     def parse_many(self, texts: list[str], batch_size: int = 64) -> list[ParseResult]:
         """Plans for many instructions; embeds and runs the model in batches, keeps the order."""
-        from instruct2act.parser.decode import decode
         from instruct2act.parser.model import collate
 
         out: list[ParseResult | None] = [None] * len(texts)
@@ -115,10 +114,7 @@ class Parser:
             idx = todo[b:b + batch_size]
             t0 = time.perf_counter()
             E, toks = self.embedder.encode([texts[i] for i in idx], batch_size=batch_size)
-            act, arg = self.model.predict(collate(E, toks))
-            act, arg = act.numpy(), arg.numpy()
-            for j, i in enumerate(idx):
-                d = decode(act[j], arg[j])
+            for i, d in zip(idx, self.model.plans(collate(E, toks))):
                 conf = min(d.step_confidence) if d.step_confidence else float(d.confidence)
                 out[i] = ParseResult(texts[i], d.plan, not d.plan, confidence=conf,
                                      step_confidence=d.step_confidence,

@@ -47,12 +47,13 @@ import torch.nn as nn
 import torch.nn.functional as F
 from torch.nn.utils.rnn import pack_padded_sequence, pad_packed_sequence
 
-from instruct2act.parser.grammar import ACTIONS, MAX_STEPS, VALUES
+from instruct2act.parser.grammar import ACTIONS, MAX_STEPS, TASKS, VALUES
 
 END = len(ACTIONS)          # action class after the last step
 NONE = len(VALUES)          # argument class "no argument at this position"
 N_OBJ = len(VALUES) - 1     # values a word can name (all but "?")
-ARCHS = ("lstm", "bilstm", "bilstm_mha", "instruct2act", "i2a_grounded")
+ARCHS = ("lstm", "bilstm", "bilstm_mha", "instruct2act", "i2a_grounded", "i2a_frames")
+STEP_ARCHS = ARCHS[:-1]
 
 
 @dataclass
@@ -132,14 +133,14 @@ class TokenMemory(nn.Module):
 class ArgumentHeads(nn.Module):
     """Pointer-generator over the argument vocabulary for the two argument positions of a step."""
 
-    def __init__(self, cfg: ParserConfig, n_state: int):
+    def __init__(self, cfg: ParserConfig, n_state: int, n_args: int = 2):
         super().__init__()
         n_mem = 2 * cfg.n_tok
         self.word_value = nn.Linear(n_mem, N_OBJ)           # what a word names
-        self.query = nn.Linear(n_state, 2 * n_mem)          # one pointer query per argument
-        self.gen = nn.Linear(n_state, 2 * cfg.V)            # values no word names
-        self.gate = nn.Linear(n_state, 2)
-        self.V, self.n_mem = cfg.V, n_mem
+        self.query = nn.Linear(n_state, n_args * n_mem)     # one pointer query per argument
+        self.gen = nn.Linear(n_state, n_args * cfg.V)       # values no word names
+        self.gate = nn.Linear(n_state, n_args)
+        self.V, self.n_mem, self.n_args = cfg.V, n_mem, n_args
 
     def forward(self, s: torch.Tensor, mem: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
         with torch.autocast(s.device.type, enabled=False):  # probabilities in fp32 under bf16 training
@@ -147,13 +148,13 @@ class ArgumentHeads(nn.Module):
 
     def _forward(self, s: torch.Tensor, mem: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
         B, L, _ = s.shape
-        q = self.query(s).view(B, L, 2, self.n_mem)                           # (B, L, 2, M)
+        q = self.query(s).view(B, L, self.n_args, self.n_mem)                 # (B, L, 2, M)
         att = torch.einsum("blkm,btm->blkt", q, mem) / math.sqrt(self.n_mem)  # (B, L, 2, T)
         att = att.masked_fill(~mask[:, None, None, :], float("-inf"))
         p_word = F.softmax(self.word_value(mem), dim=-1)                      # (B, T, N_OBJ)
         p_ptr = torch.einsum("blkt,btv->blkv", F.softmax(att, -1), p_word)    # (B, L, 2, N_OBJ)
         p_ptr = F.pad(p_ptr, (0, self.V - N_OBJ))                             # (B, L, 2, V)
-        p_gen = F.softmax(self.gen(s).view(B, L, 2, self.V), dim=-1)
+        p_gen = F.softmax(self.gen(s).view(B, L, self.n_args, self.V), dim=-1)
         g = torch.sigmoid(self.gate(s)).unsqueeze(-1)                         # (B, L, 2, 1)
         return torch.log(g * p_ptr + (1 - g) * p_gen + 1e-9)                  # log-probs (B, L, 2, V)
 
@@ -167,7 +168,7 @@ class Instruct2Act(nn.Module):
 
     def __init__(self, cfg: ParserConfig):
         super().__init__()
-        if cfg.arch not in ARCHS:
+        if cfg.arch not in STEP_ARCHS:
             raise ValueError(f"unknown architecture {cfg.arch!r} (valid: {', '.join(ARCHS)})")
         self.cfg = cfg
         a, n = cfg.arch, cfg.n_lstm
@@ -228,8 +229,87 @@ class Instruct2Act(nn.Module):
         (logits, arg_logp), _ = self(x)
         return F.log_softmax(logits.float(), -1), arg_logp
 
+    def plans(self, x: dict) -> list:
+        """The best valid plan of each instruction (:class:`decode.Decoded`)."""
+        from instruct2act.parser.decode import decode
+
+        act, arg = self.predict(x)
+        return [decode(a, g) for a, g in zip(act.numpy(), arg.numpy())]
+
     def n_params(self) -> int:
         return sum(p.numel() for p in self.parameters())
+
+
+SLOTS = ("o", "c", "d", "t")      # template slots, one head each (plans.md's o, c, d, t)
+N_FRAMES = 3                      # a chain holds at most three templates
+
+
+class Instruct2ActFrames(nn.Module):
+    """Our design, ``i2a_frames``: predict the chain of templates directly, not 27 steps.
+
+    The per-step networks above must find where the second and third templates start
+    (offsets 3, 5, 7, 8 or 9 steps later) from one tiled vector; most of their errors on
+    chains are of that kind. Here three frame queries (one per template of a chain, in
+    execution order) read the instruction's words through a small transformer decoder
+    (self-attention between the frames, so "before you B, A" can put A first; cross-
+    attention to the token memory). Each frame state gives the template type (7 + none)
+    and, through the same pointer-generator as above, its slot values o, c, d, t.
+    The decoder (:func:`decode.decode_frames`) again searches only valid chains.
+    """
+
+    def __init__(self, cfg: ParserConfig):
+        super().__init__()
+        self.cfg = cfg
+        n = 2 * cfg.n_tok
+        self.memory = TokenMemory(cfg)
+        self.sent = nn.Linear(cfg.d, n)
+        self.queries = nn.Parameter(torch.randn(N_FRAMES, n) * 0.02)
+        layer = nn.TransformerDecoderLayer(n, cfg.n_head, dim_feedforward=2 * n, dropout=cfg.dropout,
+                                           batch_first=True, norm_first=True)
+        self.decoder = nn.TransformerDecoder(layer, num_layers=2)
+        self.type_head = nn.Linear(n, len(TASKS) + 1)
+        self.args = ArgumentHeads(cfg, n, n_args=len(SLOTS))
+
+    def forward(self, x: dict, targets: dict | None = None):
+        mask = x["mask"]
+        mem = self.memory(x["tokens"], mask)                                  # (B, T, 256)
+        B = mem.shape[0]
+        q = self.queries.unsqueeze(0).expand(B, -1, -1) + self.sent(x["E"]).unsqueeze(1)  # (B, 3, 256)
+        h = self.decoder(q, mem, memory_key_padding_mask=~mask)               # (B, 3, 256)
+        type_logits = self.type_head(h)                                       # (B, 3, 8)
+        slot_logp = self.args(h, mem, mask)                                   # (B, 3, 4, V)
+        loss = None
+        if targets is not None:
+            ce = F.cross_entropy(type_logits.float().reshape(-1, type_logits.shape[-1]),
+                                 targets["types"].reshape(-1))
+            arg = F.nll_loss(slot_logp.reshape(-1, self.cfg.V), targets["slots"].reshape(-1),
+                             ignore_index=-100)
+            loss = ce + arg
+            self.last_losses = {"ce": float(ce.detach()), "arg": float(arg.detach()), "rec": 0.0}
+        return (type_logits, slot_logp), loss
+
+    @torch.no_grad()
+    def predict(self, x: dict) -> tuple[torch.Tensor, torch.Tensor]:
+        """Log-probabilities: template types (B, 3, 8), slots (B, 3, 4, V)."""
+        self.eval()
+        (logits, slot_logp), _ = self(x)
+        return F.log_softmax(logits.float(), -1), slot_logp
+
+    def plans(self, x: dict) -> list:
+        from instruct2act.parser.decode import decode_frames
+
+        t, s = self.predict(x)
+        return [decode_frames(a, b) for a, b in zip(t.numpy(), s.numpy())]
+
+    def n_params(self) -> int:
+        return sum(p.numel() for p in self.parameters())
+
+
+def build(cfg: ParserConfig) -> nn.Module:
+    """The network of ``cfg.arch``."""
+    if cfg.arch == "i2a_frames":
+        return Instruct2ActFrames(cfg)
+    return Instruct2Act(cfg)
 
 
 def collate(E, tokens: list, idx=None) -> dict:
@@ -250,17 +330,17 @@ def collate(E, tokens: list, idx=None) -> dict:
             "tokens": torch.from_numpy(buf), "mask": torch.from_numpy(mask)}
 
 
-def save_checkpoint(model: Instruct2Act, path, meta: dict) -> None:
+def save_checkpoint(model: nn.Module, path, meta: dict) -> None:
     """Config + fp16 weights + vocabulary + whatever ``meta`` holds (embedder, metrics, seed)."""
     state = {k: v.half() if v.is_floating_point() else v for k, v in model.state_dict().items()}
     torch.save({"config": model.cfg.to_dict(), "state_dict": state, "actions": list(ACTIONS),
                 "values": list(VALUES), "meta": meta}, path)
 
 
-def load_checkpoint(path) -> tuple[Instruct2Act, dict]:
+def load_checkpoint(path) -> tuple[nn.Module, dict]:
     ck = torch.load(path, map_location="cpu", weights_only=True)
     if ck["actions"] != list(ACTIONS) or ck["values"] != list(VALUES):
         raise ValueError(f"{path}: checkpoint vocabulary differs from this grammar; retrain it")
-    model = Instruct2Act(ParserConfig(**ck["config"]))
+    model = build(ParserConfig(**ck["config"]))
     model.load_state_dict({k: v.float() for k, v in ck["state_dict"].items()})
     return model.eval(), ck["meta"]

@@ -13,13 +13,20 @@ from pathlib import Path
 
 import numpy as np
 
-from instruct2act.parser.grammar import ACTIONS, MAX_STEPS, VALUES, parse_step
+from instruct2act.parser.grammar import ACTIONS, DEFAULT_TOOL, MAX_STEPS, TEMPLATES, VALUES, parse_step
 
 HERE = Path(__file__).resolve().parent
 DATA = HERE / "data"
 WEIGHTS = HERE / "weights"
 SPLITS = ("train", "val", "test")
-DEFAULT_ARCHS = ("lstm", "bilstm", "bilstm_mha", "instruct2act", "i2a_grounded")
+DEFAULT_ARCHS = ("i2a_frames_aug", "i2a_frames", "i2a_grounded", "instruct2act", "bilstm_mha", "bilstm", "lstm")
+# The paper's Adam rate for its model and the baselines; our grounded model converges in
+# far fewer epochs at 1e-3 with the same early stopping.
+LR = {"i2a_grounded": 1e-3, "i2a_frames": 1e-3, "i2a_frames_aug": 1e-3}
+# i2a_frames_aug: our frame model trained on the train split plus generated rows of the
+# same material (the generator is cheap; 1,792 sentences are too few to learn to read).
+EXTRA = {"i2a_frames_aug": 12000}
+NETWORK = {"i2a_frames_aug": "i2a_frames"}
 
 
 class DataError(ValueError):
@@ -56,6 +63,22 @@ def targets(rows: list[dict], L: int = MAX_STEPS) -> tuple[np.ndarray, np.ndarra
     return acts, args
 
 
+def frame_targets(rows: list[dict]) -> tuple[np.ndarray, np.ndarray]:
+    """Template ids (N, 3) with "none" padding and slot value ids (N, 3, 4), -100 where unused."""
+    from instruct2act.parser.grammar import TASKS, plan_to_frames
+    from instruct2act.parser.model import N_FRAMES, SLOTS
+
+    types = np.full((len(rows), N_FRAMES), len(TASKS), np.int64)
+    slots = np.full((len(rows), N_FRAMES, len(SLOTS)), -100, np.int64)
+    for i, r in enumerate(rows):
+        for f, fr in enumerate(plan_to_frames(r["plan"])):
+            types[i, f] = TASKS.index(fr.task)
+            for name in TEMPLATES[fr.task][0]:
+                v = fr.args.get(name, DEFAULT_TOOL.get(fr.task, "?") if name == "t" else "?")
+                slots[i, f, SLOTS.index(name)] = VALUES.index(v)
+    return types, slots
+
+
 def embed_splits(embedder, splits: dict[str, list[dict]]) -> dict[str, tuple]:
     from instruct2act.parser.embedder import encode_cached
 
@@ -64,7 +87,8 @@ def embed_splits(embedder, splits: dict[str, list[dict]]) -> dict[str, tuple]:
 
 def fit(arch: str, emb: dict, rows: dict, d: int, seed: int = 0, epochs: int = 300,
         lr: float = 1e-4, batch: int = 64, patience: int = 5, min_delta: float = 1e-6,
-        progress: bool = True, bf16: bool = True, **cfg_kw):
+        progress: bool = True, bf16: bool = True, max_minutes: float | None = None,
+        on_improve=None, **cfg_kw):
     """Train one architecture; returns (model, history, train seconds).
 
     ``bf16``: mixed precision (bf16 matrix products, fp32 weights and losses), about three
@@ -72,16 +96,19 @@ def fit(arch: str, emb: dict, rows: dict, d: int, seed: int = 0, epochs: int = 3
     import torch
     from tqdm import tqdm
 
-    from instruct2act.parser.model import Instruct2Act, ParserConfig, collate
+    from instruct2act.parser.model import ParserConfig, build, collate
 
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
-    model = Instruct2Act(ParserConfig(arch=arch, d=d, **cfg_kw))
+    model = build(ParserConfig(arch=NETWORK.get(arch, arch), d=d, **cfg_kw))
     opt = torch.optim.Adam(model.parameters(), lr=lr)
     sched = torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=0.5, patience=2, min_lr=1e-6)
     (E_tr, T_tr), (E_va, T_va) = emb["train"], emb["val"]
-    ya_tr, yg_tr = targets(rows["train"])
-    ya_va, yg_va = targets(rows["val"])
+    frames = NETWORK.get(arch, arch) == "i2a_frames"
+    make = frame_targets if frames else targets
+    keys = ("types", "slots") if frames else ("actions", "args")
+    ya_tr, yg_tr = make(rows["train"])
+    ya_va, yg_va = make(rows["val"])
     val_batches = [list(range(i, min(i + 256, len(T_va)))) for i in range(0, len(T_va), 256)]
     hist: dict[str, list[float]] = {k: [] for k in ("train", "val", "train_rec", "val_rec", "lr")}
     best, best_state, bad = float("inf"), None, 0
@@ -94,23 +121,23 @@ def fit(arch: str, emb: dict, rows: dict, d: int, seed: int = 0, epochs: int = 3
         for i in range(0, len(perm), batch):
             idx = perm[i:i + batch]
             x = collate(E_tr, T_tr, idx)
-            y = {"actions": torch.from_numpy(ya_tr[idx]), "args": torch.from_numpy(yg_tr[idx])}
+            y = dict(zip(keys, (torch.from_numpy(ya_tr[idx]), torch.from_numpy(yg_tr[idx]))))
             with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
                 _, loss = model(x, y)
             opt.zero_grad()
             loss.backward()
             torch.nn.utils.clip_grad_norm_(model.parameters(), 5.0)
             opt.step()
-            tot += float(loss) * len(idx)
+            tot += loss.item() * len(idx)
             rec += model.last_losses["rec"] * len(idx)
         model.eval()
         vtot = vrec = 0.0
         with torch.no_grad():
             for idx in val_batches:
-                y = {"actions": torch.from_numpy(ya_va[idx]), "args": torch.from_numpy(yg_va[idx])}
+                y = dict(zip(keys, (torch.from_numpy(ya_va[idx]), torch.from_numpy(yg_va[idx]))))
                 with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
                     _, loss = model(collate(E_va, T_va, idx), y)
-                vtot += float(loss) * len(idx)
+                vtot += loss.item() * len(idx)
                 vrec += model.last_losses["rec"] * len(idx)
         tl, vl = tot / len(T_tr), vtot / len(T_va)
         for k, v in zip(hist, (tl, vl, rec / len(T_tr), vrec / len(T_va), opt.param_groups[0]["lr"])):
@@ -120,10 +147,14 @@ def fit(arch: str, emb: dict, rows: dict, d: int, seed: int = 0, epochs: int = 3
         if vl < best - min_delta:
             best, bad = vl, 0
             best_state = {k: v.detach().clone() for k, v in model.state_dict().items()}
+            if on_improve is not None:  # the best weights so far are on disk at every epoch
+                on_improve(model, hist, time.time() - t0)
         else:
             bad += 1
             if bad >= patience:
                 break
+        if max_minutes is not None and time.time() - t0 > 60 * max_minutes:
+            break
     model.load_state_dict(best_state)
     return model.eval(), hist, time.time() - t0
 
@@ -157,7 +188,8 @@ def main(argv: list[str], prog: str) -> int:
                     help="architectures to train (default: all)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--epochs", type=int, default=300, help="most epochs (early stopping ends sooner)")
-    ap.add_argument("--lr", type=float, default=1e-4)
+    ap.add_argument("--lr", type=float, default=None,
+                    help="Adam learning rate (default: the paper's 1e-4; 1e-3 for i2a_grounded)")
     ap.add_argument("--batch", type=int, default=64)
     ap.add_argument("--data", type=Path, default=DATA, help="folder with train/val/test.jsonl")
     ap.add_argument("--embedder", default=None, help="local path or cached name (default all-MiniLM-L6-v2)")
@@ -165,7 +197,12 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--precision", choices=("bf16", "fp32"), default="bf16",
                     help="matrix-product precision during training (weights stay fp32)")
+    ap.add_argument("--max-minutes", type=float, default=None,
+                    help="stop a model's training after this many minutes (best weights kept)")
     ap.add_argument("--limit", type=int, default=None, help="first N rows of train and val (smoke runs)")
+    ap.add_argument("--extra", type=int, default=None,
+                    help="generated training rows added to the train split (default: 12000 for "
+                         "i2a_frames_aug, none for the others)")
     ap.add_argument("--no-progress", action="store_true")
     args = ap.parse_args(argv)
     if args.epochs < 1:
@@ -180,22 +217,49 @@ def main(argv: list[str], prog: str) -> int:
     rows = {k: load_jsonl(args.data / f"{k}.jsonl")[:args.limit] for k in ("train", "val")}
     embedder = Embedder(args.embedder)
     emb = embed_splits(embedder, rows)
+    extra_n = max([args.extra if args.extra is not None else EXTRA.get(a, 0) for a in args.arch])
+    if extra_n:
+        from instruct2act.parser.data.generate import generate_extra
+        from instruct2act.parser.embedder import encode_cached
+
+        extra_rows = generate_extra(extra_n, seed=args.seed)
+        extra_emb = encode_cached(embedder, [r["instruction"] for r in extra_rows], tag="extra")
     args.out.mkdir(parents=True, exist_ok=True)
     log_path = args.out / "train_log.json"
     log = json.loads(log_path.read_text()) if log_path.exists() else {}
-    hists = {}
     for arch in args.arch:
-        model, hist, secs = fit(arch, emb, rows, embedder.dim, seed=args.seed, epochs=args.epochs,
-                                lr=args.lr, batch=args.batch, progress=not args.no_progress,
+        lr = args.lr or LR.get(arch, 1e-4)
+        n_extra = args.extra if args.extra is not None else EXTRA.get(arch, 0)
+        a_rows, a_emb = rows, emb
+        if n_extra:  # the split's train rows plus generated rows of the same (non-test) material
+            a_rows = {**rows, "train": rows["train"] + extra_rows[:n_extra]}
+            a_emb = {**emb, "train": (np.concatenate([emb["train"][0], extra_emb[0][:n_extra]]),
+                                      emb["train"][1] + extra_emb[1][:n_extra])}
+        def save_partial(m, h, secs, arch=arch, lr=lr, n_extra=n_extra):
+            save_checkpoint(m, args.out / f"{arch}.pt", {
+                "embedder": embedder.name, "seed": args.seed, "epochs_run": len(h["train"]),
+                "train_s": round(secs, 1), "best_val_loss": min(h["val"]), "lr": lr, "partial": True,
+                "n_extra": n_extra})
+
+        model, hist, secs = fit(arch, a_emb, a_rows, embedder.dim, max_minutes=args.max_minutes,
+                                on_improve=save_partial, seed=args.seed, epochs=args.epochs,
+                                lr=lr, batch=args.batch, progress=not args.no_progress,
                                 bf16=args.precision == "bf16")
-        meta = {"embedder": embedder.name, "seed": args.seed, "epochs_run": len(hist["train"]),
-                "train_s": round(secs, 1), "best_val_loss": min(hist["val"]), "lr": args.lr,
-                "batch": args.batch, "precision": args.precision, "n_train": len(rows["train"])}
+        from instruct2act.parser.bench import evaluate, metrics
+
+        val = metrics([r["plan"] for r in rows["val"]], evaluate(model, emb["val"], rows["val"]))
+        meta = {"embedder": embedder.name, "val_exact_plan_accuracy": round(val["exact_plan_accuracy"], 4), "seed": args.seed, "epochs_run": len(hist["train"]),
+                "train_s": round(secs, 1), "best_val_loss": min(hist["val"]), "lr": lr,
+                "batch": args.batch, "precision": args.precision, "n_train": len(a_rows["train"]), "n_extra": n_extra}
         save_checkpoint(model, args.out / f"{arch}.pt", meta)
         log[arch] = {**meta, "params": model.n_params(), "history": hist}
-        hists[arch] = hist
-        print(f"{arch}: {meta['epochs_run']} epochs, {secs:.0f} s, best val loss {meta['best_val_loss']:.4f},"
+        log_path.write_text(json.dumps(log, indent=1))
+        print(f"{arch}: {meta['epochs_run']} epochs, {secs:.0f} s, best val loss {meta['best_val_loss']:.4f}, "
+              f"val exact {val['exact_plan_accuracy']:.3f},"
               f" {model.n_params() / 1e6:.2f} M params -> {args.out / (arch + '.pt')}")
-    log_path.write_text(json.dumps(log, indent=1))
+    # the default model of `instruct2act parse`: the best on the validation split (never the test or dev set)
+    best = max(log, key=lambda k: log[k].get("val_exact_plan_accuracy", 0.0))
+    (args.out / "DEFAULT").write_text(best + "\n")
+    print(f"default model: {best} (validation exact-plan accuracy {log[best]['val_exact_plan_accuracy']:.3f})")
     plot_losses({k: v["history"] for k, v in log.items()}, args.out / "loss_curves.png")
     return 0

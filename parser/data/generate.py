@@ -690,6 +690,22 @@ def generate(seed: int = 0) -> dict[str, list[dict]]:
     return splits
 
 
+def generate_extra(n: int, seed: int = 0) -> list[dict]:
+    """``n`` further training rows from the development material only (never the test
+    split's held-out items), none equal to a row of the three splits."""
+    seen = {re.sub(r"[^a-z ]", "", r["instruction"].lower()) for rows in generate(seed).values() for r in rows}
+    ctx = Ctx(random.Random(seed + 1000), False)
+    out: list[dict] = []
+    while len(out) < n:
+        row = sample(ctx)
+        key = re.sub(r"[^a-z ]", "", row["instruction"].lower())
+        if key not in seen:
+            seen.add(key)
+            row["id"], row["split"] = f"extra{len(out):05d}", "extra"
+            out.append(row)
+    return out
+
+
 def write(splits: dict[str, list[dict]], out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     keys = ("id", "split", "category", "family", "instruction", "plan", "unsupported")

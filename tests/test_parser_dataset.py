@@ -1,0 +1,86 @@
+"""The generated instruction dataset: sizes, determinism, held-out test, coverage of the spec."""
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+from instruct2act.parser.data import generate as gen
+from instruct2act.parser.grammar import validate_plan
+
+DATA = Path(gen.__file__).resolve().parent
+DEV = Path(__file__).resolve().parents[2] / "shared" / "data" / "parser_dev.jsonl"
+
+
+def _load(name):
+    return [json.loads(line) for line in (DATA / f"{name}.jsonl").read_text().splitlines()]
+
+
+@pytest.fixture(scope="module")
+def splits():
+    return {k: _load(k) for k in ("train", "val", "test")}
+
+
+def _key(text):
+    return re.sub(r"[^a-z ]", "", text.lower())
+
+
+def test_sizes_are_the_papers(splits):
+    assert {k: len(v) for k, v in splits.items()} == {"train": 1792, "val": 448, "test": 570}
+
+
+def test_shipped_files_are_what_the_seed_generates(splits):
+    fresh = gen.generate(seed=0)
+    for k in splits:
+        assert [r["instruction"] for r in fresh[k]] == [r["instruction"] for r in splits[k]]
+        assert [r["plan"] for r in fresh[k]] == [r["plan"] for r in splits[k]]
+
+
+def test_every_plan_is_valid_and_no_sentence_repeats(splits):
+    seen = set()
+    for rows in splits.values():
+        for r in rows:
+            validate_plan(r["plan"], r["unsupported"])
+            assert r["unsupported"] == (r["plan"] == [])
+            k = _key(r["instruction"])
+            assert k not in seen
+            seen.add(k)
+
+
+def test_categories_cover_the_brief(splits):
+    cats = {r["category"] for r in splits["train"]}
+    assert cats == {"pick_up", "pick_place", "pour", "pour_put", "stir", "clean", "give", "chain2",
+                    "chain3", "missing", "unsupported"}
+    for rows in splits.values():
+        assert sum(r["unsupported"] for r in rows) / len(rows) > 0.05
+        assert any("?" in " ".join(r["plan"]) for r in rows)
+
+
+def test_spec_synonyms_are_in_training(splits):
+    text = " ".join(r["instruction"].lower() for r in splits["train"])
+    for word in ["water bottle", "flask", "tumbler", "beaker", "drinking glass", "cup of tea",
+                 "coffee cup", "soup bowl", "teaspoon", "tablespoon", "cloth", "rag", "dishcloth",
+                 "scrubber", "crate", "container", "bin", "saucer", "tin", "soda can", "coke can",
+                 "pen", "sharpie", "felt-tip", "the patient", "the nurse", "the doctor"]:
+        assert word in text, word
+
+
+def test_test_split_holds_out_phrasings(splits):
+    held = [n for fams in gen.FAMILIES.values() for n, h, _ in fams if h]
+    held += [c[0] for c in gen.CONNECTIVES + gen.CONNECT3 if c[1]]
+    train_fams = set()
+    for r in splits["train"] + splits["val"]:
+        train_fams |= set(re.split(r"[|/+]", r["family"]))
+    assert not train_fams & set(held)
+    test_fams = set()
+    for r in splits["test"]:
+        test_fams |= set(re.split(r"[|/+]", r["family"]))
+    assert len(test_fams & set(held)) >= 0.8 * len(held)
+
+
+def test_dev_set_sentences_are_not_in_the_data(splits):
+    dev = {_key(json.loads(line)["instruction"]) for line in DEV.read_text().splitlines() if line.strip()}
+    ours = {_key(r["instruction"]) for rows in splits.values() for r in rows}
+    # a terse command can coincide by chance ("grab the teaspoon"); nothing longer may
+    same = dev & ours
+    assert len(same) <= 2 and all(len(s.split()) <= 4 for s in same), same
