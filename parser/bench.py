@@ -20,17 +20,24 @@ import numpy as np
 
 from instruct2act.parser.train import DATA, WEIGHTS, load_jsonl
 
-DEV = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "parser_dev.jsonl"
+# The outside dev set: the workplace's shared copy beside the checkout, else the verbatim
+# copy in tests/data (so any checkout has it).
+_REPO = Path(__file__).resolve().parents[1]
+DEV_CANDIDATES = (_REPO.parent / "shared" / "data" / "parser_dev.jsonl",
+                  _REPO / "tests" / "data" / "parser_dev.jsonl")
 LABELS = ("reach", "grasp", "lift", "move", "tilt", "place", "release", "give", "wipe", "stir",
           "retract", "none")
 
 
-def _dev_default() -> Path:
-    for p in (DEV, Path.cwd().parent / "shared" / "data" / "parser_dev.jsonl",
-              Path("/work/shared/data/parser_dev.jsonl")):
+def dev_set_path() -> Path:
+    """The outside development set (``$I2A_DEV_SET`` overrides)."""
+    import os
+    if os.environ.get("I2A_DEV_SET"):
+        return Path(os.environ["I2A_DEV_SET"])
+    for p in DEV_CANDIDATES:
         if p.exists():
             return p
-    return DEV
+    return DEV_CANDIDATES[-1]
 
 
 def aligned(gold: list[str], pred: list[str]) -> tuple[list[str], list[str], list[str], list[str]]:
@@ -158,7 +165,7 @@ def main(argv: list[str], prog: str) -> int:
     names = args.models or sorted(p.stem for p in args.weights.glob("*.pt"))
     if not names:
         raise InputError(f"no trained models in {args.weights} (train them: instruct2act train parser)")
-    dev = args.dev or _dev_default()
+    dev = args.dev or dev_set_path()
     sets = {"test": load_jsonl(args.data / "test.jsonl"), "dev": load_jsonl(dev)}
     if args.limit:
         sets = {k: v[:args.limit] for k, v in sets.items()}

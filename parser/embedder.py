@@ -176,23 +176,31 @@ class Embedder:
         out = self.model(**batch).last_hidden_state
         return out, self.model.get_input_embeddings()(batch["input_ids"]), batch["attention_mask"]
 
-    def encode(self, texts: list[str], batch_size: int = 64) -> tuple[np.ndarray, list[np.ndarray]]:
+    def encode(self, texts: list[str], batch_size: int = 64,
+               progress: bool = False) -> tuple[np.ndarray, list[np.ndarray]]:
         """Sentence embeddings ``(N, d)`` and token features, one ``(T_i, 2d)`` array per text."""
         import torch
+        from tqdm import tqdm
 
-        sents, toks = [], []
+        # batches of similar length: padding to a batch's longest text is most of the cost
+        order = sorted(range(len(texts)), key=lambda i: len(texts[i]))
+        sents: list = [None] * len(texts)
+        toks: list = [None] * len(texts)
+        bar = tqdm(total=len(texts), desc="embed", unit="text", disable=not progress, leave=False)
         with torch.inference_mode():
             for i in range(0, len(texts), batch_size):
-                out, static, attn = self._forward(texts[i:i + batch_size])  # (B, T, d) each
-                batch = {"attention_mask": attn}
-                m = batch["attention_mask"].unsqueeze(-1).float()
-                e = (out * m).sum(1) / m.sum(1).clamp(min=1.0)
-                sents.append(torch.nn.functional.normalize(e, dim=-1).numpy())
+                idx = order[i:i + batch_size]
+                out, static, attn = self._forward([texts[k] for k in idx])  # (B, T, d) each
+                m = attn.unsqueeze(-1).float()
+                e = torch.nn.functional.normalize((out * m).sum(1) / m.sum(1).clamp(min=1.0), dim=-1)
                 # static: which word piece, before context
                 feats = torch.cat([out, static], -1).numpy()
-                for j, n in enumerate(batch["attention_mask"].sum(1).tolist()):
-                    toks.append(feats[j, :n].astype(np.float16))
-        return (np.concatenate(sents).astype(np.float32) if sents else np.zeros((0, self.dim), np.float32),
+                for j, (k, n) in enumerate(zip(idx, attn.sum(1).tolist())):
+                    sents[k] = e[j].numpy()
+                    toks[k] = feats[j, :n].astype(np.float16)
+                bar.update(len(idx))
+        bar.close()
+        return (np.stack(sents).astype(np.float32) if texts else np.zeros((0, self.dim), np.float32),
                 toks)
 
 
@@ -212,7 +220,7 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "") -> tuple[
         flat = z["tokens"]
         offs = np.concatenate([[0], np.cumsum(lens)])
         return z["sentences"], [flat[offs[i]:offs[i + 1]] for i in range(len(lens))]
-    sents, toks = embedder.encode(texts)
+    sents, toks = embedder.encode(texts, progress=len(texts) > 2000)
     f.parent.mkdir(parents=True, exist_ok=True)
     tmp = f.with_suffix(".tmp.npz")
     np.savez(tmp, sentences=sents, tokens=np.concatenate(toks) if toks else np.zeros((0, 2 * embedder.dim)),

@@ -25,8 +25,11 @@ DEFAULT_ARCHS = ("i2a_frames_aug", "i2a_frames", "i2a_grounded", "instruct2act",
 LR = {"i2a_grounded": 1e-3, "i2a_frames": 1e-3, "i2a_frames_aug": 1e-3}
 # i2a_frames_aug: our frame model trained on the train split plus generated rows of the
 # same material (the generator is cheap; 1,792 sentences are too few to learn to read).
-EXTRA = {"i2a_frames_aug": 12000}
+EXTRA = {"i2a_frames_aug": 24000}
 NETWORK = {"i2a_frames_aug": "i2a_frames"}
+# length-bucketed batches for the large generated set (the others keep plain shuffled
+# batches, as their shipped weights were trained)
+BUCKET = {"i2a_frames_aug"}
 
 
 class DataError(ValueError):
@@ -85,14 +88,31 @@ def embed_splits(embedder, splits: dict[str, list[dict]]) -> dict[str, tuple]:
     return {k: encode_cached(embedder, [r["instruction"] for r in rows], tag=k) for k, rows in splits.items()}
 
 
+def _batches(rng: np.random.Generator, lengths: np.ndarray, batch: int, bucket: bool) -> list[np.ndarray]:
+    """One epoch's batches in random order. ``bucket``: rows sorted by length inside random
+    pools of 32 batches, so a batch pads little (long generated chains otherwise triple the
+    work of the token-attention models) while every epoch still mixes differently."""
+    perm = rng.permutation(len(lengths))
+    if not bucket:
+        return [perm[i:i + batch] for i in range(0, len(perm), batch)]
+    pool = 32 * batch
+    out = []
+    for i in range(0, len(perm), pool):
+        chunk = perm[i:i + pool]
+        chunk = chunk[np.argsort(lengths[chunk], kind="stable")]
+        out += [chunk[j:j + batch] for j in range(0, len(chunk), batch)]
+    return [out[k] for k in rng.permutation(len(out))]
+
+
 def fit(arch: str, emb: dict, rows: dict, d: int, seed: int = 0, epochs: int = 300,
         lr: float = 1e-4, batch: int = 64, patience: int = 5, min_delta: float = 1e-6,
         progress: bool = True, bf16: bool = True, max_minutes: float | None = None,
-        on_improve=None, **cfg_kw):
+        on_improve=None, bucket: bool = False, **cfg_kw):
     """Train one architecture; returns (model, history, train seconds).
 
     ``bf16``: mixed precision (bf16 matrix products, fp32 weights and losses), about three
-    times faster on CPUs with AMX / AVX-512 bf16."""
+    times faster on CPUs with AMX / AVX-512 bf16. ``bucket``: batches of similar length
+    (see ``_batches``)."""
     import torch
     from tqdm import tqdm
 
@@ -104,6 +124,7 @@ def fit(arch: str, emb: dict, rows: dict, d: int, seed: int = 0, epochs: int = 3
     opt = torch.optim.Adam(model.parameters(), lr=lr)
     sched = torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=0.5, patience=2, min_lr=1e-6)
     (E_tr, T_tr), (E_va, T_va) = emb["train"], emb["val"]
+    lengths = np.array([len(t) for t in T_tr])
     frames = NETWORK.get(arch, arch) == "i2a_frames"
     make = frame_targets if frames else targets
     keys = ("types", "slots") if frames else ("actions", "args")
@@ -116,10 +137,8 @@ def fit(arch: str, emb: dict, rows: dict, d: int, seed: int = 0, epochs: int = 3
     bar = tqdm(range(epochs), desc=f"train {arch}", disable=not progress, leave=True)
     for _ in bar:
         model.train()
-        perm = rng.permutation(len(T_tr))
         tot = rec = 0.0
-        for i in range(0, len(perm), batch):
-            idx = perm[i:i + batch]
+        for idx in _batches(rng, lengths, batch, bucket):
             x = collate(E_tr, T_tr, idx)
             y = dict(zip(keys, (torch.from_numpy(ya_tr[idx]), torch.from_numpy(yg_tr[idx]))))
             with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
@@ -201,7 +220,7 @@ def main(argv: list[str], prog: str) -> int:
                     help="stop a model's training after this many minutes (best weights kept)")
     ap.add_argument("--limit", type=int, default=None, help="first N rows of train and val (smoke runs)")
     ap.add_argument("--extra", type=int, default=None,
-                    help="generated training rows added to the train split (default: 12000 for "
+                    help="generated training rows added to the train split (default: 24000 for "
                          "i2a_frames_aug, none for the others)")
     ap.add_argument("--no-progress", action="store_true")
     args = ap.parse_args(argv)
@@ -244,13 +263,14 @@ def main(argv: list[str], prog: str) -> int:
         model, hist, secs = fit(arch, a_emb, a_rows, embedder.dim, max_minutes=args.max_minutes,
                                 on_improve=save_partial, seed=args.seed, epochs=args.epochs,
                                 lr=lr, batch=args.batch, progress=not args.no_progress,
-                                bf16=args.precision == "bf16")
+                                bf16=args.precision == "bf16", bucket=arch in BUCKET)
         from instruct2act.parser.bench import evaluate, metrics
 
         val = metrics([r["plan"] for r in rows["val"]], evaluate(model, emb["val"], rows["val"]))
         meta = {"embedder": embedder.name, "val_exact_plan_accuracy": round(val["exact_plan_accuracy"], 4), "seed": args.seed, "epochs_run": len(hist["train"]),
                 "train_s": round(secs, 1), "best_val_loss": min(hist["val"]), "lr": lr,
-                "batch": args.batch, "precision": args.precision, "n_train": len(a_rows["train"]), "n_extra": n_extra}
+                "batch": args.batch, "precision": args.precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
+                "bucketed": arch in BUCKET, "threads": args.threads}
         save_checkpoint(model, args.out / f"{arch}.pt", meta)
         log[arch] = {**meta, "params": model.n_params(), "history": hist}
         log_path.write_text(json.dumps(log, indent=1))

@@ -5,11 +5,12 @@ from pathlib import Path
 
 import pytest
 
+from instruct2act.parser.bench import dev_set_path
 from instruct2act.parser.data import generate as gen
 from instruct2act.parser.grammar import validate_plan
 
 DATA = Path(gen.__file__).resolve().parent
-DEV = Path(__file__).resolve().parents[2] / "shared" / "data" / "parser_dev.jsonl"
+DEV = dev_set_path()
 
 
 def _load(name):

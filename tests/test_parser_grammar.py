@@ -1,13 +1,13 @@
 """The sub-action grammar: templates, plan strings, chain rules, sensible arguments."""
 import json
-from pathlib import Path
 
 import pytest
 
+from instruct2act.parser.bench import dev_set_path
 from instruct2act.parser.grammar import (Frame, PlanError, chain_steps, parse_step, skeletons,
                                          validate_plan)
 
-DEV = Path(__file__).resolve().parents[2] / "shared" / "data" / "parser_dev.jsonl"
+DEV = dev_set_path()
 
 
 def test_pick_and_place_template_matches_the_spec():

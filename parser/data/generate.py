@@ -72,6 +72,7 @@ class Ctx:
     rng: random.Random
     test: bool
     held: bool = False  # set when a held-out item was used in the current sentence
+    broad: bool = False  # also draw the broader training material (extra rows only)
 
     def pick(self, train: list, test: list | None = None):
         if not (self.test and test):
@@ -102,15 +103,15 @@ def mention(ctx: Ctx, obj: str, bare: bool = False, det: bool = True) -> str:
         return noun
     words = []
     if r.random() < 0.3 and " " not in noun:
-        words.append(ctx.pick(ADJ, TEST_ADJ))
+        words.append(ctx.pick(broad(ctx, ADJ, ADJ_B), TEST_ADJ))
     np_ = " ".join(words + [noun])
     u = r.random()
     if u < 0.12:
         other = r.choice([o for o in NOUNS if o != obj])
-        np_ += " " + ctx.pick(RELPOS, TEST_RELPOS).format(x=r.choice(NOUNS[other][:2]))
+        np_ += " " + ctx.pick(broad(ctx, RELPOS, RELPOS_B), TEST_RELPOS).format(x=r.choice(NOUNS[other][:2]))
     elif u < 0.25:
-        np_ += " " + ctx.pick(PLACES, TEST_PLACES)
-    if not det:
+        np_ += " " + ctx.pick(broad(ctx, PLACES, PLACES_B), TEST_PLACES)
+    if not det or (ctx.broad and r.random() < 0.08):  # terse speech drops the article
         return np_
     d = r.random()
     if d < 0.1:
@@ -123,7 +124,7 @@ def mention(ctx: Ctx, obj: str, bare: bool = False, det: bool = True) -> str:
 
 
 def person(ctx: Ctx) -> str:
-    return ctx.pick(PERSON, TEST_PERSON)
+    return ctx.pick(broad(ctx, PERSON, PERSON_B), TEST_PERSON)
 
 
 def surface(ctx: Ctx) -> str:
@@ -175,7 +176,7 @@ def conj(text: str, form: str) -> str:
         v = m.group(1)
         if form == "imp":
             return v
-        ing, pp = IRREGULAR[v]
+        ing, pp = IRREGULAR[v] if v in IRREGULAR else IRREGULAR_B[v]
         return ing if form == "ger" else pp
     return re.sub(r"<(\w+)>", sub, text)
 
@@ -352,6 +353,177 @@ NOISE = ["asdf qwer", "blah blah blah", "hmm", "hello", "thanks", "yes", "no", "
 TEST_NOISE = ["zzz", "testing one two", "hi there", "sorry", "whatever"]
 
 
+# ---------------------------------------------------------------- broader training material
+# Used only by generate_extra (ctx.broad): more phrasings, connective orders, wrappers and
+# noise from the development side. Nothing here is one of the test split's held-out items,
+# and the three shipped splits are unchanged (their random streams never read these lists).
+IRREGULAR_B = {"position": ("positioning", "positioned"), "park": ("parking", "parked"),
+               "send": ("sending", "sent"), "transport": ("transporting", "transported"),
+               "deposit": ("depositing", "deposited"), "remove": ("removing", "removed"),
+               "clear": ("clearing", "cleared"), "combine": ("combining", "combined"),
+               "snatch": ("snatching", "snatched"), "bring_": ("bringing", "brought"),
+               "finish": ("finishing", "finished"), "start": ("starting", "started"),
+               "go": ("going", "gone"), "do": ("doing", "done"), "throw": ("throwing", "thrown")}
+FAMILIES_B: dict[str, list[tuple[str, bool, list[str]]]] = {
+    "pick_up": [
+        ("pickup_b", False, ["<lift> up {o}", "<pick> {o} off the table", "<raise> {o} up",
+                             "<snatch> {o}", "<get> {o} off the table", "<take> {o} up",
+                             "<pick> up {o} and <hold> it up"]),
+        ("pickup_terse", False, ["{o} up", "up with {o}", "{o}, pick up"]),
+        ("pickup_want", False, ["i want you to pick up {o}", "{o} needs picking up",
+                                "<lift> {o} so i can see it"]),
+    ],
+    "pick_place": [
+        ("put_b", False, ["<position> {o} {in_d}", "<park> {o} {in_d}", "<pop> {o} {in_d}",
+                          "<put> {o} away {in_d}", "<get> {o} {in_d}", "<deposit> {o} {in_d}",
+                          "<chuck> {o} {in_d}", "<load> {o} {in_d}"]),
+        ("move_b", False, ["<bring> {o} to {d}", "<bring> {o} over to {d}", "<transport> {o} to {d}",
+                           "<move> {o} across to {d}", "<take> {o} and <move> it to {d}"]),
+        ("front_b", False, ["{in_d}, <put> {o}", "{in_d} <place> {o}", "{in_d} is where {o} goes"]),
+        ("terse_b", False, ["{o} {in_d}", "{o} to {d}", "{o} -> {d}", "{o} onto {d}"]),
+        ("want_b", False, ["make sure {o} ends up {in_d}", "{o} has to go {in_d}",
+                           "can {o} go {in_d}", "{o} would be better {in_d}"]),
+    ],
+    "pour": [
+        ("pour_b", False, ["<pour> {liq} from {o} into {c}", "<pour> some {liq} out of {o} into {c}",
+                           "<fill> {c} from {o}", "<fill> {c} using {o}", "<pour> {c} some {liq}",
+                           "<put> some {liq} in {c}", "<get> some {liq} into {c}",
+                           "<pour> out {o} into {c}", "<empty> the {liq} into {c}"]),
+        ("pour_want", False, ["{c} needs filling", "i'd like some {liq} in {c}", "{c} should be full",
+                              "<give> {c} some {liq}"]),
+    ],
+    "stir": [
+        ("stir_b", False, ["<stir> {c} around", "<stir> round {c}",
+                           "<mix> {c} up with {t}", "<mix> {c} well", "<give> {c} a mix",
+                           "<combine> the {cont} in {c}", "<stir> the {cont} in {c} thoroughly",
+                           "<give> the {cont} a stir", "<stir> {c} up"]),
+        ("stir_terse", False, ["{c} needs stirring", "{c}, stir", "stir {c} pls"]),
+    ],
+    "clean": [
+        ("clean_b", False, ["<wipe> off {s}", "<wipe> {s} clean", "<clean> {s} down", "<wipe> over {s}",
+                            "<get> {s} clean", "<remove> the crumbs from {s}", "<wipe> the spill off {s}",
+                            "<clear> the mess off {s}",
+                            "<run> {t} over {s}", "<wipe> the dirt off {s} with {t}"]),
+        ("clean_want", False, ["{s} is dirty", "{s} needs a wipe", "{s} needs cleaning"]),
+    ],
+    "give": [
+        ("give_b", False, ["<give> over {o}", "<hand> {o} back to {p}", "<bring> {o} back to {p}",
+                           "<bring> {o} my way", "<send> {o} over to {p}", "<pass> {o} across to {p}",
+                           "<hand> across {o}", "<take> {o} over to {p}"]),
+        ("want_b", False, ["i'd like {o}", "could i get {o}", "i could use {o}", "{o} for {p}",
+                           "{o} please", "{o} to me", "got {o}? pass it here"]),
+    ],
+}
+PUT_AFTER_B = [("put_b", False, ["<pop> {o2} {in_d}", "<position> {o2} {in_d}", "<get> {o2} {in_d}",
+                                 "<move> {o2} {in_d}"])]
+PUT_LINK_B = [", after which ", " and once that's finished ", ", and then ", " then after that ",
+              " and straight after ", ". then "]
+CONNECTIVES_B = [
+    ("afterthen_b", False, "{A}, and then {B}", False), ("thenafter_b", False, "{A}, then after that {B}", False),
+    ("afterwhich_b", False, "{A}, after which {B}", False), ("subseq_b", False, "{A}, subsequently {B}", False),
+    ("assoon_b", False, "as soon as you've {A:perf}, {B}", False),
+    ("assoonrev_b", False, "{B} as soon as you've {A:perf}", True),
+    ("afterrev_b", False, "{B} after {A:ger}", True), ("havingdone_b", False, "having {A:perf}, {B}", False),
+    ("whenyouverev_b", False, "{B} when you've {A:perf}", True),
+    ("firstrev_b", False, "{B}, but {A} first", True), ("actually_b", False, "{B}. oh, and {A} first", True),
+    ("beforeyourev_b", False, "before you {B}, make sure you {A}", True),
+    ("startby_b", False, "start by {A:ger}, then {B}", False), ("finish_b", False, "{A} and finish by {B:ger}", False),
+    ("sentences_b", False, "{A}. {B}", False), ("comma_b", False, "{A}, {B}", False),
+    ("andthenuh_b", False, "{A} and uh then {B}", False), ("aswell_b", False, "{A} as well as {B:ger}", False),
+    ("first2_b", False, "first {A} and then {B}", False), ("step_b", False, "step one {A}, step two {B}", False),
+    ("later_b", False, "{A} and later {B}", False), ("plus_b", False, "{A}, plus {B}", False),
+]
+CONNECT3_B = [
+    ("comma3_b", False, "{A}, {B}, then {C}", (0, 1, 2)), ("sent3_b", False, "{A}. {B}. {C}", (0, 1, 2)),
+    ("ordinal3_b", False, "first {A}, second {B}, third {C}", (0, 1, 2)),
+    ("startfinish3_b", False, "start by {A:ger}, then {B}, and finish by {C:ger}", (0, 1, 2)),
+    ("andthen3_b", False, "{A} and then {B} and then {C}", (0, 1, 2)),
+    ("afterwhich3_b", False, "{A}, after which {B}, and then {C}", (0, 1, 2)),
+    ("finally3_b", False, "{A}, then {B}, finally {C}", (0, 1, 2)),
+    ("assoon3_b", False, "as soon as you've {A:perf}, {B} and then {C}", (0, 1, 2)),
+    ("rev3_b", False, "{C}, but first {A} and then {B}", (0, 1, 2)),
+    ("rev3b_b", False, "{B} and {C}, but {A} first", (0, 1, 2)),
+    ("after3_b", False, "after {A:ger}, {B}, then {C}", (0, 1, 2)),
+    ("mixed3_b", False, "{A}, and after that {B}. then {C}", (0, 1, 2)),
+]
+POLITE_PRE_B = ["would you be so kind as to ", "i'd appreciate it if you could ", "could you possibly ",
+                "any chance you could ", "please could you ", "can i ask you to ", "would you please ",
+                "if it's not too much trouble, ", "i'd love it if you could ", "you should ",
+                "you need to ", "time to ", "i would like you to ", "it would be great if you could ",
+                "do you think you could ", "i'd be grateful if you could ", "can you go ahead and ",
+                "robot please ", "ok robot, ", "hey there, could you ", "please, ", "pls ", "plz ",
+                "can u ", "could u ", "i want you to ", "help me out and ", "your next job: ",
+                "try to ", "see if you can "]
+POLITE_GER_B = ["would you mind ", "do you mind ", "how about ", "what about ", "could you try ",
+                "i'd appreciate you ", "start "]
+POLITE_POST_B = [" if possible", " if you can", " quickly", " please and thank you", " ok?", " thx",
+                 " pls", " no hurry", " real quick", " many thanks", " thanks so much", " yeah",
+                 " for me thanks", " okay", " please robot", " if that's ok", " carefully",
+                 " gently", " thanks robot"]
+RAMBLE_B = ["right then, ", "okay here's the thing, ", "so um yeah, ", "oh and, ", "one more thing, ",
+            "while i'm thinking of it, ", "the kitchen is a mess so ", "my hands are full, so ",
+            "since you're there, ", "if you're not busy, ", "er, ", "well, ", "anyway, ", "look, ",
+            "hey, ", "excuse me, ", "ok robot listen, ", "alright alright, ", "so, uh, ",
+            "i'm about to sit down and ", "we have guests coming so ", "hmm, let me think... ",
+            "erm so what i need is, ", "oh dear, ", "good, now ", "okay, "]
+TAIL_B = [", i think", " or whatever", ", ok", " if that's alright", ", you're a star", " before i forget",
+          " and that's it", ", that's all", " i guess", ", thanks in advance", ", please and thanks"]
+ADJ_B = ["wooden", "tiny", "huge", "dark", "light", "round", "square", "paper", "cold", "hot", "full",
+         "half-empty", "favourite", "usual", "spare", "dirty old", "nice", "glossy", "matte", "grubby"]
+PLACES_B = ["by the door", "near the oven", "next to the fridge", "in the corner", "at the front",
+            "furthest from you", "on the far left", "to your right", "to your left", "right in front",
+            "at the end of the table", "that i left out", "you just used", "from earlier",
+            "that's empty", "with the label", "with the handle"]
+RELPOS_B = ["in front of the {x}", "close to the {x}", "opposite the {x}", "under the {x}",
+            "that's next to the {x}", "which is by the {x}"]
+PERSON_B = ["my wife", "my husband", "the kid", "grandma", "grandad", "the man", "the woman",
+            "my son", "my daughter", "the carer", "mum", "dad", "the chef", "the boss", "sam"]
+OOD_B = ["clean the window", "wash my hair", "order a pizza", "fold the laundry", "open the fridge",
+         "boil the kettle", "close the door", "turn up the heating", "check the oven",
+         "water the garden", "cut the bread", "knit a scarf", "do my homework", "what's two plus two",
+         "who are you", "play chess with me", "take a photo", "turn the page", "open the tin",
+         "screw the lid on the bottle", "stack the plates", "drink the water", "smell the apple",
+         "flip the pancake", "light a candle", "answer the phone", "wash the apple",
+         "scratch my back", "hang up my coat", "peel the orange", "sharpen the pencil",
+         "lift the table", "move the fridge", "wash the tray", "clean the box", "wipe the mug",
+         "open the can", "throw the apple at me", "bite the apple", "dry the glass",
+         "how tall are you", "tell me about yourself", "sit down", "go to sleep", "shut down",
+         "fill in the form", "call an ambulance", "turn off the lights", "change the channel",
+         "what should i cook", "is it raining", "print the document", "buy some milk"]
+FOREIGN_B = ["pon el vaso en la bandeja", "prends la tasse s'il te plaît", "nimm den apfel",
+             "sposta la scatola", "pega o copo", "mescola il tè", "rühr den tee um",
+             "essuie la table", "dame la manzana", "geef me de lepel", "杯子给我", "りんごを取って",
+             "дай мне ложку", "podaj mi kubek"]
+NOISE_B = ["ok thanks", "wait", "sorry what", "bye", "ummm", "nevermind", "is it working", "robot",
+           "hey", "huh", "great", "cool", "fine", "done", "uh huh", "what was that", "good job"]
+FILLERS = ["um", "uh", "er", "like", "you know", "erm", "i mean"]
+STT = {"two": "to", "tray": "trey", "mug": "mag", "cup": "cop", "the": "a", "bowl": "bowel",
+       "spoon": "spun", "plate": "plait", "put": "but", "glass": "class",
+       "marker": "marcher", "sponge": "spunge", "into": "in to", "onto": "on to", "box": "bocks"}
+
+
+def broad(ctx: Ctx, items: list, extra: list) -> list:
+    """``items``, plus the broader training material when the context draws extra rows."""
+    return items + extra if ctx.broad else items
+
+
+def speech_noise(r: random.Random, text: str) -> str:
+    """Speech-to-text artefacts: fillers, a repeated word, a mis-heard word."""
+    words = text.split(" ")
+    u = r.random()
+    if u < 0.4 and len(words) > 2:
+        words.insert(r.randrange(1, len(words)), r.choice(FILLERS))
+    elif u < 0.6:
+        i = r.randrange(len(words))
+        words.insert(i, words[i])
+    elif u < 0.85:
+        idx = [i for i, w in enumerate(words) if w in STT]
+        if idx:
+            i = r.choice(idx)
+            words[i] = STT[words[i]]
+    return " ".join(words)
+
+
 # ---------------------------------------------------------------- frames with text
 def rand_frame(ctx: Ctx, task: str) -> Frame:
     """A random sensible frame for a template."""
@@ -393,7 +565,9 @@ def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = Non
     r = ctx.rng
     missing = missing or set()
     pron = pron or {}
-    fam, _, pats = ctx.family(FAMILIES["pour" if f.task == "pour_put" else f.task])
+    key = "pour" if f.task == "pour_put" else f.task
+    families = broad(ctx, FAMILIES[key], FAMILIES_B.get(key, []))
+    fam, _, pats = ctx.family(families)
     a = f.args
     pats = list(pats)
     # Pattern constraints from the frame.
@@ -408,6 +582,9 @@ def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = Non
     if f.task == "stir":
         named = a.get("t") != "spoon" or r.random() < 0.5
         keep = [p for p in pats if ("{t}" in p) == named]
+        if not keep and a.get("t") != "spoon":  # a family that never names the tool
+            fam, _, keep = next(x for x in FAMILIES["stir"] if x[0] == "stir")
+            keep = [p for p in keep if "{t}" in p]
         pats = keep or pats
     if f.task == "clean":
         named = r.random() < 0.4
@@ -418,7 +595,7 @@ def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = Non
         pats = [p for p in pats if any(n in p for n in need)] or pats
     pat = r.choice(pats)
     if form != "imp" and not pat.startswith("<"):
-        pat = r.choice([p for fam_ in FAMILIES["pour" if f.task == "pour_put" else f.task]
+        pat = r.choice([p for fam_ in families
                         for p in fam_[2] if p.startswith("<") and not fam_[1]])
         if f.task in ("pour", "pour_put") and a["o"] != "bottle" and "{o}" not in pat:
             pat = "<pour> {o} into {c}"
@@ -451,13 +628,13 @@ def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = Non
             vals["d"] = mention(ctx, a["d"])
     text = conj(pat.format(**vals), form)
     if f.task == "pour_put":
-        pfam, _, ppats = ctx.family(PUT_AFTER)
+        pfam, _, ppats = ctx.family(broad(ctx, PUT_AFTER, PUT_AFTER_B))
         # "it" only when the vessel was named: after "fill the glass", "it" would be the glass
         named_o = "{o}" in pat and "o" not in missing
         o2 = r.choice(["it", "it", "the " + r.choice(NOUNS[a["o"]][:3])]) if named_o \
             else "the " + r.choice(NOUNS[a["o"]][:3])
         put = conj(r.choice(ppats).format(o2=o2, in_d=in_d(ctx, a["d"])), form)
-        text = text + r.choice(PUT_LINK) + put
+        text = text + r.choice(broad(ctx, PUT_LINK, PUT_LINK_B)) + put
         fam += "+" + pfam
     return text, fam
 
@@ -468,7 +645,8 @@ def style(ctx: Ctx, text: str, form_ok: bool = True) -> tuple[str, str]:
     u = r.random()
     tag = "plain"
     # a request wrapper ("could you ...") only fits a clause that starts with a verb
-    imperative = text.split(" ")[0] in set(IRREGULAR) | {"first", "before", "after", "once"}
+    verbs = set(IRREGULAR) | (set(IRREGULAR_B) | {"as", "start", "step", "make"} if ctx.broad else set())
+    imperative = text.split(" ")[0] in verbs | {"first", "before", "after", "once"}
     if u < 0.35 and not imperative:
         u = 0.4
     if u < 0.35:
@@ -477,13 +655,14 @@ def style(ctx: Ctx, text: str, form_ok: bool = True) -> tuple[str, str]:
             tag = "polite_test"
             ctx.held = True
         else:
-            text = r.choice(POLITE_PRE) + text
+            text = r.choice(broad(ctx, POLITE_PRE, POLITE_PRE_B)) + text
             tag = "polite"
     elif u < 0.5:
-        text = text + ctx.pick(POLITE_POST, TEST_POST)
+        text = text + ctx.pick(broad(ctx, POLITE_POST, POLITE_POST_B), TEST_POST)
         tag = "polite_post"
     elif u < 0.62:
-        text = ctx.pick(RAMBLE, TEST_RAMBLE) + text + (r.choice(TAIL) if r.random() < 0.5 else "")
+        text = ctx.pick(broad(ctx, RAMBLE, RAMBLE_B), TEST_RAMBLE) + text + \
+            (r.choice(broad(ctx, TAIL, TAIL_B)) if r.random() < 0.5 else "")
         tag = "rambling"
     return text, tag
 
@@ -510,11 +689,17 @@ def typo(r: random.Random, text: str) -> str:
     return text.replace(" the ", " teh ", 1) if r.random() < 0.1 else text
 
 
-def surface_form(r: random.Random, text: str) -> str:
-    """Punctuation and case: speech-to-text lower case, or written with capital and mark."""
+def surface_form(r: random.Random, text: str, noisy: bool = False) -> str:
+    """Punctuation and case: speech-to-text lower case, or written with capital and mark.
+    ``noisy`` (extra rows): more typos, sometimes two, and speech-to-text artefacts."""
     text = re.sub(r"\s+", " ", text).strip()
     if r.random() < 0.2:
         text = typo(r, text)
+    if noisy:
+        if r.random() < 0.15:
+            text = typo(r, text)
+        if r.random() < 0.2:
+            text = speech_noise(r, text)
     u = r.random()
     if u < 0.4:
         return re.sub(r"[.,;!?]", "", text).lower()
@@ -525,6 +710,10 @@ def surface_form(r: random.Random, text: str) -> str:
 # ---------------------------------------------------------------- categories
 def single(ctx: Ctx, task: str) -> dict:
     f = rand_frame(ctx, task)
+    if ctx.broad and ctx.rng.random() < 0.08:  # "would you mind putting ..."
+        text, fam = clause(ctx, f, "ger")
+        text = ctx.rng.choice(POLITE_GER_B) + text
+        return _row(ctx, text, [f], task, fam + "/polite_ger")
     text, fam = clause(ctx, f)
     text, tag = style(ctx, text)
     return _row(ctx, text, [f], task, fam + "/" + tag)
@@ -566,18 +755,18 @@ def chain(ctx: Ctx, n: int) -> dict:
                 frames[i] = Frame(cur.task, {"o": prev.args["o"]})
                 pron[i] = {"o": "it"}
     if n == 2:
-        name, _, pat, rev = ctx.family(CONNECTIVES)
+        name, _, pat, rev = ctx.family(broad(ctx, CONNECTIVES, CONNECTIVES_B))
         if rev and any(pron):  # a back-reference must follow its antecedent in the words
             name, _, pat, rev = next(c for c in CONNECTIVES if c[0] == "then")
         forms = {k: f for k, f in re.findall(r"\{([AB]):(\w+)\}", pat)}
         ta, fa = clause(ctx, frames[0], forms.get("A", "imp"), pron=pron[0])
         tb, fb = clause(ctx, frames[1], forms.get("B", "imp"), pron=pron[1])
-        text = pat.replace("{A:perf}", "{A}").replace("{A:ger}", "{A}").replace("{B:ger}", "{B}")
-        text = text.replace("{A}", ta).replace("{B}", tb)
+        text = re.sub(r"\{([AB])(:\w+)?\}", lambda m: ta if m.group(1) == "A" else tb, pat)
         fam = f"{fa}|{fb}|{name}"
     else:
-        name, _, pat, _ = ctx.family(CONNECT3)
-        if name == "butfirst3" and any(pron):
+        name, _, pat, _ = ctx.family(broad(ctx, CONNECT3, CONNECT3_B))
+        order = [pat.index("{" + k) for k in "ABC"]
+        if (name == "butfirst3" or order != sorted(order)) and any(pron):
             name, _, pat, _ = CONNECT3[0]
         forms = {k: f for k, f in re.findall(r"\{([ABC]):(\w+)\}", pat)}
         parts = [clause(ctx, f, forms.get(k, "imp"), pron=p) for k, f, p in zip("ABC", frames, pron)]
@@ -615,27 +804,27 @@ def unsupported(ctx: Ctx) -> dict:
     r = ctx.rng
     u = r.random()
     if u < 0.4:
-        text = ctx.pick(OOD, TEST_OOD)
+        text = ctx.pick(broad(ctx, OOD, OOD_B), TEST_OOD)
         text, tag = style(ctx, text)
         fam = "ood/" + tag
     elif u < 0.7:  # supported in part: still the empty plan
         f = rand_frame(ctx, r.choice(list(FAMILIES)))
         ta, fa = clause(ctx, f)
-        ood = ctx.pick(OOD, TEST_OOD)
+        ood = ctx.pick(broad(ctx, OOD, OOD_B), TEST_OOD)
         text = r.choice([f"{ta} and {ood}", f"{ood}, then {ta}", f"{ta}, then {ood}",
                          f"{ood} and {ta}", f"first {ood}, then {ta}"])
         text, tag = style(ctx, text)
         fam = "partial/" + fa
     elif u < 0.88:
-        text, fam = ctx.pick(FOREIGN, TEST_FOREIGN), "foreign"
+        text, fam = ctx.pick(broad(ctx, FOREIGN, FOREIGN_B), TEST_FOREIGN), "foreign"
     else:
-        text, fam = ctx.pick(NOISE, TEST_NOISE), "noise"
+        text, fam = ctx.pick(broad(ctx, NOISE, NOISE_B), TEST_NOISE), "noise"
     return _row(ctx, text, [], "unsupported", fam, unsupported=True)
 
 
 def _row(ctx: Ctx, text: str, frames: list[Frame], category: str, family: str,
          unsupported: bool = False) -> dict:
-    text = surface_form(ctx.rng, text)
+    text = surface_form(ctx.rng, text, ctx.broad)
     return {"category": category, "family": family, "instruction": text,
             "plan": chain_steps(frames), "unsupported": unsupported}
 
@@ -645,9 +834,15 @@ MIX = [("pick_up", 0.07), ("pick_place", 0.15), ("pour", 0.09), ("pour_put", 0.0
        ("unsupported", 0.09)]
 
 
+# extra rows: more chains (where unseen connectives hurt most) and partial requests
+MIX_B = [("pick_up", 0.06), ("pick_place", 0.12), ("pour", 0.08), ("pour_put", 0.05), ("stir", 0.06),
+         ("clean", 0.06), ("give", 0.10), ("chain2", 0.21), ("chain3", 0.11), ("missing", 0.06),
+         ("unsupported", 0.09)]
+
+
 def sample(ctx: Ctx) -> dict:
     u, acc = ctx.rng.random(), 0.0
-    for cat, w in MIX:
+    for cat, w in (MIX_B if ctx.broad else MIX):
         acc += w
         if u < acc:
             break
@@ -691,10 +886,11 @@ def generate(seed: int = 0) -> dict[str, list[dict]]:
 
 
 def generate_extra(n: int, seed: int = 0) -> list[dict]:
-    """``n`` further training rows from the development material only (never the test
-    split's held-out items), none equal to a row of the three splits."""
+    """``n`` further training rows from the development material and the broader training
+    material (``FAMILIES_B`` ...; never the test split's held-out items), none equal to a
+    row of the three splits."""
     seen = {re.sub(r"[^a-z ]", "", r["instruction"].lower()) for rows in generate(seed).values() for r in rows}
-    ctx = Ctx(random.Random(seed + 1000), False)
+    ctx = Ctx(random.Random(seed + 1000), False, broad=True)
     out: list[dict] = []
     while len(out) < n:
         row = sample(ctx)
