@@ -200,7 +200,8 @@ class SceneRandomiser:
             self._tint(n)
         self._move_dirt(placed)
         self._distractors(placed)
-        return {n: object_centre(self.w, n) for n in present}
+        # in the scene's own order: a set's order changes with the hash seed, and views draw from it
+        return {n: object_centre(self.w, n) for n in names if n in present}
 
     def _place(self, n: str, x: float, y: float, yaw: float) -> None:
         # PyBullet's base pose is the centre of mass; the object frame is the bottom centre

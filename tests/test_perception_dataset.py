@@ -67,6 +67,26 @@ def test_rendering_is_seeded():
     assert not np.array_equal(a[0], c[0])
 
 
+def test_rendering_does_not_depend_on_the_hash_seed():
+    # a fresh process per hash seed: set and dict-of-set orders change with PYTHONHASHSEED
+    import hashlib
+    import os
+    import subprocess
+    import sys
+
+    code = ("from instruct2act.perception import dataset as ds\n"
+            "for _, v in ds.iter_views(3, 2, seed=2000):\n"
+            "    print(v.kind, v.boxes, sorted(v.centres), v.rgb.tobytes().hex()[:64])\n")
+    outs = []
+    for h in ("1", "2"):
+        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
+                           env={**os.environ, "PYTHONHASHSEED": h})
+        assert r.returncode == 0, r.stderr[-500:]
+        outs.append(r.stdout)
+    assert outs[0].count("\n") == 6
+    assert hashlib.sha1(outs[0].encode()).hexdigest() == hashlib.sha1(outs[1].encode()).hexdigest(), outs
+
+
 def test_object_centres_are_half_height_above_the_bottom():
     from instruct2act.worlds.objects import CATALOGUE
 
