@@ -67,7 +67,9 @@ def train(data_yaml: Path, *, epochs: int, imgsz: int = 320, batch: int = 16, wo
         model = YOLO("yolov8n.yaml", task="detect")  # architecture only: random weights
     args = dict(
         data=str(data_yaml), epochs=epochs, imgsz=imgsz, batch=batch, workers=workers, seed=seed,
-        deterministic=True, device=device, amp=False, plots=False, pretrained=False,
+        # pretrained=False would make ultralytics rebuild random weights and ignore --init
+        deterministic=True, device=device, amp=False, plots=False,
+        pretrained=str(Path(init).resolve()) if init is not None else False,
         project=str(project), name=name, exist_ok=True, cache="ram", patience=1000,
         # short schedules from scratch: one warm-up epoch, an optimiser step every batch
         warmup_epochs=1.0, nbs=batch, close_mosaic=max(1, min(10, epochs // 5)), verbose=True,

@@ -46,3 +46,22 @@ def test_resume_without_a_checkpoint_is_bad_input(tmp_path):
 def test_missing_init_weights_are_bad_input(tmp_path):
     with pytest.raises(DetectorError, match="--init weights not found"):
         train.train(tmp_path / "data.yaml", epochs=1, init=str(tmp_path / "nope.pt"), project=tmp_path)
+
+
+def test_init_weights_are_the_starting_point(tmp_path):
+    # a short run from the shipped weights stays close to them; random initial weights would not
+    import torch
+
+    from instruct2act.perception import dataset
+    from instruct2act.perception.detector import DEFAULT_WEIGHTS
+
+    dataset.render_dataset(tmp_path / "data", n_scenes=2, n_val_scenes=1, views=2, seed=0, progress=False)
+    run = train.train(tmp_path / "data" / "data.yaml", epochs=1, batch=4, workers=0,
+                      init=str(DEFAULT_WEIGHTS), project=tmp_path, name="init")
+
+    def flat(path):
+        sd = torch.load(path, map_location="cpu", weights_only=False)["model"].float().state_dict()
+        return torch.cat([v.flatten() for k, v in sd.items() if k.endswith(".conv.weight")])
+
+    a, b = flat(DEFAULT_WEIGHTS), flat(run / "weights" / "last.pt")
+    assert torch.nn.functional.cosine_similarity(a, b, dim=0) > 0.95
