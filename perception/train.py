@@ -52,7 +52,8 @@ def train(data_yaml: Path, *, epochs: int, imgsz: int = 320, batch: int = 16, wo
     from .offline import yolo_class
 
     YOLO = yolo_class()
-    run_dir = Path(project) / name
+    project = Path(project).resolve()  # ultralytics nests a relative project under its runs dir
+    run_dir = project / name
     last = run_dir / "weights" / "last.pt"
     if resume:
         if not last.is_file():
