@@ -125,7 +125,10 @@ def timing(model_name: str, weights: Path, texts: list[str]) -> dict:
     """Median parse latency after load (one instruction at a time) and start-up to first plan."""
     from instruct2act.parser.inference import Parser
 
-    p = Parser(weights / f"{model_name}.pt")
+    from instruct2act.parser.model import weights_file
+
+    path = weights_file(model_name, weights)
+    p = Parser(path)
     p.parse(texts[0])
     lat = []
     for t in texts:
@@ -136,7 +139,7 @@ def timing(model_name: str, weights: Path, texts: list[str]) -> dict:
     for _ in range(3):
         t0 = time.perf_counter()
         subprocess.run([sys.executable, "-m", "instruct2act.executive.cli", "parse", texts[0],
-                        "--model", str(weights / f"{model_name}.pt")], check=True, capture_output=True)
+                        "--model", str(path)], check=True, capture_output=True)
         starts.append(time.perf_counter() - t0)
     return {"latency_ms_median": statistics.median(lat), "latency_ms_p95": float(np.percentile(lat, 95)),
             "startup_s_median": statistics.median(starts)}
@@ -159,10 +162,10 @@ def main(argv: list[str], prog: str) -> int:
 
     from instruct2act.parser.embedder import Embedder, encode_cached
     from instruct2act.parser.inference import InputError, default_model
-    from instruct2act.parser.model import load_checkpoint
+    from instruct2act.parser.model import load_checkpoint, model_names, weights_file
 
     torch.set_num_threads(args.threads)
-    names = args.models or sorted(p.stem for p in args.weights.glob("*.pt"))
+    names = args.models or model_names(args.weights)
     if not names:
         raise InputError(f"no trained models in {args.weights} (train them: instruct2act train parser)")
     dev = args.dev or dev_set_path()
@@ -175,9 +178,9 @@ def main(argv: list[str], prog: str) -> int:
     result = {"test_set": str(args.data / "test.jsonl"), "dev_set": str(dev), "models": {}, "dev": {}}
     preds_all: dict[str, dict[str, list]] = {}
     for name in names:
-        path = args.weights / f"{name}.pt" if not str(name).endswith(".pt") else Path(name)
+        path = weights_file(name, args.weights)
         if not path.exists():
-            raise InputError(f"no weights {path} (available: {', '.join(p.stem for p in args.weights.glob('*.pt'))})")
+            raise InputError(f"no weights {path} (available: {', '.join(model_names(args.weights))})")
         model, meta = load_checkpoint(path)
         emb_name = meta.get("embedder")
         if emb_name not in embedders:
@@ -201,14 +204,14 @@ def main(argv: list[str], prog: str) -> int:
     if not args.no_timing:
         result["timing"] = timing(best, args.weights, [r["instruction"] for r in sets["test"][:100]])
     # the table
-    hdr = f"{'model':<16}{'set':<6}{'step acc':>9}{'exact':>8}{'w. F1':>8}{'w. recall':>10}{'params':>9}{'train':>8}"
+    hdr = f"{'model':<20}{'set':<6}{'step acc':>9}{'exact':>8}{'w. F1':>8}{'w. recall':>10}{'params':>9}{'train':>8}"
     print(hdr)
     print("-" * len(hdr))
     for split, key in (("test", "models"), ("dev", "dev")):
         for name in names:
             m = result[key][name]
             ts = f"{m['train_s']:.0f} s" if m.get("train_s") is not None else "-"
-            print(f"{name:<16}{split:<6}{100 * m['step_accuracy']:>8.1f}%{100 * m['exact_plan_accuracy']:>7.1f}%"
+            print(f"{name:<20}{split:<6}{100 * m['step_accuracy']:>8.1f}%{100 * m['exact_plan_accuracy']:>7.1f}%"
                   f"{100 * m['weighted_f1']:>7.1f}%{100 * m['weighted_recall']:>9.1f}%"
                   f"{m['params'] / 1e6:>8.2f}M{ts:>8}")
     if "timing" in result:

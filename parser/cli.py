@@ -17,7 +17,7 @@ def parse_main(argv: list[str], prog: str) -> int:
     ap.add_argument("text", nargs="?", metavar="TEXT", help="the instruction (quote it)")
     ap.add_argument("--file", type=Path, metavar="F", help="instructions, one per line (blank lines skipped)")
     ap.add_argument("--json", action="store_true", help="one JSON object per instruction and line")
-    ap.add_argument("--model", default=None, help="weights name in parser/weights or a .pt file "
+    ap.add_argument("--model", default=None, help="model name in parser/weights, a .pt file or an .ens.json ensemble "
                     "(default: the best model, see parser/weights/MODEL_CARD.md)")
     ap.add_argument("--embedder", default=None, metavar="PATH_OR_NAME",
                     help="local transformer folder or a name in the local Hugging Face cache "

@@ -71,16 +71,16 @@ class Parser:
         import torch
 
         from instruct2act.parser.embedder import DEFAULT, Embedder, EmbedderError
-        from instruct2act.parser.model import load_checkpoint
+        from instruct2act.parser.model import load_checkpoint, model_name, model_names, weights_file
 
-        path = Path(model) if model and Path(model).suffix == ".pt" else WEIGHTS / f"{model or default_model()}.pt"
+        path = weights_file(model or default_model(), WEIGHTS)
         if not path.exists():
-            names = sorted(p.stem for p in WEIGHTS.glob("*.pt"))
+            names = model_names(WEIGHTS)
             raise InputError(f"no parser weights {path} (available: {', '.join(names) or 'none'}; "
                              "train them with: instruct2act train parser)")
         torch.set_num_threads(threads)
         self.model, self.meta = load_checkpoint(path)
-        self.name = path.stem
+        self.name = model_name(path)
         self.embedder = Embedder(embedder, fast=True)
         trained = self.meta.get("embedder", DEFAULT)
         if self.embedder.name != trained:

@@ -35,12 +35,16 @@ Architectures (``ParserConfig.arch``), all with the same argument heads and deco
 ``lstm``, ``bilstm``, ``bilstm_mha`` (the paper's baselines), ``instruct2act`` (the
 paper's model) and ``i2a_grounded``: the paper's network whose attention block attends
 from the steps to the instruction's tokens instead of to the tiled copies of one vector,
-with a step-position embedding added to R (our design, for word order and chains).
+with a step-position embedding added to R (our design, for word order and chains), and
+``i2a_frames`` (below). A :class:`FramesEnsemble` (``NAME.ens.json`` beside the member
+checkpoints) averages several ``i2a_frames`` networks trained from different seeds.
 """
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import asdict, dataclass
+from pathlib import Path
 
 import torch
 import torch.nn as nn
@@ -305,6 +309,68 @@ class Instruct2ActFrames(nn.Module):
         return sum(p.numel() for p in self.parameters())
 
 
+class FramesEnsemble(nn.Module):
+    """Several ``i2a_frames`` networks read as one: their log-probabilities are averaged.
+
+    Members trained from different seeds on different generated rows make different
+    mistakes on phrasings none of them saw; the mean of their log-probabilities (a
+    normalised geometric mean) keeps what they agree on, and the same grammar-constrained
+    decoder turns it into one valid plan. The members share the embedder and the token
+    features, so a second member adds only its own small network to the parse time.
+    """
+
+    def __init__(self, members: list[nn.Module], names: list[str]):
+        super().__init__()
+        if not members or any(not isinstance(m, Instruct2ActFrames) for m in members):
+            raise ValueError("an ensemble needs one or more i2a_frames members")
+        self.members = nn.ModuleList(members)
+        self.names = list(names)
+        self.cfg = members[0].cfg
+
+    @torch.no_grad()
+    def predict(self, x: dict) -> tuple[torch.Tensor, torch.Tensor]:
+        outs = [m.predict(x) for m in self.members]
+        return (torch.stack([o[0] for o in outs]).mean(0), torch.stack([o[1] for o in outs]).mean(0))
+
+    def plans(self, x: dict) -> list:
+        from instruct2act.parser.decode import decode_frames
+
+        t, s = self.predict(x)
+        return [decode_frames(a, b) for a, b in zip(t.numpy(), s.numpy())]
+
+    def n_params(self) -> int:
+        return sum(m.n_params() for m in self.members)
+
+
+ENSEMBLE_SUFFIX = ".ens.json"   # an ensemble is a small manifest naming member checkpoints beside it
+
+
+def model_name(path) -> str:
+    """``parser/weights/x.pt`` or ``x.ens.json`` -> ``x``."""
+    n = Path(path).name
+    return n[:-len(ENSEMBLE_SUFFIX)] if n.endswith(ENSEMBLE_SUFFIX) else Path(n).stem
+
+
+def weights_file(name, folder) -> Path:
+    """The file behind a model name in ``folder`` (a checkpoint or an ensemble), or a given path."""
+    p = Path(name)
+    if p.suffix == ".pt" or p.name.endswith(ENSEMBLE_SUFFIX):
+        return p
+    ens = Path(folder) / f"{name}{ENSEMBLE_SUFFIX}"
+    return ens if ens.exists() else Path(folder) / f"{name}.pt"
+
+
+def model_names(folder) -> list[str]:
+    """Every model in ``folder``: checkpoints and ensembles."""
+    folder = Path(folder)
+    return sorted([p.stem for p in folder.glob("*.pt")] + [model_name(p) for p in folder.glob(f"*{ENSEMBLE_SUFFIX}")])
+
+
+def write_ensemble(path, members: list[str], meta: dict | None = None) -> None:
+    Path(path).write_text(json.dumps({"members": list(members), "combine": "mean log-probability",
+                                      "meta": meta or {}}, indent=1) + "\n")
+
+
 def build(cfg: ParserConfig) -> nn.Module:
     """The network of ``cfg.arch``."""
     if cfg.arch == "i2a_frames":
@@ -338,6 +404,17 @@ def save_checkpoint(model: nn.Module, path, meta: dict) -> None:
 
 
 def load_checkpoint(path) -> tuple[nn.Module, dict]:
+    """A checkpoint (``.pt``) or an ensemble manifest (``.ens.json``) -> (model in eval mode, meta)."""
+    path = Path(path)
+    if path.name.endswith(ENSEMBLE_SUFFIX):
+        spec = json.loads(path.read_text())
+        loaded = [load_checkpoint(path.parent / f"{m}.pt") for m in spec["members"]]
+        embedders = {meta.get("embedder") for _, meta in loaded}
+        if len(embedders) != 1:
+            raise ValueError(f"{path}: members were trained with different embedders {sorted(map(str, embedders))}")
+        meta = {**spec.get("meta", {}), "embedder": embedders.pop(), "members": spec["members"],
+                "train_s": sum(m.get("train_s") or 0.0 for _, m in loaded)}
+        return FramesEnsemble([m for m, _ in loaded], spec["members"]).eval(), meta
     ck = torch.load(path, map_location="cpu", weights_only=True)
     if ck["actions"] != list(ACTIONS) or ck["values"] != list(VALUES):
         raise ValueError(f"{path}: checkpoint vocabulary differs from this grammar; retrain it")

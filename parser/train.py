@@ -222,10 +222,22 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--extra", type=int, default=None,
                     help="generated training rows added to the train split (default: 24000 for "
                          "i2a_frames_aug, none for the others)")
+    ap.add_argument("--name", default=None,
+                    help="file name of the trained model in --out (default: the architecture's; one --arch only), "
+                         "e.g. a second seed of an ensemble member")
+    ap.add_argument("--ensemble", nargs="+", metavar=("NAME", "MEMBER"), default=None,
+                    help="train nothing: combine trained i2a_frames models of --out into ensemble NAME "
+                         "(NAME.ens.json), score it on the validation split like any model")
     ap.add_argument("--no-progress", action="store_true")
     args = ap.parse_args(argv)
     if args.epochs < 1:
         raise DataError(f"--epochs must be at least 1 (got {args.epochs})")
+    if args.name is not None and len(args.arch) != 1:
+        raise DataError("--name names one model: give exactly one --arch with it")
+    if args.ensemble is not None:
+        if len(args.ensemble) < 3:
+            raise DataError("--ensemble NAME MEMBER MEMBER [...]: a name and at least two trained models")
+        return build_ensemble(args)
 
     import torch
 
@@ -247,6 +259,7 @@ def main(argv: list[str], prog: str) -> int:
     log_path = args.out / "train_log.json"
     log = json.loads(log_path.read_text()) if log_path.exists() else {}
     for arch in args.arch:
+        name = args.name or arch
         lr = args.lr or LR.get(arch, 1e-4)
         n_extra = args.extra if args.extra is not None else EXTRA.get(arch, 0)
         a_rows, a_emb = rows, emb
@@ -254,8 +267,8 @@ def main(argv: list[str], prog: str) -> int:
             a_rows = {**rows, "train": rows["train"] + extra_rows[:n_extra]}
             a_emb = {**emb, "train": (np.concatenate([emb["train"][0], extra_emb[0][:n_extra]]),
                                       emb["train"][1] + extra_emb[1][:n_extra])}
-        def save_partial(m, h, secs, arch=arch, lr=lr, n_extra=n_extra):
-            save_checkpoint(m, args.out / f"{arch}.pt", {
+        def save_partial(m, h, secs, name=name, lr=lr, n_extra=n_extra):
+            save_checkpoint(m, args.out / f"{name}.pt", {
                 "embedder": embedder.name, "seed": args.seed, "epochs_run": len(h["train"]),
                 "train_s": round(secs, 1), "best_val_loss": min(h["val"]), "lr": lr, "partial": True,
                 "n_extra": n_extra})
@@ -270,16 +283,55 @@ def main(argv: list[str], prog: str) -> int:
         meta = {"embedder": embedder.name, "val_exact_plan_accuracy": round(val["exact_plan_accuracy"], 4), "seed": args.seed, "epochs_run": len(hist["train"]),
                 "train_s": round(secs, 1), "best_val_loss": min(hist["val"]), "lr": lr,
                 "batch": args.batch, "precision": args.precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
-                "bucketed": arch in BUCKET, "threads": args.threads}
-        save_checkpoint(model, args.out / f"{arch}.pt", meta)
-        log[arch] = {**meta, "params": model.n_params(), "history": hist}
+                "bucketed": arch in BUCKET, "threads": args.threads, "arch": arch}
+        save_checkpoint(model, args.out / f"{name}.pt", meta)
+        log[name] = {**meta, "params": model.n_params(), "history": hist}
         log_path.write_text(json.dumps(log, indent=1))
-        print(f"{arch}: {meta['epochs_run']} epochs, {secs:.0f} s, best val loss {meta['best_val_loss']:.4f}, "
+        print(f"{name}: {meta['epochs_run']} epochs, {secs:.0f} s, best val loss {meta['best_val_loss']:.4f}, "
               f"val exact {val['exact_plan_accuracy']:.3f},"
-              f" {model.n_params() / 1e6:.2f} M params -> {args.out / (arch + '.pt')}")
-    # the default model of `instruct2act parse`: the best on the validation split (never the test or dev set)
+              f" {model.n_params() / 1e6:.2f} M params -> {args.out / (name + '.pt')}")
+    choose_default(log, args.out)
+    plot_losses({k: v["history"] for k, v in log.items() if v.get("history")}, args.out / "loss_curves.png")
+    return 0
+
+
+def choose_default(log: dict, out: Path) -> str:
+    """The default model of `instruct2act parse`: the best on the validation split (never test or dev)."""
     best = max(log, key=lambda k: log[k].get("val_exact_plan_accuracy", 0.0))
-    (args.out / "DEFAULT").write_text(best + "\n")
+    (out / "DEFAULT").write_text(best + "\n")
     print(f"default model: {best} (validation exact-plan accuracy {log[best]['val_exact_plan_accuracy']:.3f})")
-    plot_losses({k: v["history"] for k, v in log.items()}, args.out / "loss_curves.png")
+    return best
+
+
+def build_ensemble(args) -> int:
+    """``--ensemble NAME M1 M2 ...``: write NAME.ens.json, score it on validation, log it, re-choose the default."""
+    from instruct2act.parser.bench import evaluate, metrics
+    from instruct2act.parser.embedder import Embedder
+    from instruct2act.parser.model import ENSEMBLE_SUFFIX, load_checkpoint, write_ensemble
+
+    name, members = args.ensemble[0], args.ensemble[1:]
+    missing = [m for m in members if not (args.out / f"{m}.pt").exists()]
+    if missing:
+        raise DataError(f"no trained model {', '.join(missing)} in {args.out} (train it first)")
+    path = args.out / f"{name}{ENSEMBLE_SUFFIX}"
+    write_ensemble(path, members)
+    try:
+        model, meta = load_checkpoint(path)
+    except ValueError as exc:
+        path.unlink()
+        raise DataError(str(exc)) from exc
+    rows = load_jsonl(args.data / "val.jsonl")[:args.limit]
+    embedder = Embedder(None if meta["embedder"] == "all-MiniLM-L6-v2" else meta["embedder"])
+    emb = embed_splits(embedder, {"val": rows})
+    val = metrics([r["plan"] for r in rows], evaluate(model, emb["val"], rows))
+    info = {"embedder": meta["embedder"], "val_exact_plan_accuracy": round(val["exact_plan_accuracy"], 4),
+            "members": members, "train_s": meta["train_s"]}
+    write_ensemble(path, members, info)
+    log_path = args.out / "train_log.json"
+    log = json.loads(log_path.read_text()) if log_path.exists() else {}
+    log[name] = {**info, "params": model.n_params()}
+    log_path.write_text(json.dumps(log, indent=1))
+    print(f"{name}: ensemble of {', '.join(members)}, val exact {val['exact_plan_accuracy']:.3f}, "
+          f"{model.n_params() / 1e6:.2f} M params -> {path}")
+    choose_default(log, args.out)
     return 0

@@ -9,8 +9,9 @@ import torch
 from instruct2act.parser.bench import dev_set_path
 from instruct2act.parser.decode import decode
 from instruct2act.parser.grammar import validate_plan
-from instruct2act.parser.model import (ARCHS, Instruct2Act, ParserConfig, build, collate,
-                                       load_checkpoint, save_checkpoint)
+from instruct2act.parser.model import (ARCHS, ENSEMBLE_SUFFIX, Instruct2Act, ParserConfig, build, collate,
+                                       load_checkpoint, model_names, save_checkpoint, weights_file,
+                                       write_ensemble)
 from instruct2act.parser.train import WEIGHTS, frame_targets, targets
 
 DATA = Path(__file__).resolve().parents[1] / "parser" / "data"
@@ -110,6 +111,29 @@ def test_checkpoint_round_trip(tmp_path):
         assert torch.allclose(a1, a2, atol=5e-2) and torch.allclose(g1, g2, atol=5e-2)  # fp16 weights
 
 
+def test_ensemble_averages_its_members_log_probabilities(tmp_path):
+    torch.manual_seed(0)
+    members = [build(ParserConfig(arch="i2a_frames", **SMALL)).eval() for _ in range(2)]
+    for k, m in enumerate(members):
+        save_checkpoint(m, tmp_path / f"m{k}.pt", {"embedder": "x", "seed": k, "train_s": 10.0 + k})
+    write_ensemble(tmp_path / f"e{ENSEMBLE_SUFFIX}", ["m0", "m1"])
+    assert model_names(tmp_path) == ["e", "m0", "m1"]
+    ens, meta = load_checkpoint(weights_file("e", tmp_path))
+    assert meta["members"] == ["m0", "m1"] and meta["train_s"] == 21.0 and meta["embedder"] == "x"
+    x = _batch(np.random.default_rng(3))
+    (t0, s0), (t1, s1) = (load_checkpoint(tmp_path / f"m{k}.pt")[0].predict(x) for k in range(2))
+    t, s = ens.predict(x)
+    assert torch.allclose(t, (t0 + t1) / 2, atol=1e-5) and torch.allclose(s, (s0 + s1) / 2, atol=1e-5)
+    assert not torch.allclose(t0, t1)  # the members really differ
+    for d in ens.plans(x):
+        validate_plan(d.plan, unsupported=not d.plan)
+    assert ens.n_params() == 2 * members[0].n_params()
+    # members trained with different embedders cannot be averaged
+    save_checkpoint(members[1], tmp_path / "m1.pt", {"embedder": "y", "seed": 1})
+    with pytest.raises(ValueError, match="different embedders"):
+        load_checkpoint(tmp_path / f"e{ENSEMBLE_SUFFIX}")
+
+
 def test_decoder_recovers_any_plan_and_is_always_valid():
     rng = np.random.default_rng(0)
     rows = _rows(200)
@@ -134,19 +158,19 @@ def _shipped_accuracy(split_file, minimum):
     from instruct2act.parser.inference import default_model
 
     rows = [json.loads(line) for line in Path(split_file).read_text().splitlines() if line.strip()]
-    model, meta = load_checkpoint(WEIGHTS / f"{default_model()}.pt")
+    model, meta = load_checkpoint(weights_file(default_model(), WEIGHTS))
     emb = Embedder().encode([r["instruction"] for r in rows])
     m = metrics([r["plan"] for r in rows], evaluate(model, emb, rows))
     assert m["exact_plan_accuracy"] >= minimum, m
 
 
 def test_shipped_weights_on_the_test_split():
-    _shipped_accuracy(DATA / "test.jsonl", 0.80)  # measured 0.835 (target 0.97 not reached)
+    _shipped_accuracy(DATA / "test.jsonl", 0.82)  # measured 0.849 (target 0.97 not reached)
 
 
 def test_shipped_weights_on_the_dev_set():
-    # measured 0.875 (target 0.95 not reached; 0.917 with the previous weights)
-    _shipped_accuracy(dev_set_path(), 0.85)
+    # measured 0.900 with the shipped ensemble (target 0.95 not reached)
+    _shipped_accuracy(dev_set_path(), 0.87)
 
 
 def test_train_and_bench_smoke(tmp_path, capsys):
@@ -165,6 +189,27 @@ def test_train_and_bench_smoke(tmp_path, capsys):
         assert 0 <= res["dev"][name]["exact_plan_accuracy"] <= 1
     assert (tmp_path / "confusion_matrix.png").exists()
     assert "exact" in capsys.readouterr().out
+
+
+def test_train_named_members_and_ensemble_smoke(tmp_path, capsys):
+    from instruct2act.parser import train
+    from instruct2act.parser.inference import Parser
+
+    for seed in (0, 1):
+        assert train.main(["--arch", "i2a_frames", "--name", f"f{seed}", "--seed", str(seed), "--epochs", "1",
+                           "--limit", "48", "--out", str(tmp_path), "--no-progress", "--threads", "1"],
+                          "train parser") == 0
+    assert train.main(["--ensemble", "ens", "f0", "f1", "--limit", "48", "--out", str(tmp_path)],
+                      "train parser") == 0
+    log = json.loads((tmp_path / "train_log.json").read_text())
+    assert log["ens"]["members"] == ["f0", "f1"] and 0 <= log["ens"]["val_exact_plan_accuracy"] <= 1
+    assert log["f1"]["seed"] == 1 and (tmp_path / "DEFAULT").read_text().strip() in log
+    r = Parser(tmp_path / f"ens{ENSEMBLE_SUFFIX}").parse("put the can in the box")
+    validate_plan(r.plan, unsupported=r.unsupported)
+    with pytest.raises(train.DataError, match="no trained model nope"):
+        train.main(["--ensemble", "bad", "f0", "nope", "--out", str(tmp_path)], "train parser")
+    with pytest.raises(train.DataError, match="exactly one --arch"):
+        train.main(["--arch", "lstm", "bilstm", "--name", "x", "--out", str(tmp_path)], "train parser")
 
 
 def test_fast_encoder_matches_transformers():
