@@ -13,6 +13,12 @@ middle of their horizontal extent and the top of them, shifted by a per-class
 correction fitted on training renders (:func:`calibrate_centre_offsets`),
 give the centre.
 
+The robot's own gripper is in the lower part of the view: its pixels (from the
+arm model at the frame's joint angles, :mod:`.selfmask`) never count as the
+object's, and an object whose pixels meet the gripper's or the image border is
+only partly seen (``Located.partial``): its visible extent is not centred on
+it. ``scan`` then looks again from an observation pose aimed at the estimate.
+
 Several detections of one class: the most confident one, or, when the plan
 gives a hint position, the one nearest to it (documented choice).
 
@@ -48,6 +54,7 @@ class Located:
     box: g.Box
     depth: float               # m, along the optical axis
     T_base_cam: np.ndarray = field(repr=False)
+    partial: bool = False      # its pixels meet the image border or the robot's gripper: partly seen
     found: bool = True
 
 
@@ -75,16 +82,21 @@ class EnvironmentAnalyzer:
     ``capture`` returns the current wrist ``Frame`` (e.g. ``world.camera.capture``);
     ``detector`` is a :class:`~.detector.YoloDetector` (or, for tests and
     ablations, the :class:`~.detector.OracleDetector`). ``conf`` is the
-    confidence a detection needs to count.
+    confidence a detection needs to count. ``self_filter`` (a
+    :class:`~.selfmask.SelfFilter`) masks the robot's own gripper; without
+    it every pixel may be an object's.
     """
 
     def __init__(self, capture: Callable[[], object], detector, conf: float = 0.5,
-                 centre_offsets: dict[str, tuple[float, float]] | None = None, patch: float = 0.3):
+                 centre_offsets: dict[str, tuple[float, float]] | None = None, patch: float = 0.3,
+                 self_filter=None):
         self.capture = capture
         self.detector = detector
         self.conf = conf
         self.offsets = load_centre_offsets() if centre_offsets is None else centre_offsets
         self.patch = patch
+        self.self_filter = self_filter
+        self._mask_for: tuple[int, np.ndarray] | None = None  # (id of the frame, its robot mask)
 
     @classmethod
     def for_world(cls, world, backend: str = "yolo", conf: float = 0.5, weights=None) -> "EnvironmentAnalyzer":
@@ -97,7 +109,17 @@ class EnvironmentAnalyzer:
             det = OracleDetector(world.name_of)
         else:
             raise DetectorError(f"unknown detector backend '{backend}' (valid: yolo, oracle)")
-        return cls(world.camera.capture, det, conf=conf)
+        from .selfmask import SelfFilter
+
+        return cls(world.camera.capture, det, conf=conf, self_filter=SelfFilter(world.robot.kin))
+
+    def robot_mask(self, frame) -> np.ndarray | None:
+        """The robot's own pixels in ``frame`` (cached for the frame), or None without a self-filter."""
+        if self.self_filter is None:
+            return None
+        if self._mask_for is None or self._mask_for[0] != id(frame):
+            self._mask_for = (id(frame), self.self_filter.mask(frame))
+        return self._mask_for[1]
 
     # -- one frame ---------------------------------------------------------
     def choose(self, o: str, detections: Sequence[Detection], frame, hint: np.ndarray | None = None
@@ -131,6 +153,9 @@ class EnvironmentAnalyzer:
         dep = frame.depth[y1:y2, x1:x2]
         pts = g.depth_to_points(dep, K, T, origin=(y1, x1))                 # (h, w, 3) base frame
         above = np.nan_to_num(pts[..., 2], nan=-1.0) > TABLE_CLEARANCE      # not the table, valid depth
+        robot = self.robot_mask(frame)
+        own = robot[y1:y2, x1:x2] if robot is not None else np.zeros(dep.shape, bool)
+        above &= ~own                                                       # the gripper is no object
         # the paper's point: robust depth at the box centre, leaving out table pixels if any remain
         sub = np.zeros(frame.depth.shape, bool)
         sub[y1:y2, x1:x2] = above
@@ -145,13 +170,20 @@ class EnvironmentAnalyzer:
         rh = ray[:2] / max(np.linalg.norm(ray[:2]), 1e-9)                 # horizontal viewing direction
         a, b = self.offsets.get(det.name, (0.0, 0.0))
         cluster = _object_pixels(dep, above)
+        partial = not box_inside(det.box, w, h)
         if cluster is not None and cluster.sum() >= 8:
             p = pts[cluster]
             c_xy = _mid_extent(p[:, :2], rh)
             centre = np.array([c_xy[0] + a * rh[0], c_xy[1] + a * rh[1], np.percentile(p[:, 2], 97) + b])
+            if own.any():
+                import cv2
+
+                ring = cv2.dilate(cluster.astype(np.uint8), np.ones((5, 5), np.uint8)).astype(bool)
+                partial |= bool((ring & own).any())
         else:
             centre = np.array([surface[0] + a * rh[0], surface[1] + a * rh[1], surface[2] + b])
-        return Located(det.name, centre, surface, det.confidence, det.box, d, T)
+            partial |= bool(own.any())
+        return Located(det.name, centre, surface, det.confidence, det.box, d, T, partial=partial)
 
     def features(self, det: Detection, frame) -> tuple[np.ndarray, np.ndarray] | None:
         """Uncorrected centre estimate and horizontal viewing direction (for fitting the correction)."""
@@ -193,26 +225,42 @@ class EnvironmentAnalyzer:
 
         Looks in the current view first, then moves through ``poses`` with
         ruckig joint trajectories (position commands along the trajectory) and
-        looks again after each. Yields None while moving; its last item is
-        the :class:`Located` or the :class:`NotFound`.
+        looks again after each. A partly seen object (``Located.partial``) is
+        looked at once more from an observation pose aimed at its estimate,
+        which brings it whole into view. Yields None while moving; its last
+        item is the :class:`Located` or the :class:`NotFound`.
         """
-        views = 1
-        hit = self.locate(o, hint=hint)
-        if hit.found:
-            yield hit
-            return
-        for q_goal in poses:
+        def move(q_goal):
             for q in joint_move(robot.q, np.asarray(q_goal, float), robot.kin.velocity_limit, dt):
                 robot.command_positions(q)
                 yield None
             for _ in range(max(1, int(round(settle_s / dt)))):
                 yield None
+
+        views = 1
+        hit = self.locate(o, hint=hint)
+        for q_goal in poses:
+            if hit.found:
+                break
+            yield from move(q_goal)
             views += 1
             hit = self.locate(o, hint=hint)
-            if hit.found:
-                yield hit
-                return
-        yield NotFound(o, f"{o} not found in the wrist camera view after scanning {views} views", views)
+        if not hit.found:
+            yield NotFound(o, f"{o} not found in the wrist camera view after scanning {views} views", views)
+            return
+        if hit.partial:
+            from instruct2act.worlds.errors import UnreachableError
+
+            try:
+                q_goal = observation_pose(robot.kin, tuple(hit.position[:2]), q0=robot.q)
+            except UnreachableError:
+                q_goal = None
+            if q_goal is not None:
+                yield from move(q_goal)
+                again = self.locate(o, hint=hit.position)
+                if again.found and np.linalg.norm(again.position - hit.position) < 0.15:  # the same object
+                    hit = again
+        yield hit
 
     def scan(self, world, o: str, poses: Sequence[np.ndarray] | None = None,
              hint: np.ndarray | None = None) -> Located | NotFound:

@@ -7,7 +7,13 @@ seen none of them. Figures:
 - ``loc_err_cm_median``, ``loc_err_cm_p95``: 3-D distance between ``locate(o)``
   and the object's true centre (half its height above its bottom centre), for
   every object wholly in view whose detection ``locate`` accepted;
-  ``locate_recall`` is the share of such objects it found at all;
+  ``locate_recall`` is the share of such objects it found at all. Wholly in
+  view: its box clear of the image border and none of its pixels next to the
+  robot's own gripper (both from the ground-truth segmentation). Objects the
+  gripper partly covers are counted apart (``partial_*``): their visible part
+  is not centred on them, the analyzer flags them ``partial`` and ``scan``
+  looks again from a pose aimed at them; ``partial_flagged`` is the share of
+  them the analyzer flagged from its own self-filter;
 - ``detect_ms_median``: wall time of one ``detect`` call on a 320 x 240 frame
   (pre-processing, network, NMS) on this CPU;
 - the same localisation figures with the segmentation ORACLE instead of the
@@ -26,6 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from .analyzer import EnvironmentAnalyzer, box_inside
+from .selfmask import SelfFilter
 from .detector import DEFAULT_WEIGHTS, OracleDetector, YoloDetector
 from .offline import DATA_DIR
 
@@ -56,14 +63,18 @@ def _percentiles(errs: list[float]) -> tuple[float, float]:
 def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int = 4, seed: int = BENCH_SEED,
              conf: float = 0.5, png: str | Path | None = None, progress: bool = True) -> dict:
     """Run the benchmark and return its figures (the JSON object)."""
+    import cv2
     from tqdm import tqdm
+
+    from instruct2act.worlds.kinematics import Kinematics
 
     from .dataset import write_view, class_names, iter_views
 
     det = YoloDetector(weights)
     names = class_names()
-    frames, errs, oerrs, times, shown = [], [], [], [], []
-    wanted = found = 0
+    sf = SelfFilter(Kinematics())
+    errs, oerrs, perrs, times, shown = [], [], [], [], []
+    wanted = found = cut = flagged = false_flags = 0
     with tempfile.TemporaryDirectory(prefix="i2a-bench-") as tmp:
         root = Path(tmp)
         for sub in ("images/val", "labels/val"):
@@ -78,20 +89,29 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
             t0 = time.perf_counter()
             dets = det.detect(f)
             times.append(time.perf_counter() - t0)
-            an = EnvironmentAnalyzer(lambda: f, det, conf=conf)
-            oracle = EnvironmentAnalyzer(lambda: f, OracleDetector(view.names.get), conf=0.0)
+            an = EnvironmentAnalyzer(lambda: f, det, conf=conf, self_filter=sf)
+            oracle = EnvironmentAnalyzer(lambda: f, OracleDetector(view.names.get), conf=0.0, self_filter=sf)
             odets = oracle.detector.detect(f)
+            near_robot = cv2.dilate((f.seg == view.robot_id).astype(np.uint8), np.ones((5, 5), np.uint8)) > 0
+            body = {n: b for b, n in view.names.items()}
             for od in odets:
                 if od.name not in view.centres or not box_inside(od.box, f.intrinsics.width, f.intrinsics.height):
                     continue
                 truth = view.centres[od.name]
+                hit = an.choose(od.name, dets, f)
+                if (near_robot & (f.seg == body[od.name])).any():  # partly under the gripper
+                    cut += 1
+                    if hit is not None:
+                        flagged += hit.partial
+                        perrs.append(float(np.linalg.norm(hit.position - truth)))
+                    continue
                 o = oracle.choose(od.name, odets, f)
                 if o is not None:
                     oerrs.append(float(np.linalg.norm(o.position - truth)))
                 wanted += 1
-                hit = an.choose(od.name, dets, f)
                 if hit is not None:
                     found += 1
+                    false_flags += hit.partial
                     errs.append(float(np.linalg.norm(hit.position - truth)))
             if len(shown) < 16 and (k % 3 == 0):
                 shown.append((view.rgb, dets))
@@ -101,6 +121,7 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
                                 plots=False, verbose=False, project=str(root / "runs"), name="val", workers=0)
     med, p95 = _percentiles(errs)
     omed, op95 = _percentiles(oerrs)
+    pmed, pp95 = _percentiles(perrs)
     out = {
         "map50": float(metrics.box.map50), "map50_95": float(metrics.box.map),
         "loc_err_cm_median": med, "loc_err_cm_p95": p95,
@@ -108,6 +129,10 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
         "views": k, "objects_in_view": wanted, "located": found,
         "locate_recall": found / wanted if wanted else float("nan"),
         "oracle_loc_err_cm_median": omed, "oracle_loc_err_cm_p95": op95,
+        "whole_flagged_partial": false_flags,
+        "partial_objects": cut, "partial_located": len(perrs),
+        "partial_flagged": flagged / len(perrs) if perrs else float("nan"),
+        "partial_loc_err_cm_median": pmed, "partial_loc_err_cm_p95": pp95,
         "conf": conf, "seed": seed, "weights": str(Path(weights).name),
     }
     if png is not None:

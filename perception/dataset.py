@@ -50,6 +50,7 @@ class View:
     centres: dict[str, np.ndarray]
     kind: str
     names: dict[int, str]     # segmentation body id -> object name, for this view's world
+    robot_id: int = 0         # the robot's segmentation body id (ground truth for the benchmark)
 
 
 def class_names() -> tuple[str, ...]:
@@ -326,7 +327,7 @@ def capture_lit(camera, rng: np.random.Generator):
     depth = (f * n / (f - (f - n) * buf)).astype(np.float32)
     depth[buf >= 1.0] = 0.0
     return Frame(rgb=rgb, depth=depth, seg=np.asarray(seg, np.int32).reshape(k.height, k.width), intrinsics=k,
-                 T_base_cam=T)
+                 T_base_cam=T, joints=np.concatenate([camera.robot.q, camera.robot.gripper.finger_positions]))
 
 
 def jitter_image(rgb: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -396,7 +397,7 @@ def iter_views(n_scenes: int, views: int, seed: int, world=None, lit: bool = Tru
                     continue  # keep a few empty views (negatives), not many
                 got += 1
                 rgb = jitter_image(frame.rgb, rng) if lit else frame.rgb
-                yield s, View(rgb, boxes, frame, centres, kind, dict(world_names))
+                yield s, View(rgb, boxes, frame, centres, kind, dict(world_names), world.robot.body)
     finally:
         if own:
             world.close()

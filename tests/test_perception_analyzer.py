@@ -153,3 +153,33 @@ def test_for_world_backends(rw):
     assert isinstance(an.EnvironmentAnalyzer.for_world(rw, "oracle").detector, OracleDetector)
     with pytest.raises(DetectorError, match="unknown detector backend 'sam' \\(valid: yolo, oracle\\)"):
         an.EnvironmentAnalyzer.for_world(rw, "sam")
+
+
+@pytest.mark.parametrize("opening", [1.0, 0.3])
+def test_self_filter_covers_the_gripper_from_kinematics_alone(rw, opening):
+    from instruct2act.perception.selfmask import SelfFilter
+
+    sf = SelfFilter(rw.robot.kin)
+    _stage(rw, {"can": (0.5, 0.0, 0.0)}, eye=[0.42, 0.0, 0.40], target=[0.5, 0.0, 0.0])
+    rw.robot.reset(rw.robot.q, opening=opening * rw.robot.gripper.max_opening)
+    f = rw.camera.capture()
+    robot = f.seg == rw.robot.body
+    f.seg = np.full_like(f.seg, -1)  # the filter must not need the segmentation
+    m = sf.mask(f)
+    assert robot.sum() > 500                       # the fingers and housing are in view
+    assert (m & robot).sum() >= 0.995 * robot.sum()
+    assert (m & ~robot).sum() < 0.6 * robot.sum()  # a margin, not the image
+    f.joints = None
+    assert not sf.mask(f).any()                    # no joint angles, nothing claimed
+
+
+def test_object_under_the_gripper_is_flagged_partial_and_its_pixels_kept_apart(rw):
+    from instruct2act.perception.selfmask import SelfFilter
+
+    sf = SelfFilter(rw.robot.kin)
+    for look, partial in ((0.0, False), (0.08, True)):
+        _stage(rw, {"box": (0.5, 0.0, 0.3)}, eye=[0.42 - look, 0.0, 0.40], target=[0.5 + look, 0.0, 0.0])
+        hit = an.EnvironmentAnalyzer(rw.camera.capture, OracleDetector(rw.name_of), self_filter=sf).locate("box")
+        assert hit.found and hit.partial is partial
+    # without the filter the same view is not known to be partial
+    assert not an.EnvironmentAnalyzer(rw.camera.capture, OracleDetector(rw.name_of)).locate("box").partial

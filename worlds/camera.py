@@ -79,6 +79,7 @@ class Frame:
     seg: np.ndarray          # (H, W) int32 PyBullet body unique id, -1 for background
     intrinsics: Intrinsics
     T_base_cam: np.ndarray   # (4, 4) optical frame in the base frame
+    joints: np.ndarray | None = None  # (9,) the 7 joint angles and 2 finger positions at capture time
 
     def points(self) -> np.ndarray:
         """(H, W, 3) base-frame points of every pixel (NaN where depth is invalid)."""
@@ -123,7 +124,9 @@ class WristCamera:
         n, f = self.near, self.far
         depth = (f * n / (f - (f - n) * buf)).astype(np.float32)   # the depth buffer is non-linear in z
         depth[(seg < 0) | (buf >= 1.0)] = 0.0                     # nothing hit: background
-        return Frame(rgb=np.ascontiguousarray(rgba[..., :3]), depth=depth, seg=seg, intrinsics=k, T_base_cam=T)
+        joints = np.concatenate([self.robot.q, self.robot.gripper.finger_positions])
+        return Frame(rgb=np.ascontiguousarray(rgba[..., :3]), depth=depth, seg=seg, intrinsics=k, T_base_cam=T,
+                     joints=joints)
 
 
 class ThirdPersonCamera:
