@@ -393,16 +393,28 @@ def fit_centre_offsets(samples: Sequence[tuple[str, np.ndarray, np.ndarray, np.n
 
 def calibrate_centre_offsets(n_scenes: int = 40, views: int = 4, seed: int = 0,
                              path: str | Path | None = OFFSETS_FILE) -> dict[str, tuple[float, float]]:
-    """Fit the correction on training renders (oracle boxes: geometry only) and save it to ``path``."""
+    """Fit the correction on training renders (oracle boxes: geometry only) and save it to ``path``.
+
+    Only objects seen whole count (the self-filter flags those the gripper or
+    the border cut): a partly seen object's extent would bias the fit.
+    """
+    from instruct2act.worlds.kinematics import Kinematics
+
     from .dataset import iter_views
     from .detector import OracleDetector
+    from .selfmask import SelfFilter
 
     samples = []
+    sf = SelfFilter(Kinematics())
     for _, view in iter_views(n_scenes, views, seed):
         f = view.frame
-        an = EnvironmentAnalyzer(lambda: f, OracleDetector(_NameOf(view)), conf=0.0, centre_offsets={})
+        an = EnvironmentAnalyzer(lambda: f, OracleDetector(_NameOf(view)), conf=0.0, centre_offsets={},
+                                 self_filter=sf)
         for det in an.detector.detect(f):
             if det.name not in view.centres or not box_inside(det.box, f.intrinsics.width, f.intrinsics.height):
+                continue
+            m = an.measure(det, f)
+            if m is None or m.partial:
                 continue
             feat = an.features(det, f)
             if feat is not None:

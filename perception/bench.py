@@ -68,20 +68,21 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
 
     from instruct2act.worlds.kinematics import Kinematics
 
-    from .dataset import write_view, class_names, iter_views
+    from .dataset import RenderWorld, write_view, class_names, iter_views
 
     det = YoloDetector(weights)
     names = class_names()
     sf = SelfFilter(Kinematics())
-    errs, oerrs, perrs, times, shown = [], [], [], [], []
+    errs, oerrs, perrs, rerrs, times, shown = [], [], [], [], [], []
     wanted = found = cut = flagged = false_flags = 0
     with tempfile.TemporaryDirectory(prefix="i2a-bench-") as tmp:
         root = Path(tmp)
         for sub in ("images/val", "labels/val"):
             (root / sub).mkdir(parents=True)
         k = 0
-        for _, view in tqdm(iter_views(scenes, views, seed), total=scenes * views, desc="held-out views",
-                            unit="view", disable=not progress):
+        world = RenderWorld()
+        for _, view in tqdm(iter_views(scenes, views, seed, world=world), total=scenes * views,
+                            desc="held-out views", unit="view", disable=not progress):
             f = view.frame
             f.rgb = view.rgb  # the jittered image is what the detector sees
             write_view(root, "val", f"v{k:05d}", view)
@@ -104,6 +105,10 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
                     if hit is not None:
                         flagged += hit.partial
                         perrs.append(float(np.linalg.norm(hit.position - truth)))
+                        if hit.partial:
+                            again = _look_again(world, an, od.name, hit)
+                            if again is not None:
+                                rerrs.append(float(np.linalg.norm(again.position - truth)))
                     continue
                 o = oracle.choose(od.name, odets, f)
                 if o is not None:
@@ -115,6 +120,7 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
                     errs.append(float(np.linalg.norm(hit.position - truth)))
             if len(shown) < 16 and (k % 3 == 0):
                 shown.append((view.rgb, dets))
+        world.close()
         (root / "data.yaml").write_text(f"path: {root}\ntrain: images/val\nval: images/val\nnames:\n"
                                         + "".join(f"  {i}: {n}\n" for i, n in enumerate(names)))
         metrics = det.model.val(data=str(root / "data.yaml"), imgsz=det.imgsz, batch=16, device="cpu",
@@ -122,6 +128,7 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
     med, p95 = _percentiles(errs)
     omed, op95 = _percentiles(oerrs)
     pmed, pp95 = _percentiles(perrs)
+    rmed, rp95 = _percentiles(rerrs)
     out = {
         "map50": float(metrics.box.map50), "map50_95": float(metrics.box.map),
         "loc_err_cm_median": med, "loc_err_cm_p95": p95,
@@ -133,12 +140,37 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
         "partial_objects": cut, "partial_located": len(perrs),
         "partial_flagged": flagged / len(perrs) if perrs else float("nan"),
         "partial_loc_err_cm_median": pmed, "partial_loc_err_cm_p95": pp95,
+        "reobserved": len(rerrs), "reobserved_loc_err_cm_median": rmed, "reobserved_loc_err_cm_p95": rp95,
         "conf": conf, "seed": seed, "weights": str(Path(weights).name),
     }
     if png is not None:
         save_grid(png, shown)
         out["png"] = str(png)
     return out
+
+
+def _look_again(world, an: EnvironmentAnalyzer, name: str, hit):
+    """What ``scan`` does with a partly seen object: one more look from a pose aimed at its estimate.
+
+    The render world has no physics, so the arm is put at that pose (the scan
+    gets there with a ruckig joint move) and then back, leaving the view
+    sequence unchanged. None when the pose is out of reach or nothing is seen.
+    """
+    from instruct2act.worlds.errors import UnreachableError
+
+    from .analyzer import observation_pose
+
+    robot = world.robot
+    q0, opening = robot.q.copy(), robot.gripper.opening
+    try:
+        robot.reset(observation_pose(robot.kin, tuple(hit.position[:2]), q0=q0))
+    except UnreachableError:
+        return None
+    try:
+        again = an.locate(name, frame=world.camera.capture(), hint=hit.position)
+    finally:
+        robot.reset(q0, opening=opening)
+    return again if again.found and np.linalg.norm(again.position - hit.position) < 0.15 else None
 
 
 def save_grid(path: str | Path, shown, cols: int = 4) -> None:
