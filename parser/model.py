@@ -77,6 +77,7 @@ class ParserConfig:
     n_tok: int = 128            # token BiLSTM units per direction (argument pointer memory)
     lam: float = 0.5            # weight of the reconstruction term
     dropout: float = 0.1
+    lex_drop: float = 0.0       # training only: share of word pieces whose input embedding is hidden
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -128,8 +129,15 @@ class TokenMemory(nn.Module):
         self.proj = nn.Linear(2 * cfg.d, 2 * cfg.n_tok)
         self.rnn = BiLSTM(2 * cfg.n_tok, cfg.n_tok)
         self.drop = nn.Dropout(cfg.dropout)
+        self.d, self.lex_drop = cfg.d, getattr(cfg, "lex_drop", 0.0)
 
     def forward(self, tokens: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+        if self.training and self.lex_drop > 0:
+            # Hide some word pieces' input embeddings (their spelling) so that the network
+            # also reads them through the contextual states, which place an unseen word
+            # near the known ones of similar meaning ("whisk" near "stir").
+            hide = torch.rand(tokens.shape[:2], device=tokens.device) < self.lex_drop
+            tokens = torch.cat([tokens[..., :self.d], tokens[..., self.d:] * ~hide[..., None]], -1)
         x = self.drop(torch.tanh(self.proj(tokens)))                          # (B, T, 2 n_tok)
         return self.rnn(x, mask.sum(1))                                       # (B, T, 2 n_tok)
 

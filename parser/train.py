@@ -228,6 +228,9 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--ensemble", nargs="+", metavar=("NAME", "MEMBER"), default=None,
                     help="train nothing: combine trained i2a_frames models of --out into ensemble NAME "
                          "(NAME.ens.json), score it on the validation split like any model")
+    ap.add_argument("--lex-drop", type=float, default=None, metavar="P",
+                    help="training only: hide the input embedding of this share of word pieces "
+                         "(reads words through their context; default 0, or the arch's setting)")
     ap.add_argument("--no-progress", action="store_true")
     args = ap.parse_args(argv)
     if args.epochs < 1:
@@ -276,14 +279,16 @@ def main(argv: list[str], prog: str) -> int:
         model, hist, secs = fit(arch, a_emb, a_rows, embedder.dim, max_minutes=args.max_minutes,
                                 on_improve=save_partial, seed=args.seed, epochs=args.epochs,
                                 lr=lr, batch=args.batch, progress=not args.no_progress,
-                                bf16=args.precision == "bf16", bucket=arch in BUCKET)
+                                bf16=args.precision == "bf16", bucket=arch in BUCKET,
+                                **({"lex_drop": args.lex_drop} if args.lex_drop else {}))
         from instruct2act.parser.bench import evaluate, metrics
 
         val = metrics([r["plan"] for r in rows["val"]], evaluate(model, emb["val"], rows["val"]))
         meta = {"embedder": embedder.name, "val_exact_plan_accuracy": round(val["exact_plan_accuracy"], 4), "seed": args.seed, "epochs_run": len(hist["train"]),
                 "train_s": round(secs, 1), "best_val_loss": min(hist["val"]), "lr": lr,
                 "batch": args.batch, "precision": args.precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
-                "bucketed": arch in BUCKET, "threads": args.threads, "arch": arch}
+                "bucketed": arch in BUCKET, "threads": args.threads, "arch": arch,
+                "lex_drop": args.lex_drop or 0.0}
         save_checkpoint(model, args.out / f"{name}.pt", meta)
         log[name] = {**meta, "params": model.n_params(), "history": hist}
         log_path.write_text(json.dumps(log, indent=1))

@@ -98,6 +98,23 @@ def test_frame_model_overfits_one_tiny_batch():
     assert [d.plan for d in m.plans(x)] == [r["plan"] for r in rows]
 
 
+def test_lex_drop_hides_only_the_input_embeddings_and_only_in_training():
+    from instruct2act.parser.model import TokenMemory
+
+    torch.manual_seed(0)
+    mem = TokenMemory(ParserConfig(arch="i2a_frames", lex_drop=1.0, dropout=0.0, **SMALL))
+    x = _batch(np.random.default_rng(2))
+    other = x["tokens"].clone()
+    other[..., 32:] = torch.randn_like(other[..., 32:])  # another spelling, same context
+    mem.train()
+    assert torch.allclose(mem(x["tokens"], x["mask"]), mem(other, x["mask"]))
+    other_ctx = x["tokens"].clone()
+    other_ctx[..., :32] += 1.0
+    assert not torch.allclose(mem(x["tokens"], x["mask"]), mem(other_ctx, x["mask"]))
+    mem.eval()  # at inference every word is read whole
+    assert not torch.allclose(mem(x["tokens"], x["mask"]), mem(other, x["mask"]))
+
+
 def test_checkpoint_round_trip(tmp_path):
     torch.manual_seed(0)
     for arch in ("i2a_grounded", "i2a_frames"):
