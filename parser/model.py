@@ -335,9 +335,14 @@ class FramesEnsemble(nn.Module):
         self.names = list(names)
         self.cfg = members[0].cfg
 
-    @torch.no_grad()
+    def _member(self, m: nn.Module, x: dict) -> tuple[torch.Tensor, torch.Tensor]:
+        with torch.inference_mode():
+            (logits, slot_logp), _ = m(x)
+            return F.log_softmax(logits.float(), -1), slot_logp
+
     def predict(self, x: dict) -> tuple[torch.Tensor, torch.Tensor]:
-        outs = [m.predict(x) for m in self.members]
+        self.eval()
+        outs = [self._member(m, x) for m in self.members]
         return (torch.stack([o[0] for o in outs]).mean(0), torch.stack([o[1] for o in outs]).mean(0))
 
     def plans(self, x: dict) -> list:
