@@ -183,3 +183,23 @@ def test_object_under_the_gripper_is_flagged_partial_and_its_pixels_kept_apart(r
         assert hit.found and hit.partial is partial
     # without the filter the same view is not known to be partial
     assert not an.EnvironmentAnalyzer(rw.camera.capture, OracleDetector(rw.name_of)).locate("box").partial
+
+
+def test_scan_looks_again_at_a_partly_seen_object_in_the_world():
+    from instruct2act.perception.selfmask import SelfFilter
+    from instruct2act.worlds.objects import CATALOGUE
+    from instruct2act.worlds.world import World
+
+    with World(scene="tabletop", seed=0) as w:
+        bottom, _ = w.pose("tray")
+        truth = bottom + [0, 0, CATALOGUE["tray"].height / 2]
+        rh = truth[:2] / np.linalg.norm(truth[:2])
+        # look past the tray so that its near part is under the gripper's housing
+        target, eye = np.r_[truth[:2] + 0.08 * rh, 0.0], np.r_[truth[:2] - 0.16 * rh, 0.40]
+        w.robot.reset(w.robot.kin.ik(eye, g.look_at(target - eye), frame="camera"))
+        a = an.EnvironmentAnalyzer(w.camera.capture, OracleDetector(w.name_of), self_filter=SelfFilter(w.robot.kin))
+        first = a.locate("tray")
+        assert first.found and first.partial and np.linalg.norm(first.position - truth) > 0.015
+        hit = a.scan(w, "tray", poses=[])  # in view already: only the second look, aimed at it
+        assert hit.found and not hit.partial
+        assert np.linalg.norm(hit.position - truth) < 0.01
