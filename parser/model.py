@@ -300,7 +300,7 @@ class Instruct2ActFrames(nn.Module):
             self.last_losses = {"ce": float(ce.detach()), "arg": float(arg.detach()), "rec": 0.0}
         return (type_logits, slot_logp), loss
 
-    @torch.no_grad()
+    @torch.inference_mode()
     def predict(self, x: dict) -> tuple[torch.Tensor, torch.Tensor]:
         """Log-probabilities: template types (B, 3, 8), slots (B, 3, 4, V)."""
         self.eval()
@@ -335,14 +335,9 @@ class FramesEnsemble(nn.Module):
         self.names = list(names)
         self.cfg = members[0].cfg
 
-    def _member(self, m: nn.Module, x: dict) -> tuple[torch.Tensor, torch.Tensor]:
-        with torch.inference_mode():
-            (logits, slot_logp), _ = m(x)
-            return F.log_softmax(logits.float(), -1), slot_logp
-
+    @torch.inference_mode()
     def predict(self, x: dict) -> tuple[torch.Tensor, torch.Tensor]:
-        self.eval()
-        outs = [self._member(m, x) for m in self.members]
+        outs = [m.predict(x) for m in self.members]
         return (torch.stack([o[0] for o in outs]).mean(0), torch.stack([o[1] for o in outs]).mean(0))
 
     def plans(self, x: dict) -> list:

@@ -218,6 +218,14 @@ class EnvironmentAnalyzer:
             return previous
         return new
 
+    def look_again(self, o: str, first: Located, frame=None, same: float = 0.15) -> Located:
+        """``o`` in a new (or given) view aimed at the partly seen ``first``; ``first`` if it is not
+        seen again within ``same`` metres (then it is another instance or nothing)."""
+        again = self.locate(o, frame, hint=first.position)
+        if again.found and np.linalg.norm(again.position - first.position) < same:
+            return again
+        return first
+
     # -- scan ----------------------------------------------------------------
     def scan_steps(self, o: str, robot, poses: Sequence[np.ndarray], dt: float,
                    hint: np.ndarray | None = None, settle_s: float = 0.25) -> Iterator[Located | NotFound | None]:
@@ -257,9 +265,7 @@ class EnvironmentAnalyzer:
                 q_goal = None
             if q_goal is not None:
                 yield from move(q_goal)
-                again = self.locate(o, hint=hit.position)
-                if again.found and np.linalg.norm(again.position - hit.position) < 0.15:  # the same object
-                    hit = again
+                hit = self.look_again(o, hit)
         yield hit
 
     def scan(self, world, o: str, poses: Sequence[np.ndarray] | None = None,

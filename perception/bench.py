@@ -66,13 +66,10 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
     import cv2
     from tqdm import tqdm
 
-    from instruct2act.worlds.kinematics import Kinematics
-
     from .dataset import RenderWorld, write_view, class_names, iter_views
 
     det = YoloDetector(weights)
     names = class_names()
-    sf = SelfFilter(Kinematics())
     errs, oerrs, perrs, rerrs, times, shown = [], [], [], [], [], []
     wanted = found = cut = flagged = false_flags = 0
     with tempfile.TemporaryDirectory(prefix="i2a-bench-") as tmp:
@@ -81,6 +78,7 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
             (root / sub).mkdir(parents=True)
         k = 0
         world = RenderWorld()
+        sf = SelfFilter(world.robot.kin)
         for _, view in tqdm(iter_views(scenes, views, seed, world=world), total=scenes * views,
                             desc="held-out views", unit="view", disable=not progress):
             f = view.frame
@@ -167,10 +165,10 @@ def _look_again(world, an: EnvironmentAnalyzer, name: str, hit):
     except UnreachableError:
         return None
     try:
-        again = an.locate(name, frame=world.camera.capture(), hint=hit.position)
+        again = an.look_again(name, hit, frame=world.camera.capture())
     finally:
         robot.reset(q0, opening=opening)
-    return again if again.found and np.linalg.norm(again.position - hit.position) < 0.15 else None
+    return None if again is hit else again
 
 
 def save_grid(path: str | Path, shown, cols: int = 4) -> None:

@@ -327,7 +327,7 @@ def capture_lit(camera, rng: np.random.Generator):
     depth = (f * n / (f - (f - n) * buf)).astype(np.float32)
     depth[buf >= 1.0] = 0.0
     return Frame(rgb=rgb, depth=depth, seg=np.asarray(seg, np.int32).reshape(k.height, k.width), intrinsics=k,
-                 T_base_cam=T, joints=np.concatenate([camera.robot.q, camera.robot.gripper.finger_positions]))
+                 T_base_cam=T, joints=camera.joints())
 
 
 def jitter_image(rgb: np.ndarray, rng: np.random.Generator) -> np.ndarray:

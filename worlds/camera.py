@@ -115,6 +115,10 @@ class WristCamera:
     def T_base_cam(self) -> np.ndarray:
         return self.robot.frame_pose(self.frame)
 
+    def joints(self) -> np.ndarray:
+        """The joint state a frame is stamped with: 7 joint angles, then the 2 finger positions."""
+        return np.concatenate([self.robot.q, self.robot.gripper.finger_positions])
+
     def capture(self) -> Frame:
         """Render RGB, metric depth and segmentation from the current joint state."""
         T = self.T_base_cam
@@ -124,9 +128,8 @@ class WristCamera:
         n, f = self.near, self.far
         depth = (f * n / (f - (f - n) * buf)).astype(np.float32)   # the depth buffer is non-linear in z
         depth[(seg < 0) | (buf >= 1.0)] = 0.0                     # nothing hit: background
-        joints = np.concatenate([self.robot.q, self.robot.gripper.finger_positions])
         return Frame(rgb=np.ascontiguousarray(rgba[..., :3]), depth=depth, seg=seg, intrinsics=k, T_base_cam=T,
-                     joints=joints)
+                     joints=self.joints())
 
 
 class ThirdPersonCamera:
