@@ -162,7 +162,7 @@ def main(argv: list[str], prog: str) -> int:
 
     from instruct2act.parser.embedder import Embedder, encode_cached
     from instruct2act.parser.inference import InputError, default_model
-    from instruct2act.parser.model import load_checkpoint, model_names, weights_file
+    from instruct2act.parser.model import load_checkpoint, model_names, top_layers, weights_file
 
     torch.set_num_threads(args.threads)
     names = args.models or model_names(args.weights)
@@ -188,7 +188,7 @@ def main(argv: list[str], prog: str) -> int:
         e = embedders[emb_name]
         preds_all[name] = {}
         for split, rows in sets.items():
-            emb = encode_cached(e, [r["instruction"] for r in rows], tag=f"bench-{split}")
+            emb = encode_cached(e, [r["instruction"] for r in rows], tag=f"bench-{split}", top=top_layers(model))
             preds = evaluate(model, emb, rows)
             preds_all[name][split] = preds
             m = metrics([r["plan"] for r in rows], preds)

@@ -102,8 +102,9 @@ class _FastBert:
             mask[i, :n] = 1
         return self.torch.from_numpy(ids), self.torch.from_numpy(mask)
 
-    def __call__(self, ids, mask):
-        """(last hidden state (B, T, d), input word-piece embeddings (B, T, d))."""
+    def __call__(self, ids, mask, top: int = 0):
+        """(last hidden state (B, T, d), input word-piece embeddings (B, T, d)); ``top`` > 0:
+        also the hidden state that enters the last ``top`` layers (B, T, d)."""
         torch, F, w, c = self.torch, self.torch.nn.functional, self.w, self.cfg
         eps, H = c["layer_norm_eps"], c["num_attention_heads"]
         B, T = ids.shape
@@ -112,7 +113,10 @@ class _FastBert:
         x = F.layer_norm(x, x.shape[-1:], w["embeddings.LayerNorm.weight"], w["embeddings.LayerNorm.bias"], eps)
         bias = (1.0 - mask[:, None, None, :].float()) * torch.finfo(torch.float32).min
         d = x.shape[-1]
+        mid = None
         for i in range(c["num_hidden_layers"]):
+            if i == c["num_hidden_layers"] - top:
+                mid = x
             p = f"encoder.layer.{i}."
             lin = lambda t, n: F.linear(t, w[p + n + ".weight"], w[p + n + ".bias"])  # noqa: E731
             q, k, v = (lin(x, f"attention.self.{n}").view(B, T, H, d // H).transpose(1, 2)
@@ -123,7 +127,7 @@ class _FastBert:
                              w[p + "attention.output.LayerNorm.bias"], eps)
             h = lin(F.gelu(lin(x, "intermediate.dense")), "output.dense")
             x = F.layer_norm(x + h, (d,), w[p + "output.LayerNorm.weight"], w[p + "output.LayerNorm.bias"], eps)
-        return x, static
+        return (x, static, mid) if top else (x, static)
 
 
 class Embedder:
@@ -158,6 +162,7 @@ class Embedder:
             except Exception as exc:  # noqa: BLE001
                 raise EmbedderError(f"cannot load embedder from {self.path}: {exc}".splitlines()[0]) from exc
         self.dim = int(cfg["hidden_size"])
+        self.n_layers = int(cfg["num_hidden_layers"])
         window = int(cfg.get("max_position_embeddings", 512))
         self.window = min(window, 256) if self.name == DEFAULT else window
 
@@ -167,18 +172,26 @@ class Embedder:
             return len(self.fast.tok.encode(text).ids)
         return len(self.tokenizer(text, add_special_tokens=True)["input_ids"])
 
-    def _forward(self, texts: list[str]):
+    def _forward(self, texts: list[str], top: int = 0):
+        """(last hidden state, input word-piece embeddings, attention mask[, the hidden state
+        entering the last ``top`` layers])."""
         if self.fast is not None:
             ids, mask = self.fast.input_ids(texts, self.window)
-            out, static = self.fast(ids, mask)
-            return out, static, mask
+            out = self.fast(ids, mask, top)
+            return (out[0], out[1], mask) + tuple(out[2:])
         batch = self.tokenizer(texts, padding=True, truncation=True, max_length=self.window, return_tensors="pt")
-        out = self.model(**batch).last_hidden_state
-        return out, self.model.get_input_embeddings()(batch["input_ids"]), batch["attention_mask"]
+        res = self.model(**batch, output_hidden_states=bool(top))
+        out = (res.last_hidden_state, self.model.get_input_embeddings()(batch["input_ids"]), batch["attention_mask"])
+        return out + (res.hidden_states[-top - 1],) if top else out
 
-    def encode(self, texts: list[str], batch_size: int = 64,
-               progress: bool = False) -> tuple[np.ndarray, list[np.ndarray]]:
-        """Sentence embeddings ``(N, d)`` and token features, one ``(T_i, 2d)`` array per text."""
+    def encode(self, texts: list[str], batch_size: int = 64, progress: bool = False,
+               top: int = 0) -> tuple[np.ndarray, list[np.ndarray]]:
+        """Sentence embeddings ``(N, d)`` and token features, one ``(T_i, 2d)`` array per text:
+        the last hidden state and the input word-piece embedding. ``top`` > 0: ``(T_i, 3d)``,
+        also the hidden state that enters the last ``top`` layers (for models that fine-tuned
+        those layers, :class:`~instruct2act.parser.model.Instruct2ActFramesFT`)."""
+        if not 0 <= top <= self.n_layers:
+            raise ValueError(f"top must be 0..{self.n_layers} layers (got {top})")
         import torch
         from tqdm import tqdm
 
@@ -190,11 +203,11 @@ class Embedder:
         with torch.inference_mode():
             for i in range(0, len(texts), batch_size):
                 idx = order[i:i + batch_size]
-                out, static, attn = self._forward([texts[k] for k in idx])  # (B, T, d) each
+                out, static, attn, *mid = self._forward([texts[k] for k in idx], top)  # (B, T, d) each
                 m = attn.unsqueeze(-1).float()
                 e = torch.nn.functional.normalize((out * m).sum(1) / m.sum(1).clamp(min=1.0), dim=-1)
                 # static: which word piece, before context
-                feats = torch.cat([out, static], -1).numpy()
+                feats = torch.cat([out, static, *mid], -1).numpy()
                 for j, (k, n) in enumerate(zip(idx, attn.sum(1).tolist())):
                     sents[k] = e[j].numpy()
                     toks[k] = feats[j, :n].astype(np.float16)
@@ -209,21 +222,22 @@ def cache_dir() -> Path:
     return Path(base) / "instruct2act" / "parser"
 
 
-def encode_cached(embedder: Embedder, texts: list[str], tag: str = "") -> tuple[np.ndarray, list[np.ndarray]]:
+def encode_cached(embedder: Embedder, texts: list[str], tag: str = "",
+                  top: int = 0) -> tuple[np.ndarray, list[np.ndarray]]:
     """``embedder.encode`` with an on-disk cache keyed by the embedder and the exact texts,
     so training and benchmarking embed each split once."""
     h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path)).encode()).hexdigest()[:16]
-    f = cache_dir() / f"{embedder.name}-{tag}-{h}.npz"
+    f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():
         z = np.load(f)
         lens = z["lens"]
         flat = z["tokens"]
         offs = np.concatenate([[0], np.cumsum(lens)])
         return z["sentences"], [flat[offs[i]:offs[i + 1]] for i in range(len(lens))]
-    sents, toks = embedder.encode(texts, progress=len(texts) > 2000)
+    sents, toks = embedder.encode(texts, progress=len(texts) > 2000, top=top)
     f.parent.mkdir(parents=True, exist_ok=True)
     tmp = f.with_suffix(".tmp.npz")
-    np.savez(tmp, sentences=sents, tokens=np.concatenate(toks) if toks else np.zeros((0, 2 * embedder.dim)),
+    np.savez(tmp, sentences=sents, tokens=np.concatenate(toks) if toks else np.zeros((0, (3 if top else 2) * embedder.dim)),
              lens=np.array([len(t) for t in toks]))
     tmp.replace(f)
     return sents, toks

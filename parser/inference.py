@@ -71,7 +71,7 @@ class Parser:
         import torch
 
         from instruct2act.parser.embedder import DEFAULT, Embedder, EmbedderError
-        from instruct2act.parser.model import load_checkpoint, model_name, model_names, weights_file
+        from instruct2act.parser.model import load_checkpoint, model_name, model_names, top_layers, weights_file
 
         path = weights_file(model or default_model(), WEIGHTS)
         if not path.exists():
@@ -80,6 +80,7 @@ class Parser:
                              "train them with: instruct2act train parser)")
         torch.set_num_threads(threads)
         self.model, self.meta = load_checkpoint(path)
+        self.top = top_layers(self.model)  # embedder layers the model fine-tuned and runs itself
         self.name = model_name(path)
         self.embedder = Embedder(embedder, fast=True)
         trained = self.meta.get("embedder", DEFAULT)
@@ -113,7 +114,7 @@ class Parser:
         for b in range(0, len(todo), batch_size):
             idx = todo[b:b + batch_size]
             t0 = time.perf_counter()
-            E, toks = self.embedder.encode([texts[i] for i in idx], batch_size=batch_size)
+            E, toks = self.embedder.encode([texts[i] for i in idx], batch_size=batch_size, top=self.top)
             for i, d in zip(idx, self.model.plans(collate(E, toks))):
                 conf = min(d.step_confidence) if d.step_confidence else float(d.confidence)
                 out[i] = ParseResult(texts[i], d.plan, not d.plan, confidence=conf,

@@ -36,8 +36,9 @@ Architectures (``ParserConfig.arch``), all with the same argument heads and deco
 paper's model) and ``i2a_grounded``: the paper's network whose attention block attends
 from the steps to the instruction's tokens instead of to the tiled copies of one vector,
 with a step-position embedding added to R (our design, for word order and chains), and
-``i2a_frames`` (below). A :class:`FramesEnsemble` (``NAME.ens.json`` beside the member
-checkpoints) averages several ``i2a_frames`` networks trained from different seeds.
+``i2a_frames`` (below), and ``i2a_frames_ft``: ``i2a_frames`` that also fine-tunes the
+embedder's last two layers. A :class:`FramesEnsemble` (``NAME.ens.json`` beside the member
+checkpoints) averages several frame networks trained from different seeds.
 """
 from __future__ import annotations
 
@@ -56,8 +57,8 @@ from instruct2act.parser.grammar import ACTIONS, MAX_STEPS, TASKS, VALUES
 END = len(ACTIONS)          # action class after the last step
 NONE = len(VALUES)          # argument class "no argument at this position"
 N_OBJ = len(VALUES) - 1     # values a word can name (all but "?")
-ARCHS = ("lstm", "bilstm", "bilstm_mha", "instruct2act", "i2a_grounded", "i2a_frames")
-STEP_ARCHS = ARCHS[:-1]
+ARCHS = ("lstm", "bilstm", "bilstm_mha", "instruct2act", "i2a_grounded", "i2a_frames", "i2a_frames_ft")
+STEP_ARCHS = ARCHS[:-2]
 
 
 @dataclass
@@ -78,6 +79,9 @@ class ParserConfig:
     lam: float = 0.5            # weight of the reconstruction term
     dropout: float = 0.1
     lex_drop: float = 0.0       # training only: share of word pieces whose input embedding is hidden
+    n_ft: int = 0               # i2a_frames_ft: the embedder's last layers trained with the parser
+    ft_heads: int = 12          # their attention heads (the embedder's; 16 for BERT-large)
+    ft_ff: int = 1536           # their feed-forward width (the embedder's intermediate size)
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -206,7 +210,7 @@ class Instruct2Act(nn.Module):
     def forward(self, x: dict, targets: dict | None = None):
         cfg = self.cfg
         mask = x["mask"]
-        mem = self.memory(x["tokens"], mask)                                  # (B, T, 256)
+        mem = self.memory(x["tokens"][..., :2 * cfg.d], mask)                 # (B, T, 256)
         R = x["E"].unsqueeze(1).expand(-1, cfg.L, -1)                         # (B, L, d)
         if cfg.arch == "i2a_grounded":
             R = R + self.pos
@@ -282,9 +286,15 @@ class Instruct2ActFrames(nn.Module):
         self.type_head = nn.Linear(n, len(TASKS) + 1)
         self.args = ArgumentHeads(cfg, n, n_args=len(SLOTS))
 
+    top_layers = 0  # embedder layers this model runs itself (see Instruct2ActFramesFT)
+
+    def token_features(self, x: dict) -> torch.Tensor:
+        """(B, T, 2d): the frozen embedder's last hidden state and input word-piece embedding."""
+        return x["tokens"][..., :2 * self.cfg.d]
+
     def forward(self, x: dict, targets: dict | None = None):
         mask = x["mask"]
-        mem = self.memory(x["tokens"], mask)                                  # (B, T, 256)
+        mem = self.memory(self.token_features(x), mask)                       # (B, T, 256)
         B = mem.shape[0]
         q = self.queries.unsqueeze(0).expand(B, -1, -1) + self.sent(x["E"]).unsqueeze(1)  # (B, 3, 256)
         h = self.decoder(q, mem, memory_key_padding_mask=~mask)               # (B, 3, 256)
@@ -317,6 +327,86 @@ class Instruct2ActFrames(nn.Module):
         return sum(p.numel() for p in self.parameters())
 
 
+class EncoderLayer(nn.Module):
+    """One BERT encoder layer (post-norm, GELU), the same computation as the embedder's."""
+
+    def __init__(self, d: int, n_head: int, d_ff: int, eps: float = 1e-12):
+        super().__init__()
+        self.query, self.key, self.value = nn.Linear(d, d), nn.Linear(d, d), nn.Linear(d, d)
+        self.attn_out, self.ln1 = nn.Linear(d, d), nn.LayerNorm(d, eps=eps)
+        self.ff_in, self.ff_out, self.ln2 = nn.Linear(d, d_ff), nn.Linear(d_ff, d), nn.LayerNorm(d, eps=eps)
+        self.n_head = n_head
+
+    # the embedder's parameter names of each module
+    BERT_NAMES = {"query": "attention.self.query", "key": "attention.self.key", "value": "attention.self.value",
+                  "attn_out": "attention.output.dense", "ln1": "attention.output.LayerNorm",
+                  "ff_in": "intermediate.dense", "ff_out": "output.dense", "ln2": "output.LayerNorm"}
+
+    def load_bert(self, w: dict, prefix: str) -> None:
+        with torch.no_grad():
+            for mod, name in self.BERT_NAMES.items():
+                getattr(self, mod).weight.copy_(w[f"{prefix}{name}.weight"])
+                getattr(self, mod).bias.copy_(w[f"{prefix}{name}.bias"])
+
+    def forward(self, x: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+        B, T, d = x.shape
+        q, k, v = (f(x).view(B, T, self.n_head, d // self.n_head).transpose(1, 2)
+                   for f in (self.query, self.key, self.value))
+        a = F.scaled_dot_product_attention(q, k, v, attn_mask=mask[:, None, None, :])
+        x = self.ln1(x + self.attn_out(a.transpose(1, 2).reshape(B, T, d)))
+        return self.ln2(x + self.ff_out(F.gelu(self.ff_in(x))))
+
+
+class Instruct2ActFramesFT(Instruct2ActFrames):
+    """Our design, ``i2a_frames_ft``: :class:`Instruct2ActFrames` that also trains the
+    embedder's last ``n_ft`` layers (started from the embedder's own weights).
+
+    The frozen embedder was trained to pool a sentence into one vector for similarity, not
+    to mark which clause a word belongs to or which verb governs an object; the frame
+    queries must recover that from features made for another purpose. Fine-tuning the top
+    layers lets the word states themselves carry clause and role, while the lower layers
+    (and the sentence vector) stay the pretrained ones, so the vocabulary's meaning is kept.
+    The token features then hold a third part, the hidden state entering those layers
+    (``Embedder.encode(top=n_ft)``); parsing costs the same embedder pass plus these layers.
+    """
+
+    def __init__(self, cfg: ParserConfig):
+        if cfg.n_ft < 1:
+            raise ValueError(f"i2a_frames_ft trains at least one embedder layer (n_ft = {cfg.n_ft})")
+        super().__init__(cfg)
+        self.top = nn.ModuleList([EncoderLayer(cfg.d, cfg.ft_heads, cfg.ft_ff) for _ in range(cfg.n_ft)])
+
+    @property
+    def top_layers(self) -> int:
+        return self.cfg.n_ft
+
+    def init_from_embedder(self, path) -> None:
+        """Copy the embedder's last ``n_ft`` layers (``model.safetensors`` in its folder)."""
+        from safetensors.torch import load_file
+
+        w = {k.removeprefix("bert."): v.float() for k, v in load_file(str(Path(path) / "model.safetensors")).items()}
+        n_layers = 1 + max(int(k.split(".")[2]) for k in w if k.startswith("encoder.layer."))
+        for j, layer in enumerate(self.top):
+            layer.load_bert(w, f"encoder.layer.{n_layers - self.cfg.n_ft + j}.")
+
+    def token_features(self, x: dict) -> torch.Tensor:
+        d, t = self.cfg.d, x["tokens"]
+        if t.shape[-1] != 3 * d:
+            raise ValueError(f"i2a_frames_ft needs token features with the hidden state entering the last "
+                             f"{self.cfg.n_ft} layers (Embedder.encode(top={self.cfg.n_ft}))")
+        h = t[..., 2 * d:]
+        for layer in self.top:
+            h = layer(h, x["mask"])
+        return torch.cat([h, t[..., d:2 * d]], -1)
+
+
+def top_layers(model: nn.Module) -> int:
+    """How many of the embedder's last layers ``model`` needs the input of (0: none)."""
+    if isinstance(model, FramesEnsemble):
+        return max(top_layers(m) for m in model.members)
+    return getattr(model, "top_layers", 0)
+
+
 class FramesEnsemble(nn.Module):
     """Several ``i2a_frames`` networks read as one: their log-probabilities are averaged.
 
@@ -324,13 +414,14 @@ class FramesEnsemble(nn.Module):
     mistakes on phrasings none of them saw; the mean of their log-probabilities (a
     normalised geometric mean) keeps what they agree on, and the same grammar-constrained
     decoder turns it into one valid plan. The members share the embedder and the token
-    features, so a second member adds only its own small network to the parse time.
+    features, so a second member adds only its own small network (and an ``i2a_frames_ft``
+    member its fine-tuned layers) to the parse time.
     """
 
     def __init__(self, members: list[nn.Module], names: list[str]):
         super().__init__()
         if not members or any(not isinstance(m, Instruct2ActFrames) for m in members):
-            raise ValueError("an ensemble needs one or more i2a_frames members")
+            raise ValueError("an ensemble needs one or more i2a_frames / i2a_frames_ft members")
         self.members = nn.ModuleList(members)
         self.names = list(names)
         self.cfg = members[0].cfg
@@ -383,6 +474,8 @@ def build(cfg: ParserConfig) -> nn.Module:
     """The network of ``cfg.arch``."""
     if cfg.arch == "i2a_frames":
         return Instruct2ActFrames(cfg)
+    if cfg.arch == "i2a_frames_ft":
+        return Instruct2ActFramesFT(cfg)
     return Instruct2Act(cfg)
 
 

@@ -19,17 +19,22 @@ HERE = Path(__file__).resolve().parent
 DATA = HERE / "data"
 WEIGHTS = HERE / "weights"
 SPLITS = ("train", "val", "test")
-DEFAULT_ARCHS = ("i2a_frames_aug", "i2a_frames", "i2a_grounded", "instruct2act", "bilstm_mha", "bilstm", "lstm")
+DEFAULT_ARCHS = ("i2a_frames_ft", "i2a_frames_aug", "i2a_frames", "i2a_grounded", "instruct2act", "bilstm_mha",
+                 "bilstm", "lstm")
 # The paper's Adam rate for its model and the baselines; our grounded model converges in
 # far fewer epochs at 1e-3 with the same early stopping.
-LR = {"i2a_grounded": 1e-3, "i2a_frames": 1e-3, "i2a_frames_aug": 1e-3}
+LR = {"i2a_grounded": 1e-3, "i2a_frames": 1e-3, "i2a_frames_aug": 1e-3, "i2a_frames_ft": 1e-3}
+# i2a_frames_ft: the embedder's last FT_LAYERS layers train with the parser, at a rate small
+# enough to keep what pretraining put in them
+FT_LAYERS, FT_LR = 2, 5e-5
 # i2a_frames_aug: our frame model trained on the train split plus generated rows of the
 # same material (the generator is cheap; 1,792 sentences are too few to learn to read).
-EXTRA = {"i2a_frames_aug": 24000}
+EXTRA = {"i2a_frames_aug": 24000, "i2a_frames_ft": 24000}
 NETWORK = {"i2a_frames_aug": "i2a_frames"}
+FRAME_NETS = ("i2a_frames", "i2a_frames_ft")
 # length-bucketed batches for the large generated set (the others keep plain shuffled
 # batches, as their shipped weights were trained)
-BUCKET = {"i2a_frames_aug"}
+BUCKET = {"i2a_frames_aug", "i2a_frames_ft"}
 
 
 class DataError(ValueError):
@@ -82,10 +87,16 @@ def frame_targets(rows: list[dict]) -> tuple[np.ndarray, np.ndarray]:
     return types, slots
 
 
-def embed_splits(embedder, splits: dict[str, list[dict]]) -> dict[str, tuple]:
+def ft_config(embedder, layers: int) -> dict:
+    """``ParserConfig`` fields of an ``i2a_frames_ft`` over ``embedder``'s last ``layers`` layers."""
+    c = json.loads((embedder.path / "config.json").read_text())
+    return {"n_ft": layers, "ft_heads": int(c["num_attention_heads"]), "ft_ff": int(c["intermediate_size"])}
+
+
+def embed_splits(embedder, splits: dict[str, list[dict]], top: int = 0) -> dict[str, tuple]:
     from instruct2act.parser.embedder import encode_cached
 
-    return {k: encode_cached(embedder, [r["instruction"] for r in rows], tag=k) for k, rows in splits.items()}
+    return {k: encode_cached(embedder, [r["instruction"] for r in rows], tag=k, top=top) for k, rows in splits.items()}
 
 
 def _batches(rng: np.random.Generator, lengths: np.ndarray, batch: int, bucket: bool) -> list[np.ndarray]:
@@ -107,12 +118,13 @@ def _batches(rng: np.random.Generator, lengths: np.ndarray, batch: int, bucket: 
 def fit(arch: str, emb: dict, rows: dict, d: int, seed: int = 0, epochs: int = 300,
         lr: float = 1e-4, batch: int = 64, patience: int = 5, min_delta: float = 1e-6,
         progress: bool = True, bf16: bool = True, max_minutes: float | None = None,
-        on_improve=None, bucket: bool = False, **cfg_kw):
+        on_improve=None, bucket: bool = False, embedder_path=None, ft_lr: float = FT_LR, **cfg_kw):
     """Train one architecture; returns (model, history, train seconds).
 
     ``bf16``: mixed precision (bf16 matrix products, fp32 weights and losses), about three
     times faster on CPUs with AMX / AVX-512 bf16. ``bucket``: batches of similar length
-    (see ``_batches``)."""
+    (see ``_batches``). ``i2a_frames_ft`` starts its top layers from ``embedder_path``'s
+    weights and trains them at ``ft_lr``."""
     import torch
     from tqdm import tqdm
 
@@ -121,11 +133,15 @@ def fit(arch: str, emb: dict, rows: dict, d: int, seed: int = 0, epochs: int = 3
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     model = build(ParserConfig(arch=NETWORK.get(arch, arch), d=d, **cfg_kw))
-    opt = torch.optim.Adam(model.parameters(), lr=lr)
+    groups = [{"params": [p for n, p in model.named_parameters() if not n.startswith("top.")], "lr": lr}]
+    if getattr(model, "top_layers", 0):
+        model.init_from_embedder(embedder_path)
+        groups.append({"params": list(model.top.parameters()), "lr": ft_lr})
+    opt = torch.optim.Adam(groups)
     sched = torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=0.5, patience=2, min_lr=1e-6)
     (E_tr, T_tr), (E_va, T_va) = emb["train"], emb["val"]
     lengths = np.array([len(t) for t in T_tr])
-    frames = NETWORK.get(arch, arch) == "i2a_frames"
+    frames = NETWORK.get(arch, arch) in FRAME_NETS
     make = frame_targets if frames else targets
     keys = ("types", "slots") if frames else ("actions", "args")
     ya_tr, yg_tr = make(rows["train"])
@@ -231,12 +247,18 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--lex-drop", type=float, default=None, metavar="P",
                     help="training only: hide the input embedding of this share of word pieces "
                          "(reads words through their context; default 0, or the arch's setting)")
+    ap.add_argument("--ft-layers", type=int, default=FT_LAYERS, metavar="K",
+                    help=f"i2a_frames_ft: how many of the embedder's last layers train with it (default {FT_LAYERS})")
+    ap.add_argument("--ft-lr", type=float, default=FT_LR,
+                    help=f"i2a_frames_ft: Adam rate of those layers (default {FT_LR:g})")
     ap.add_argument("--no-progress", action="store_true")
     args = ap.parse_args(argv)
     if args.epochs < 1:
         raise DataError(f"--epochs must be at least 1 (got {args.epochs})")
     if args.name is not None and len(args.arch) != 1:
         raise DataError("--name names one model: give exactly one --arch with it")
+    if args.ft_layers < 1:
+        raise DataError(f"--ft-layers must be at least 1 (got {args.ft_layers})")
     if args.ensemble is not None:
         if len(args.ensemble) < 3:
             raise DataError("--ensemble NAME MEMBER MEMBER [...]: a name and at least two trained models")
@@ -250,14 +272,18 @@ def main(argv: list[str], prog: str) -> int:
     torch.set_num_threads(args.threads)
     rows = {k: load_jsonl(args.data / f"{k}.jsonl")[:args.limit] for k in ("train", "val")}
     embedder = Embedder(args.embedder)
-    emb = embed_splits(embedder, rows)
+    # i2a_frames_ft reads the hidden state entering the embedder's last layers as well
+    top = args.ft_layers if any(NETWORK.get(a, a) == "i2a_frames_ft" for a in args.arch) else 0
+    if top > embedder.n_layers:
+        raise DataError(f"--ft-layers {top}: the embedder has {embedder.n_layers} layers")
+    emb = embed_splits(embedder, rows, top)
     extra_n = max([args.extra if args.extra is not None else EXTRA.get(a, 0) for a in args.arch])
     if extra_n:
         from instruct2act.parser.data.generate import generate_extra
         from instruct2act.parser.embedder import encode_cached
 
         extra_rows = generate_extra(extra_n, seed=args.seed)
-        extra_emb = encode_cached(embedder, [r["instruction"] for r in extra_rows], tag="extra")
+        extra_emb = encode_cached(embedder, [r["instruction"] for r in extra_rows], tag="extra", top=top)
     args.out.mkdir(parents=True, exist_ok=True)
     log_path = args.out / "train_log.json"
     log = json.loads(log_path.read_text()) if log_path.exists() else {}
@@ -280,15 +306,22 @@ def main(argv: list[str], prog: str) -> int:
                                 on_improve=save_partial, seed=args.seed, epochs=args.epochs,
                                 lr=lr, batch=args.batch, progress=not args.no_progress,
                                 bf16=args.precision == "bf16", bucket=arch in BUCKET,
-                                **({"lex_drop": args.lex_drop} if args.lex_drop else {}))
+                                embedder_path=embedder.path, ft_lr=args.ft_lr,
+                                **({"lex_drop": args.lex_drop} if args.lex_drop else {}),
+                                **(ft_config(embedder, args.ft_layers)
+                                   if NETWORK.get(arch, arch) == "i2a_frames_ft" else {}))
         from instruct2act.parser.bench import evaluate, metrics
 
         val = metrics([r["plan"] for r in rows["val"]], evaluate(model, emb["val"], rows["val"]))
-        meta = {"embedder": embedder.name, "val_exact_plan_accuracy": round(val["exact_plan_accuracy"], 4), "seed": args.seed, "epochs_run": len(hist["train"]),
+        nll = frame_nll(model, emb["val"], rows["val"])
+        meta = {"embedder": embedder.name, "val_exact_plan_accuracy": round(val["exact_plan_accuracy"], 4),
+                **({"val_nll": round(nll, 5)} if nll is not None else {}),
+                "seed": args.seed, "epochs_run": len(hist["train"]),
                 "train_s": round(secs, 1), "best_val_loss": min(hist["val"]), "lr": lr,
                 "batch": args.batch, "precision": args.precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
                 "bucketed": arch in BUCKET, "threads": args.threads, "arch": arch,
-                "lex_drop": args.lex_drop or 0.0}
+                "lex_drop": args.lex_drop or 0.0,
+                **({"ft_layers": args.ft_layers, "ft_lr": args.ft_lr} if NETWORK.get(arch, arch) == "i2a_frames_ft" else {})}
         save_checkpoint(model, args.out / f"{name}.pt", meta)
         log[name] = {**meta, "params": model.n_params(), "history": hist}
         log_path.write_text(json.dumps(log, indent=1))
@@ -300,11 +333,39 @@ def main(argv: list[str], prog: str) -> int:
     return 0
 
 
+def frame_nll(model, embedded, rows: list[dict]) -> float | None:
+    """Mean negative log-likelihood per row of the gold templates and slot values under a
+    frame network or ensemble (an ensemble's mean log-probabilities renormalised: the
+    normalised geometric mean it decodes); None for the per-step networks."""
+    import torch
+
+    from instruct2act.parser.model import FramesEnsemble, Instruct2ActFrames, collate
+
+    if not isinstance(model, (Instruct2ActFrames, FramesEnsemble)):
+        return None
+    types, slots = frame_targets(rows)
+    E, toks = embedded
+    total = 0.0
+    for b in range(0, len(rows), 128):
+        idx = list(range(b, min(b + 128, len(rows))))
+        t, s = (z.log_softmax(-1) for z in model.predict(collate(E, toks, idx)))
+        yt, ys = torch.from_numpy(types[idx]), torch.from_numpy(slots[idx])
+        nll = -t.gather(-1, yt[..., None]).squeeze(-1).sum(1)
+        used = ys >= 0
+        nll = nll - (s.gather(-1, ys.clamp(min=0)[..., None]).squeeze(-1) * used).sum((1, 2))
+        total += float(nll.sum())
+    return total / len(rows)
+
+
 def choose_default(log: dict, out: Path) -> str:
-    """The default model of `instruct2act parse`: the best on the validation split (never test or dev)."""
-    best = max(log, key=lambda k: log[k].get("val_exact_plan_accuracy", 0.0))
+    """The default model of `instruct2act parse`: the best on the validation split (never test
+    or dev). Exact-plan accuracy first; models that tie on it (it saturates near 100 %) are
+    ranked by the validation likelihood of the gold plans (``val_nll``, lower is better)."""
+    best = max(log, key=lambda k: (log[k].get("val_exact_plan_accuracy", 0.0),
+                                   -log[k].get("val_nll", float("inf"))))
     (out / "DEFAULT").write_text(best + "\n")
-    print(f"default model: {best} (validation exact-plan accuracy {log[best]['val_exact_plan_accuracy']:.3f})")
+    nll = f", val NLL {log[best]['val_nll']:.4f}" if "val_nll" in log[best] else ""
+    print(f"default model: {best} (validation exact-plan accuracy {log[best]['val_exact_plan_accuracy']:.3f}{nll})")
     return best
 
 
@@ -312,7 +373,7 @@ def build_ensemble(args) -> int:
     """``--ensemble NAME M1 M2 ...``: write NAME.ens.json, score it on validation, log it, re-choose the default."""
     from instruct2act.parser.bench import evaluate, metrics
     from instruct2act.parser.embedder import Embedder
-    from instruct2act.parser.model import ENSEMBLE_SUFFIX, load_checkpoint, write_ensemble
+    from instruct2act.parser.model import ENSEMBLE_SUFFIX, load_checkpoint, top_layers, write_ensemble
 
     name, members = args.ensemble[0], args.ensemble[1:]
     missing = [m for m in members if not (args.out / f"{m}.pt").exists()]
@@ -327,9 +388,10 @@ def build_ensemble(args) -> int:
         raise DataError(str(exc)) from exc
     rows = load_jsonl(args.data / "val.jsonl")[:args.limit]
     embedder = Embedder(None if meta["embedder"] == "all-MiniLM-L6-v2" else meta["embedder"])
-    emb = embed_splits(embedder, {"val": rows})
+    emb = embed_splits(embedder, {"val": rows}, top_layers(model))
     val = metrics([r["plan"] for r in rows], evaluate(model, emb["val"], rows))
     info = {"embedder": meta["embedder"], "val_exact_plan_accuracy": round(val["exact_plan_accuracy"], 4),
+            "val_nll": round(frame_nll(model, emb["val"], rows), 5),
             "members": members, "train_s": meta["train_s"]}
     write_ensemble(path, members, info)
     log_path = args.out / "train_log.json"
@@ -337,6 +399,7 @@ def build_ensemble(args) -> int:
     log[name] = {**info, "params": model.n_params()}
     log_path.write_text(json.dumps(log, indent=1))
     print(f"{name}: ensemble of {', '.join(members)}, val exact {val['exact_plan_accuracy']:.3f}, "
+          f"val NLL {info['val_nll']:.4f}, "
           f"{model.n_params() / 1e6:.2f} M params -> {path}")
     choose_default(log, args.out)
     return 0

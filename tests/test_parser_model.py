@@ -33,18 +33,22 @@ def _rows(n=40):
     return [json.loads(line) for line in (DATA / "train.jsonl").read_text().splitlines()[:n]]
 
 
-def _batch(rng, B=4, T=7, d=32):
-    toks = [rng.standard_normal((T - i % 3, 2 * d)).astype(np.float32) for i in range(B)]
+SMALL_FT = dict(n_ft=1, ft_heads=2, ft_ff=64)  # one fine-tuned encoder layer of width 32
+
+
+def _batch(rng, B=4, T=7, d=32, parts=2):
+    toks = [rng.standard_normal((T - i % 3, parts * d)).astype(np.float32) for i in range(B)]
     return collate(rng.standard_normal((B, d)), toks)
 
 
 @pytest.mark.parametrize("arch", ARCHS)
 def test_output_shapes(arch):
     torch.manual_seed(0)
-    m = build(ParserConfig(arch=arch, **SMALL))
-    x = _batch(np.random.default_rng(0))
+    ft = arch == "i2a_frames_ft"
+    m = build(ParserConfig(arch=arch, **SMALL, **(SMALL_FT if ft else {})))
+    x = _batch(np.random.default_rng(0), parts=3 if ft else 2)
     (logits, arg_logp), loss = m(x)
-    if arch == "i2a_frames":  # three templates: type (7 + none), slots o, c, d, t
+    if arch.startswith("i2a_frames"):  # three templates: type (7 + none), slots o, c, d, t
         assert logits.shape == (4, 3, 8) and arg_logp.shape == (4, 3, 4, 16) and loss is None
     else:
         assert logits.shape == (4, 27, 12) and arg_logp.shape == (4, 27, 2, 16) and loss is None
@@ -173,21 +177,22 @@ def _shipped_accuracy(split_file, minimum):
     from instruct2act.parser.bench import evaluate, metrics
     from instruct2act.parser.embedder import Embedder
     from instruct2act.parser.inference import default_model
+    from instruct2act.parser.model import top_layers
 
     rows = [json.loads(line) for line in Path(split_file).read_text().splitlines() if line.strip()]
     model, meta = load_checkpoint(weights_file(default_model(), WEIGHTS))
-    emb = Embedder().encode([r["instruction"] for r in rows])
+    emb = Embedder().encode([r["instruction"] for r in rows], top=top_layers(model))
     m = metrics([r["plan"] for r in rows], evaluate(model, emb, rows))
     assert m["exact_plan_accuracy"] >= minimum, m
 
 
 def test_shipped_weights_on_the_test_split():
-    _shipped_accuracy(DATA / "test.jsonl", 0.82)  # measured 0.849 (target 0.97 not reached)
+    _shipped_accuracy(DATA / "test.jsonl", 0.82)  # measured 0.847 (target 0.97 not reached)
 
 
 def test_shipped_weights_on_the_dev_set():
-    # measured 0.900 with the shipped ensemble (target 0.95 not reached)
-    _shipped_accuracy(dev_set_path(), 0.87)
+    # measured 0.925 with the shipped ensemble (target 0.95 not reached)
+    _shipped_accuracy(dev_set_path(), 0.89)
 
 
 def test_train_and_bench_smoke(tmp_path, capsys):
@@ -238,3 +243,73 @@ def test_fast_encoder_matches_transformers():
     for x, y in zip(ta, tb):
         assert x.shape == y.shape and np.abs(x.astype(np.float32) - y.astype(np.float32)).max() < 2e-3
     assert len(ta[2]) == 256  # truncated to the embedder's window
+
+
+def test_fine_tuned_layers_start_as_the_embedders_own():
+    """Before training, i2a_frames_ft's copy of the embedder's last two layers turns the hidden
+    state entering them into the embedder's own output (both encoder paths), so it starts
+    from exactly the frozen features the other models read."""
+    from instruct2act.parser.embedder import Embedder
+    from instruct2act.parser.model import top_layers
+
+    texts = ["put the can in the box", "whisk the milk in the mug, then hand me the tray please"]
+    slow, fast = Embedder(), Embedder(fast=True)
+    m = build(ParserConfig(arch="i2a_frames_ft", d=slow.dim, n_ft=2))
+    m.init_from_embedder(slow.path)
+    assert top_layers(m) == 2 and m.n_params() > 3.5e6  # two 1.77 M-parameter layers
+    for e in (slow, fast):
+        _, toks = e.encode(texts, top=2)
+        assert all(t.shape[1] == 3 * e.dim for t in toks)
+        x = collate(np.zeros((2, e.dim)), toks)
+        with torch.no_grad():
+            feats = m.token_features(x)
+        final = x["tokens"][..., :2 * e.dim]
+        assert (feats - final)[x["mask"]].abs().max() < 2e-2  # fp16 features
+    # the copy replaced the random initialisation
+    assert not torch.equal(m.top[0].query.weight, build(ParserConfig(arch="i2a_frames_ft", d=slow.dim,
+                                                                       n_ft=2)).top[0].query.weight)
+    with pytest.raises(ValueError, match="hidden state entering"):
+        m.token_features(collate(np.zeros((2, e.dim)), e.encode(texts)[1]))
+
+
+def test_train_fine_tuned_smoke(tmp_path):
+    from instruct2act.parser import train
+    from instruct2act.parser.inference import Parser
+
+    assert train.main(["--arch", "i2a_frames_ft", "--extra", "0", "--epochs", "1", "--limit", "48",
+                       "--out", str(tmp_path), "--no-progress", "--threads", "1"], "train parser") == 0
+    model, meta = load_checkpoint(tmp_path / "i2a_frames_ft.pt")
+    assert meta["ft_layers"] == 2 and model.cfg.n_ft == 2 and model.cfg.ft_heads == 12
+    r = Parser(tmp_path / "i2a_frames_ft.pt").parse("put the can in the box")
+    validate_plan(r.plan, unsupported=r.unsupported)
+    with pytest.raises(train.DataError, match="--ft-layers"):
+        train.main(["--arch", "i2a_frames_ft", "--ft-layers", "9", "--limit", "8", "--out", str(tmp_path)],
+                   "train parser")
+
+
+def test_generalisation_split_never_meets_its_training_rows():
+    import re
+
+    from instruct2act.parser.data.generate import generate_generalisation, uses_broad
+
+    train, held = generate_generalisation(300, 60, seed=0)
+    assert len(train) == 300 and len(held) == 60
+    assert not any(uses_broad(r) for r in train) and all(uses_broad(r) for r in held)
+    key = lambda r: re.sub(r"[^a-z ]", "", r["instruction"].lower())  # noqa: E731
+    assert not {key(r) for r in train} & {key(r) for r in held}
+    for r in held:
+        validate_plan(r["plan"], unsupported=r["unsupported"])
+
+
+def test_generalisation_bench_smoke(tmp_path, capsys):
+    from instruct2act.parser import generalisation
+
+    out = tmp_path / "gen.json"
+    assert generalisation.main(["--arch", "i2a_frames", "i2a_frames_ft", "--limit", "48", "--extra", "64",
+                                "--eval", "24", "--epochs", "1", "--threads", "1", "--no-progress",
+                                "--json", str(out)], "bench parser-generalisation") == 0
+    res = json.loads(out.read_text())
+    assert res["n_generalisation"] == 24 and res["n_train"] == 48 + 64
+    assert set(res["models"]) == {"i2a_frames", "i2a_frames_ft", "i2a_frames+i2a_frames_ft"}
+    assert all(0 <= m["generalisation_exact"] <= 1 for m in res["models"].values())
+    assert "generalisation exact" in capsys.readouterr().out

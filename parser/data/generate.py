@@ -885,12 +885,12 @@ def generate(seed: int = 0) -> dict[str, list[dict]]:
     return splits
 
 
-def generate_extra(n: int, seed: int = 0) -> list[dict]:
+def generate_extra(n: int, seed: int = 0, broad: bool = True) -> list[dict]:
     """``n`` further training rows from the development material and the broader training
     material (``FAMILIES_B`` ...; never the test split's held-out items), none equal to a
-    row of the three splits."""
+    row of the three splits. ``broad=False``: the development material alone."""
     seen = {re.sub(r"[^a-z ]", "", r["instruction"].lower()) for rows in generate(seed).values() for r in rows}
-    ctx = Ctx(random.Random(seed + 1000), False, broad=True)
+    ctx = Ctx(random.Random(seed + 1000), False, broad=broad)
     out: list[dict] = []
     while len(out) < n:
         row = sample(ctx)
@@ -900,6 +900,36 @@ def generate_extra(n: int, seed: int = 0) -> list[dict]:
             row["id"], row["split"] = f"extra{len(out):05d}", "extra"
             out.append(row)
     return out
+
+
+# names of the broader training-only verb frames and connectives (the generalisation split)
+BROAD_NAMES = ({n for fams in FAMILIES_B.values() for n, *_ in fams} | {n for n, *_ in PUT_AFTER_B}
+               | {c[0] for c in CONNECTIVES_B} | {c[0] for c in CONNECT3_B} | {"polite_ger"})
+
+
+def uses_broad(row: dict) -> bool:
+    """Whether a generated row was built with a broader training-only verb frame or connective."""
+    return any(p in BROAD_NAMES for p in re.split(r"[|/+]", row["family"]))
+
+
+def generate_generalisation(n_train: int, n_eval: int, seed: int = 0) -> tuple[list[dict], list[dict]]:
+    """A split for choosing designs by how they generalise, never touching the test split:
+    ``n_train`` rows of the development material alone (beside the train split) and ``n_eval``
+    rows that each use a broader training-only verb frame or connective, which those never
+    contain. None equals a row of the three shipped splits or of each other."""
+    train = generate_extra(n_train, seed=seed, broad=False)
+    seen = {re.sub(r"[^a-z ]", "", r["instruction"].lower()) for rows in generate(seed).values() for r in rows}
+    seen |= {re.sub(r"[^a-z ]", "", r["instruction"].lower()) for r in train}
+    ctx = Ctx(random.Random(seed + 2000), False, broad=True)
+    held: list[dict] = []
+    while len(held) < n_eval:
+        row = sample(ctx)
+        key = re.sub(r"[^a-z ]", "", row["instruction"].lower())
+        if uses_broad(row) and key not in seen:
+            seen.add(key)
+            row["id"], row["split"] = f"gen{len(held):04d}", "generalisation"
+            held.append(row)
+    return train, held
 
 
 def write(splits: dict[str, list[dict]], out: Path) -> None:

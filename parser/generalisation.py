@@ -1,0 +1,90 @@
+"""`instruct2act bench parser-generalisation`: choose parser designs by how they generalise.
+
+The validation split is drawn from the same phrasing families as training, so every
+good model scores 98-100 % on it and it cannot rank designs; the test split measures
+generalisation but is for reporting only. This benchmark builds a third, honest yardstick
+from training material alone (:func:`~instruct2act.parser.data.generate.generate_generalisation`):
+each architecture trains on the train split plus N generated rows of the development
+material, and is scored on rows that each use a verb frame or connective of the broader
+training-only material, which none of its training rows contain. Same training as
+`instruct2act train parser` (Adam, early stopping on the validation loss, bf16), a fixed
+seed; the trained networks are not kept.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+from instruct2act.parser.train import (DATA, FRAME_NETS, FT_LAYERS, FT_LR, LR, DataError, embed_splits,
+                                       fit, ft_config, load_jsonl)
+
+ARCH_CHOICES = ("i2a_frames", "i2a_frames_ft", "i2a_grounded", "instruct2act", "bilstm_mha", "bilstm", "lstm")
+
+
+def main(argv: list[str], prog: str) -> int:
+    ap = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0].split(": ", 1)[1])
+    ap.add_argument("--arch", nargs="+", default=["i2a_frames", "i2a_frames_ft"], choices=ARCH_CHOICES,
+                    help="architectures to compare (default: i2a_frames i2a_frames_ft); with two or more "
+                         "frame networks their ensemble is scored too")
+    ap.add_argument("--extra", type=int, default=12000, help="generated development-material rows beside the train split")
+    ap.add_argument("--eval", type=int, default=800, help="rows of the generalisation split")
+    ap.add_argument("--epochs", type=int, default=12, help="most epochs (early stopping ends sooner)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--ft-layers", type=int, default=FT_LAYERS, metavar="K")
+    ap.add_argument("--ft-lr", type=float, default=FT_LR)
+    ap.add_argument("--data", type=Path, default=DATA, help="folder with train/val.jsonl")
+    ap.add_argument("--limit", type=int, default=None, help="first N rows of train and val (smoke runs)")
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--json", metavar="OUT", help="also write the figures as JSON to OUT")
+    ap.add_argument("--no-progress", action="store_true")
+    args = ap.parse_args(argv)
+    if args.epochs < 1 or args.eval < 1 or args.extra < 0:
+        raise DataError("--epochs and --eval must be at least 1 and --extra at least 0")
+
+    import torch
+
+    from instruct2act.parser.bench import evaluate, metrics
+    from instruct2act.parser.data.generate import generate_generalisation
+    from instruct2act.parser.embedder import Embedder
+    from instruct2act.parser.model import FramesEnsemble
+
+    torch.set_num_threads(args.threads)
+    rows = {k: load_jsonl(args.data / f"{k}.jsonl")[:args.limit] for k in ("train", "val")}
+    extra, held = generate_generalisation(args.extra, args.eval, seed=args.seed)
+    rows = {"train": rows["train"] + extra, "val": rows["val"], "generalisation": held}
+    embedder = Embedder(None)
+    top = args.ft_layers if "i2a_frames_ft" in args.arch else 0
+    emb = embed_splits(embedder, rows, top)
+    result: dict = {"n_train": len(rows["train"]), "n_val": len(rows["val"]), "n_generalisation": len(held),
+                    "seed": args.seed, "epochs": args.epochs, "models": {}}
+    frames = {}
+    score = lambda m: {k: metrics([r["plan"] for r in rows[k]], evaluate(m, emb[k], rows[k]))["exact_plan_accuracy"]  # noqa: E731
+                       for k in ("val", "generalisation")}
+    for arch in args.arch:
+        t0 = time.time()
+        kw = ft_config(embedder, args.ft_layers) if arch == "i2a_frames_ft" else {}
+        model, hist, secs = fit(arch, emb, rows, embedder.dim, seed=args.seed, epochs=args.epochs,
+                                lr=LR.get(arch, 1e-4), progress=not args.no_progress, bucket=arch in FRAME_NETS,
+                                embedder_path=embedder.path, ft_lr=args.ft_lr, **kw)
+        s = score(model)
+        result["models"][arch] = {"val_exact": s["val"], "generalisation_exact": s["generalisation"],
+                                  "epochs_run": len(hist["train"]), "train_s": round(secs, 1),
+                                  "params": model.n_params()}
+        if arch in FRAME_NETS:
+            frames[arch] = model
+        print(f"{arch}: val {100 * s['val']:.1f} %, generalisation {100 * s['generalisation']:.1f} %"
+              f" ({len(hist['train'])} epochs, {time.time() - t0:.0f} s)", flush=True)
+    if len(frames) >= 2:
+        name = "+".join(frames)
+        s = score(FramesEnsemble(list(frames.values()), list(frames)))
+        result["models"][name] = {"val_exact": s["val"], "generalisation_exact": s["generalisation"]}
+    hdr = f"{'model':<28}{'val exact':>10}{'generalisation exact':>22}"
+    print(f"\n{len(rows['train'])} training rows, {len(held)} generalisation rows (seed {args.seed})\n{hdr}\n" + "-" * len(hdr))
+    for name, m in result["models"].items():
+        print(f"{name:<28}{100 * m['val_exact']:>9.1f}%{100 * m['generalisation_exact']:>21.1f}%")
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(result, indent=1))
+    return 0
