@@ -60,8 +60,11 @@ def main(argv: list[str], prog: str) -> int:
     result: dict = {"n_train": len(rows["train"]), "n_val": len(rows["val"]), "n_generalisation": len(held),
                     "seed": args.seed, "epochs": args.epochs, "models": {}}
     frames = {}
-    score = lambda m: {k: metrics([r["plan"] for r in rows[k]], evaluate(m, emb[k], rows[k]))["exact_plan_accuracy"]  # noqa: E731
-                       for k in ("val", "generalisation")}
+
+    def score(model) -> dict[str, float]:
+        return {k: metrics([r["plan"] for r in rows[k]], evaluate(model, emb[k], rows[k]))["exact_plan_accuracy"]
+                for k in ("val", "generalisation")}
+
     for arch in args.arch:
         t0 = time.time()
         kw = ft_config(embedder, args.ft_layers) if arch == "i2a_frames_ft" else {}
