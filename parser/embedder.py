@@ -222,10 +222,10 @@ def cache_dir() -> Path:
     return Path(base) / "instruct2act" / "parser"
 
 
-def encode_cached(embedder: Embedder, texts: list[str], tag: str = "",
-                  top: int = 0) -> tuple[np.ndarray, list[np.ndarray]]:
+def encode_cached(embedder: Embedder, texts: list[str], tag: str = "", top: int = 0,
+                  progress: bool = True) -> tuple[np.ndarray, list[np.ndarray]]:
     """``embedder.encode`` with an on-disk cache keyed by the embedder and the exact texts,
-    so training and benchmarking embed each split once."""
+    so training and benchmarking embed each split once (a progress bar for large sets)."""
     h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path)).encode()).hexdigest()[:16]
     f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():
@@ -234,7 +234,7 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "",
         flat = z["tokens"]
         offs = np.concatenate([[0], np.cumsum(lens)])
         return z["sentences"], [flat[offs[i]:offs[i + 1]] for i in range(len(lens))]
-    sents, toks = embedder.encode(texts, progress=len(texts) > 2000, top=top)
+    sents, toks = embedder.encode(texts, progress=progress and len(texts) > 2000, top=top)
     f.parent.mkdir(parents=True, exist_ok=True)
     tmp = f.with_suffix(".tmp.npz")
     np.savez(tmp, sentences=sents, tokens=np.concatenate(toks) if toks else np.zeros((0, (3 if top else 2) * embedder.dim)),

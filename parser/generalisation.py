@@ -56,7 +56,7 @@ def main(argv: list[str], prog: str) -> int:
     rows = {"train": rows["train"] + extra, "val": rows["val"], "generalisation": held}
     embedder = Embedder(None)
     top = args.ft_layers if "i2a_frames_ft" in args.arch else 0
-    emb = embed_splits(embedder, rows, top)
+    emb = embed_splits(embedder, rows, top, progress=not args.no_progress)
     result: dict = {"n_train": len(rows["train"]), "n_val": len(rows["val"]), "n_generalisation": len(held),
                     "seed": args.seed, "epochs": args.epochs, "models": {}}
     frames = {}

@@ -93,10 +93,11 @@ def ft_config(embedder, layers: int) -> dict:
     return {"n_ft": layers, "ft_heads": int(c["num_attention_heads"]), "ft_ff": int(c["intermediate_size"])}
 
 
-def embed_splits(embedder, splits: dict[str, list[dict]], top: int = 0) -> dict[str, tuple]:
+def embed_splits(embedder, splits: dict[str, list[dict]], top: int = 0, progress: bool = True) -> dict[str, tuple]:
     from instruct2act.parser.embedder import encode_cached
 
-    return {k: encode_cached(embedder, [r["instruction"] for r in rows], tag=k, top=top) for k, rows in splits.items()}
+    return {k: encode_cached(embedder, [r["instruction"] for r in rows], tag=k, top=top, progress=progress)
+            for k, rows in splits.items()}
 
 
 def _batches(rng: np.random.Generator, lengths: np.ndarray, batch: int, bucket: bool) -> list[np.ndarray]:
