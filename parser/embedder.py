@@ -67,6 +67,13 @@ def resolve(name_or_path: str | None) -> tuple[str, Path]:
     return name_or_path.split("/")[-1], Path(folder)
 
 
+def bert_weights(path: Path) -> dict:
+    """A BERT-family folder's ``model.safetensors`` as fp32 tensors, names without ``bert.``."""
+    from safetensors.torch import load_file
+
+    return {k.removeprefix("bert."): v.float() for k, v in load_file(str(Path(path) / "model.safetensors")).items()}
+
+
 class _FastBert:
     """The BERT encoder forward (as ``transformers.BertModel``, inference only) on the same
     local weights, with the ``tokenizers`` tokenizer of the same folder. It avoids importing
@@ -78,12 +85,18 @@ class _FastBert:
         import json
 
         import torch
-        from safetensors.torch import load_file
         from tokenizers import Tokenizer
 
-        self.cfg = json.loads((path / "config.json").read_text())
-        self.w = {k: v.float() for k, v in load_file(str(path / "model.safetensors")).items()}
-        self.w = {k.removeprefix("bert."): v for k, v in self.w.items()}
+        from instruct2act.parser.model import EncoderLayer
+
+        self.cfg = c = json.loads((path / "config.json").read_text())
+        self.w = bert_weights(path)
+        self.layers = []
+        for i in range(c["num_hidden_layers"]):
+            layer = EncoderLayer(c["hidden_size"], c["num_attention_heads"], c["intermediate_size"],
+                                 c["layer_norm_eps"]).eval()
+            layer.load_bert(self.w, f"encoder.layer.{i}.")
+            self.layers.append(layer)
         self.tok = Tokenizer.from_file(str(path / "tokenizer.json"))
         self.tok.no_padding()
         self.tok.no_truncation()
@@ -105,28 +118,18 @@ class _FastBert:
     def __call__(self, ids, mask, top: int = 0):
         """(last hidden state (B, T, d), input word-piece embeddings (B, T, d)); ``top`` > 0:
         also the hidden state that enters the last ``top`` layers (B, T, d)."""
-        torch, F, w, c = self.torch, self.torch.nn.functional, self.w, self.cfg
-        eps, H = c["layer_norm_eps"], c["num_attention_heads"]
-        B, T = ids.shape
+        F, w, c = self.torch.nn.functional, self.w, self.cfg
+        eps = c["layer_norm_eps"]
+        T = ids.shape[1]
         static = F.embedding(ids, w["embeddings.word_embeddings.weight"])
         x = static + w["embeddings.position_embeddings.weight"][:T] + w["embeddings.token_type_embeddings.weight"][0]
         x = F.layer_norm(x, x.shape[-1:], w["embeddings.LayerNorm.weight"], w["embeddings.LayerNorm.bias"], eps)
-        bias = (1.0 - mask[:, None, None, :].float()) * torch.finfo(torch.float32).min
-        d = x.shape[-1]
+        keep = mask.bool()
         mid = None
-        for i in range(c["num_hidden_layers"]):
-            if i == c["num_hidden_layers"] - top:
+        for i, layer in enumerate(self.layers):
+            if i == len(self.layers) - top:
                 mid = x
-            p = f"encoder.layer.{i}."
-            lin = lambda t, n: F.linear(t, w[p + n + ".weight"], w[p + n + ".bias"])  # noqa: E731
-            q, k, v = (lin(x, f"attention.self.{n}").view(B, T, H, d // H).transpose(1, 2)
-                       for n in ("query", "key", "value"))
-            a = F.scaled_dot_product_attention(q, k, v, attn_mask=bias)
-            a = lin(a.transpose(1, 2).reshape(B, T, d), "attention.output.dense")
-            x = F.layer_norm(x + a, (d,), w[p + "attention.output.LayerNorm.weight"],
-                             w[p + "attention.output.LayerNorm.bias"], eps)
-            h = lin(F.gelu(lin(x, "intermediate.dense")), "output.dense")
-            x = F.layer_norm(x + h, (d,), w[p + "output.LayerNorm.weight"], w[p + "output.LayerNorm.bias"], eps)
+            x = layer(x, keep)
         return (x, static, mid) if top else (x, static)
 
 

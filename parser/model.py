@@ -382,9 +382,9 @@ class Instruct2ActFramesFT(Instruct2ActFrames):
 
     def init_from_embedder(self, path) -> None:
         """Copy the embedder's last ``n_ft`` layers (``model.safetensors`` in its folder)."""
-        from safetensors.torch import load_file
+        from instruct2act.parser.embedder import bert_weights
 
-        w = {k.removeprefix("bert."): v.float() for k, v in load_file(str(Path(path) / "model.safetensors")).items()}
+        w = bert_weights(path)
         n_layers = 1 + max(int(k.split(".")[2]) for k in w if k.startswith("encoder.layer."))
         for j, layer in enumerate(self.top):
             layer.load_bert(w, f"encoder.layer.{n_layers - self.cfg.n_ft + j}.")
