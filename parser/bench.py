@@ -122,27 +122,31 @@ def evaluate(model, embedded, rows) -> list[list[str]]:
 
 
 def timing(model_name: str, weights: Path, texts: list[str]) -> dict:
-    """Median parse latency after load (one instruction at a time) and start-up to first plan."""
-    from instruct2act.parser.inference import Parser
+    """Median parse latency after load (one instruction at a time, with the parser's default
+    threads and with one) and start-up to first plan (`instruct2act parse`, its defaults)."""
+    from instruct2act.parser.inference import DEFAULT_THREADS, Parser
 
     from instruct2act.parser.model import weights_file
 
     path = weights_file(model_name, weights)
-    p = Parser(path)
-    p.parse(texts[0])
-    lat = []
-    for t in texts:
-        t0 = time.perf_counter()
-        p.parse(t)
-        lat.append((time.perf_counter() - t0) * 1000)
+    out: dict = {"threads": DEFAULT_THREADS}
+    for threads, key in ((1, "latency_ms_median_1_thread"), (DEFAULT_THREADS, "latency_ms_median")):
+        p = Parser(path, threads=threads)
+        p.parse(texts[0])
+        lat = []
+        for t in texts:
+            t0 = time.perf_counter()
+            p.parse(t)
+            lat.append((time.perf_counter() - t0) * 1000)
+        out[key] = statistics.median(lat)
+        out[key.replace("median", "p95")] = float(np.percentile(lat, 95))
     starts = []
     for _ in range(3):
         t0 = time.perf_counter()
         subprocess.run([sys.executable, "-m", "instruct2act.executive.cli", "parse", texts[0],
                         "--model", str(path)], check=True, capture_output=True)
         starts.append(time.perf_counter() - t0)
-    return {"latency_ms_median": statistics.median(lat), "latency_ms_p95": float(np.percentile(lat, 95)),
-            "startup_s_median": statistics.median(starts)}
+    return {**out, "startup_s_median": statistics.median(starts)}
 
 
 def main(argv: list[str], prog: str) -> int:
@@ -216,8 +220,9 @@ def main(argv: list[str], prog: str) -> int:
                   f"{m['params'] / 1e6:>8.2f}M{ts:>8}")
     if "timing" in result:
         t = result["timing"]
-        print(f"\n{best}: parse latency median {t['latency_ms_median']:.1f} ms (p95 {t['latency_ms_p95']:.1f} ms),"
-              f" start-up to first plan {t['startup_s_median']:.2f} s")
+        print(f"\n{best}: parse latency median {t['latency_ms_median']:.1f} ms (p95 {t['latency_ms_p95']:.1f} ms)"
+              f" on {t['threads']} threads, {t['latency_ms_median_1_thread']:.1f} ms (p95"
+              f" {t['latency_ms_p95_1_thread']:.1f} ms) on one; start-up to first plan {t['startup_s_median']:.2f} s")
     print(f"confusion matrix: {png}")
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)

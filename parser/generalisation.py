@@ -38,6 +38,8 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--limit", type=int, default=None, help="first N rows of train and val (smoke runs)")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--json", metavar="OUT", help="also write the figures as JSON to OUT")
+    ap.add_argument("--errors", metavar="OUT", help="also write each model's wrong generalisation rows "
+                                                    "(instruction, family, gold and predicted plan) as JSONL to OUT")
     ap.add_argument("--no-progress", action="store_true")
     args = ap.parse_args(argv)
     if args.epochs < 1 or args.eval < 1 or args.extra < 0:
@@ -59,11 +61,17 @@ def main(argv: list[str], prog: str) -> int:
     emb = embed_splits(embedder, rows, top, progress=not args.no_progress)
     result: dict = {"n_train": len(rows["train"]), "n_val": len(rows["val"]), "n_generalisation": len(held),
                     "seed": args.seed, "epochs": args.epochs, "models": {}}
-    frames = {}
+    frames, errors = {}, []
 
-    def score(model) -> dict[str, float]:
-        return {k: metrics([r["plan"] for r in rows[k]], evaluate(model, emb[k], rows[k]))["exact_plan_accuracy"]
-                for k in ("val", "generalisation")}
+    def score(model, name: str) -> dict[str, float]:
+        out = {}
+        for k in ("val", "generalisation"):
+            pred = evaluate(model, emb[k], rows[k])
+            out[k] = metrics([r["plan"] for r in rows[k]], pred)["exact_plan_accuracy"]
+        errors.extend({"model": name, "instruction": r["instruction"], "family": r["family"],
+                       "category": r["category"], "plan": r["plan"], "predicted": p}
+                      for r, p in zip(rows["generalisation"], pred) if p != r["plan"])
+        return out
 
     for arch in args.arch:
         t0 = time.time()
@@ -71,7 +79,7 @@ def main(argv: list[str], prog: str) -> int:
         model, hist, secs = fit(arch, emb, rows, embedder.dim, seed=args.seed, epochs=args.epochs,
                                 lr=LR.get(arch, 1e-4), progress=not args.no_progress, bucket=arch in FRAME_NETS,
                                 embedder_path=embedder.path, ft_lr=args.ft_lr, **kw)
-        s = score(model)
+        s = score(model, arch)
         result["models"][arch] = {"val_exact": s["val"], "generalisation_exact": s["generalisation"],
                                   "epochs_run": len(hist["train"]), "train_s": round(secs, 1),
                                   "params": model.n_params()}
@@ -81,7 +89,7 @@ def main(argv: list[str], prog: str) -> int:
               f" ({len(hist['train'])} epochs, {time.time() - t0:.0f} s)", flush=True)
     if len(frames) >= 2:
         name = "+".join(frames)
-        s = score(FramesEnsemble(list(frames.values()), list(frames)))
+        s = score(FramesEnsemble(list(frames.values()), list(frames)), name)
         result["models"][name] = {"val_exact": s["val"], "generalisation_exact": s["generalisation"]}
     hdr = f"{'model':<28}{'val exact':>10}{'generalisation exact':>22}"
     print(f"\n{len(rows['train'])} training rows, {len(held)} generalisation rows (seed {args.seed})\n{hdr}\n" + "-" * len(hdr))
@@ -90,4 +98,7 @@ def main(argv: list[str], prog: str) -> int:
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.json).write_text(json.dumps(result, indent=1))
+    if args.errors:
+        Path(args.errors).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.errors).write_text("".join(json.dumps(e) + "\n" for e in errors))
     return 0

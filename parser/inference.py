@@ -12,6 +12,7 @@ embedder's window is ``unsupported`` with the reason "too long"; empty text is a
 """
 from __future__ import annotations
 
+import os
 import re
 import time
 import unicodedata
@@ -63,11 +64,16 @@ def precheck(text: str) -> str | None:
     return None
 
 
+# The networks are small: a second core cuts a parse by about a third (the default
+# ensemble: 30 -> 20 ms median on two cores), more cores add little.
+DEFAULT_THREADS = max(1, min(2, os.cpu_count() or 1))
+
+
 class Parser:
     """The embedder plus one trained model; ``parse`` / ``parse_many`` give :class:`ParseResult`."""
 
     def __init__(self, model: str | Path | None = None, embedder: str | None = None,
-                 threads: int = 1, threshold: float = UNCERTAIN_BELOW):
+                 threads: int | None = None, threshold: float = UNCERTAIN_BELOW):
         import torch
 
         from instruct2act.parser.embedder import DEFAULT, Embedder, EmbedderError
@@ -78,7 +84,7 @@ class Parser:
             names = model_names(WEIGHTS)
             raise InputError(f"no parser weights {path} (available: {', '.join(names) or 'none'}; "
                              "train them with: instruct2act train parser)")
-        torch.set_num_threads(threads)
+        torch.set_num_threads(threads or DEFAULT_THREADS)
         self.model, self.meta = load_checkpoint(path)
         self.top = top_layers(self.model)  # embedder layers the model fine-tuned and runs itself
         self.name = model_name(path)

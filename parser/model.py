@@ -422,6 +422,11 @@ class FramesEnsemble(nn.Module):
         super().__init__()
         if not members or any(not isinstance(m, Instruct2ActFrames) for m in members):
             raise ValueError("an ensemble needs one or more i2a_frames / i2a_frames_ft members")
+        # the members share one set of token features, with one hidden state entering the top layers
+        ft = {top_layers(m) for m in members} - {0}
+        if len(ft) > 1:
+            raise ValueError(f"ensemble members fine-tuned different numbers of embedder layers ({sorted(ft)}); "
+                             "an ensemble's fine-tuned members must agree")
         self.members = nn.ModuleList(members)
         self.names = list(names)
         self.cfg = members[0].cfg

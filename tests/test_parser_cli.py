@@ -52,7 +52,7 @@ def test_text_output(capsys):
     ([""], "empty"), (["   "], "empty"), ([], "exactly one of TEXT or --file"),
     (["--file", "/nonexistent/x.txt"], "no such file"), (["hi", "--model", "nope"], "no parser weights"),
     (["hi", "--embedder", "bert-large-uncased"], "not available locally"),
-    (["hi", "--embedder", "/tmp"], "no config.json"),
+    (["hi", "--embedder", "/tmp"], "no config.json"), (["hi", "--threads", "0"], "--threads must be at least 1"),
 ])
 def test_bad_input_is_exit_2_with_one_line(capsys, argv, match):
     code, _, err = _parse(capsys, *argv)

@@ -153,6 +153,13 @@ def test_ensemble_averages_its_members_log_probabilities(tmp_path):
     save_checkpoint(members[1], tmp_path / "m1.pt", {"embedder": "y", "seed": 1})
     with pytest.raises(ValueError, match="different embedders"):
         load_checkpoint(tmp_path / f"e{ENSEMBLE_SUFFIX}")
+    # fine-tuned members share one hidden state entering their top layers: same layer count
+    from instruct2act.parser.model import FramesEnsemble
+
+    ft = [build(ParserConfig(arch="i2a_frames_ft", **SMALL, **{**SMALL_FT, "n_ft": k})) for k in (1, 2)]
+    with pytest.raises(ValueError, match="different numbers of embedder layers"):
+        FramesEnsemble(ft, ["a", "b"])
+    assert FramesEnsemble([ft[0], members[0]], ["a", "m"]).cfg is ft[0].cfg
 
 
 def test_decoder_recovers_any_plan_and_is_always_valid():
@@ -304,12 +311,18 @@ def test_generalisation_split_never_meets_its_training_rows():
 def test_generalisation_bench_smoke(tmp_path, capsys):
     from instruct2act.parser import generalisation
 
-    out = tmp_path / "gen.json"
+    out, err = tmp_path / "gen.json", tmp_path / "errors.jsonl"
     assert generalisation.main(["--arch", "i2a_frames", "i2a_frames_ft", "--limit", "48", "--extra", "64",
                                 "--eval", "24", "--epochs", "1", "--threads", "1", "--no-progress",
-                                "--json", str(out)], "bench parser-generalisation") == 0
+                                "--json", str(out), "--errors", str(err)], "bench parser-generalisation") == 0
     res = json.loads(out.read_text())
     assert res["n_generalisation"] == 24 and res["n_train"] == 48 + 64
     assert set(res["models"]) == {"i2a_frames", "i2a_frames_ft", "i2a_frames+i2a_frames_ft"}
     assert all(0 <= m["generalisation_exact"] <= 1 for m in res["models"].values())
+    # the error file holds exactly each model's wrong rows
+    errors = [json.loads(line) for line in err.read_text().splitlines()]
+    for name, m in res["models"].items():
+        wrong = [e for e in errors if e["model"] == name]
+        assert len(wrong) == round(24 * (1 - m["generalisation_exact"]))
+        assert all(e["predicted"] != e["plan"] for e in wrong)
     assert "generalisation exact" in capsys.readouterr().out
