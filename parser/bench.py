@@ -130,7 +130,7 @@ def timing(model_name: str, weights: Path, texts: list[str]) -> dict:
 
     path = weights_file(model_name, weights)
     out: dict = {"threads": DEFAULT_THREADS}
-    for threads, key in ((1, "latency_ms_median_1_thread"), (DEFAULT_THREADS, "latency_ms_median")):
+    for threads in sorted({1, DEFAULT_THREADS}):
         p = Parser(path, threads=threads)
         p.parse(texts[0])
         lat = []
@@ -138,8 +138,10 @@ def timing(model_name: str, weights: Path, texts: list[str]) -> dict:
             t0 = time.perf_counter()
             p.parse(t)
             lat.append((time.perf_counter() - t0) * 1000)
-        out[key] = statistics.median(lat)
-        out[key.replace("median", "p95")] = float(np.percentile(lat, 95))
+        # on a one-core machine the one run gives both figures
+        for suffix in [x for x, ok in (("_1_thread", threads == 1), ("", threads == DEFAULT_THREADS)) if ok]:
+            out[f"latency_ms_median{suffix}"] = statistics.median(lat)
+            out[f"latency_ms_p95{suffix}"] = float(np.percentile(lat, 95))
     starts = []
     for _ in range(3):
         t0 = time.perf_counter()

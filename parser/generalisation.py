@@ -64,14 +64,11 @@ def main(argv: list[str], prog: str) -> int:
     frames, errors = {}, []
 
     def score(model, name: str) -> dict[str, float]:
-        out = {}
-        for k in ("val", "generalisation"):
-            pred = evaluate(model, emb[k], rows[k])
-            out[k] = metrics([r["plan"] for r in rows[k]], pred)["exact_plan_accuracy"]
+        preds = {k: evaluate(model, emb[k], rows[k]) for k in ("val", "generalisation")}
         errors.extend({"model": name, "instruction": r["instruction"], "family": r["family"],
                        "category": r["category"], "plan": r["plan"], "predicted": p}
-                      for r, p in zip(rows["generalisation"], pred) if p != r["plan"])
-        return out
+                      for r, p in zip(rows["generalisation"], preds["generalisation"]) if p != r["plan"])
+        return {k: metrics([r["plan"] for r in rows[k]], pred)["exact_plan_accuracy"] for k, pred in preds.items()}
 
     for arch in args.arch:
         t0 = time.time()
