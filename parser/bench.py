@@ -5,6 +5,8 @@ by position), exact-plan accuracy (the whole plan right, or correctly unsupporte
 weighted F1 and weighted recall over the sub-action classes per position (``none`` where
 one plan is shorter), parameters and training time; plus the default model's parse
 latency after load and its start-up time to the first plan, and its confusion matrix.
+For every model, how the ``uncertain`` flag of `instruct2act parse` covers its wrong plans
+(``uncertain_rate``, ``errors_flagged``, ``exact_when_confident``).
 """
 from __future__ import annotations
 
@@ -107,8 +109,10 @@ def plot_confusion(mats: dict[str, np.ndarray], path: Path, title: str) -> None:
     plt.close(fig)
 
 
-def evaluate(model, embedded, rows) -> list[list[str]]:
-    from instruct2act.parser.inference import precheck
+def evaluate(model, embedded, rows, flags: list | None = None) -> list[list[str]]:
+    """The model's plans for ``rows``; with ``flags``, also appends whether each plan is one
+    `instruct2act parse` marks uncertain."""
+    from instruct2act.parser.inference import is_uncertain, precheck
     from instruct2act.parser.model import collate
 
     E, toks = embedded
@@ -117,8 +121,20 @@ def evaluate(model, embedded, rows) -> list[list[str]]:
         idx = list(range(b, min(b + 128, len(rows))))
         for i, d in zip(idx, model.plans(collate(E, toks, idx))):
             # the same input checks as `instruct2act parse`
-            preds.append([] if precheck(rows[i]["instruction"]) else d.plan)
+            refused = precheck(rows[i]["instruction"]) is not None
+            preds.append([] if refused else d.plan)
+            if flags is not None:
+                flags.append(not refused and is_uncertain(d))
     return preds
+
+
+def flag_metrics(gold_plans: list[list[str]], pred_plans: list[list[str]], uncertain: list[bool]) -> dict:
+    """How well the uncertain flag (the executive asks before acting) covers the wrong plans."""
+    wrong = [g != p for g, p in zip(gold_plans, pred_plans)]
+    sure = [not u for u in uncertain]
+    return {"uncertain_rate": sum(uncertain) / len(uncertain),
+            "errors_flagged": (sum(w and u for w, u in zip(wrong, uncertain)) / sum(wrong)) if any(wrong) else None,
+            "exact_when_confident": (sum(not w and c for w, c in zip(wrong, sure)) / sum(sure)) if any(sure) else None}
 
 
 def timing(model_name: str, weights: Path, texts: list[str]) -> dict:
@@ -195,9 +211,11 @@ def main(argv: list[str], prog: str) -> int:
         preds_all[name] = {}
         for split, rows in sets.items():
             emb = encode_cached(e, [r["instruction"] for r in rows], tag=f"bench-{split}", top=top_layers(model))
-            preds = evaluate(model, emb, rows)
+            flags: list[bool] = []
+            preds = evaluate(model, emb, rows, flags)
             preds_all[name][split] = preds
             m = metrics([r["plan"] for r in rows], preds)
+            m.update(flag_metrics([r["plan"] for r in rows], preds, flags))
             m.update(params=model.n_params(), train_s=meta.get("train_s", log.get(name, {}).get("train_s")))
             result["models" if split == "test" else "dev"][name] = m
     best = default_model() if default_model() in names else names[-1]
@@ -220,6 +238,13 @@ def main(argv: list[str], prog: str) -> int:
             print(f"{name:<20}{split:<6}{100 * m['step_accuracy']:>8.1f}%{100 * m['exact_plan_accuracy']:>7.1f}%"
                   f"{100 * m['weighted_f1']:>7.1f}%{100 * m['weighted_recall']:>9.1f}%"
                   f"{m['params'] / 1e6:>8.2f}M{ts:>8}")
+    print(f"\nthe uncertain flag on the {best} plans (the executive confirms those before acting):")
+    for split, key in (("test", "models"), ("dev", "dev")):
+        m = result[key][best]
+        caught = "-" if m["errors_flagged"] is None else f"{100 * m['errors_flagged']:.0f} %"
+        sure = "-" if m["exact_when_confident"] is None else f"{100 * m['exact_when_confident']:.1f} %"
+        print(f"  {split}: {100 * m['uncertain_rate']:.1f} % of plans flagged, {caught} of the wrong plans among "
+              f"them; exact among the unflagged {sure}")
     if "timing" in result:
         t = result["timing"]
         print(f"\n{best}: parse latency median {t['latency_ms_median']:.1f} ms (p95 {t['latency_ms_p95']:.1f} ms)"

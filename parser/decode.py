@@ -78,6 +78,7 @@ class Decoded:
     plan: list[str]
     step_confidence: list[float]
     confidence: float      # probability of the whole plan relative to the other candidates
+    agree: bool = True     # an ensemble's members, each decoded alone, give this same plan
 
 
 def decode(act_logp: np.ndarray, arg_logp: np.ndarray, top_k: int = 8) -> Decoded:
@@ -118,17 +119,23 @@ def decode(act_logp: np.ndarray, arg_logp: np.ndarray, top_k: int = 8) -> Decode
     return Decoded(frames, plan, conf, rel)
 
 
+@lru_cache(maxsize=None)
+def chain_types(n_frames: int) -> tuple[tuple[tuple[str, ...], ...], np.ndarray]:
+    """Every allowed chain and its template index per frame (``len(TASKS)``: no template)."""
+    chains = skeletons()
+    idx = np.full((len(chains), n_frames), len(TASKS))
+    for i, ch in enumerate(chains):
+        idx[i, :len(ch)] = [TASKS.index(t) for t in ch]
+    return chains, idx
+
+
 def decode_frames(type_logp: np.ndarray, slot_logp: np.ndarray, top_k: int = 8) -> Decoded:
     """Frame-level version: ``type_logp`` (3, 8) over the templates + none, ``slot_logp``
     (3, 4, V) over the values of slots o, c, d, t -> best valid chain of templates."""
     from instruct2act.parser.model import SLOTS
 
-    none = len(TASKS)
-    chains = skeletons()
-    scores = np.empty(len(chains))
-    for i, ch in enumerate(chains):
-        sc = sum(type_logp[f, TASKS.index(t)] for f, t in enumerate(ch))
-        scores[i] = sc + type_logp[len(ch):, none].sum()
+    chains, idx = chain_types(type_logp.shape[0])
+    scores = type_logp[np.arange(idx.shape[1]), idx].astype(np.float64).sum(1)   # (chains,)
     results = []
     for i in np.argsort(-scores)[:top_k]:
         total, frames, fconf = scores[i], [], []

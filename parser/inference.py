@@ -5,6 +5,10 @@
     r = p.parse("put the can in the box")
     r.plan, r.unsupported, r.uncertain, r.step_confidence
 
+A plan is ``uncertain`` when one of its steps is less likely than the threshold or, for an
+ensemble, when its members decoded alone give different plans (``members_agree`` False);
+the executive asks the person to confirm such a plan instead of guessing.
+
 Input the models cannot read is answered before they run: no words (punctuation only)
 and non-Latin script are ``unsupported`` with a ``reason``; text longer than the
 embedder's window is ``unsupported`` with the reason "too long"; empty text is an
@@ -36,12 +40,14 @@ class ParseResult:
     confidence: float = 1.0
     step_confidence: list[float] = field(default_factory=list)
     reason: str | None = None
+    members_agree: bool = True   # an ensemble's members, each alone, give this plan
     latency_ms: float = 0.0
 
     def to_json(self) -> dict:
         d = {"instruction": self.instruction, "plan": self.plan, "unsupported": self.unsupported,
              "uncertain": self.uncertain, "confidence": round(self.confidence, 4),
              "step_confidence": [round(c, 4) for c in self.step_confidence],
+             "members_agree": self.members_agree,
              "latency_ms": round(self.latency_ms, 2)}
         if self.reason:
             d["reason"] = self.reason
@@ -51,6 +57,16 @@ class ParseResult:
 def default_model() -> str:
     f = WEIGHTS / "DEFAULT"
     return f.read_text().strip() if f.exists() else "instruct2act"
+
+
+def plan_confidence(d) -> float:
+    """A decoded plan's confidence: its least likely step (the whole plan's for the empty one)."""
+    return min(d.step_confidence) if d.step_confidence else float(d.confidence)
+
+
+def is_uncertain(d, threshold: float = UNCERTAIN_BELOW) -> bool:
+    """Whether the executive should confirm a decoded plan before acting on it."""
+    return plan_confidence(d) < threshold or not d.agree
 
 
 def precheck(text: str) -> str | None:
@@ -122,10 +138,9 @@ class Parser:
             t0 = time.perf_counter()
             E, toks = self.embedder.encode([texts[i] for i in idx], batch_size=batch_size, top=self.top)
             for i, d in zip(idx, self.model.plans(collate(E, toks))):
-                conf = min(d.step_confidence) if d.step_confidence else float(d.confidence)
-                out[i] = ParseResult(texts[i], d.plan, not d.plan, confidence=conf,
+                out[i] = ParseResult(texts[i], d.plan, not d.plan, confidence=plan_confidence(d),
                                      step_confidence=d.step_confidence,
-                                     uncertain=conf < self.threshold,
+                                     uncertain=is_uncertain(d, self.threshold), members_agree=d.agree,
                                      reason=None if d.plan else "outside the robot's skills")
             ms = (time.perf_counter() - t0) * 1000 / len(idx)
             for i in idx:

@@ -437,10 +437,22 @@ class FramesEnsemble(nn.Module):
         return (torch.stack([o[0] for o in outs]).mean(0), torch.stack([o[1] for o in outs]).mean(0))
 
     def plans(self, x: dict) -> list:
+        """The plans of the averaged log-probabilities, each with ``agree``: whether every member,
+        decoded alone, gives the same plan. Members that read a sentence differently are a
+        stronger sign of a wrong plan than a low step confidence (on the test split it flags 53
+        of the default ensemble's 87 errors, the step confidence 39), so the parser marks such
+        plans uncertain."""
         from instruct2act.parser.decode import decode_frames
 
-        t, s = self.predict(x)
-        return [decode_frames(a, b) for a, b in zip(t.numpy(), s.numpy())]
+        outs = [m.predict(x) for m in self.members]
+        t = torch.stack([o[0] for o in outs]).mean(0).numpy()
+        s = torch.stack([o[1] for o in outs]).mean(0).numpy()
+        res = [decode_frames(a, b) for a, b in zip(t, s)]
+        if len(outs) > 1:
+            own = [[decode_frames(a, b).plan for a, b in zip(o[0].numpy(), o[1].numpy())] for o in outs]
+            for j, d in enumerate(res):
+                d.agree = all(p[j] == own[0][j] for p in own[1:])
+        return res
 
     def n_params(self) -> int:
         return sum(m.n_params() for m in self.members)

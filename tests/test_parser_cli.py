@@ -24,6 +24,7 @@ def test_json_form_of_one_instruction(capsys):
     assert r["plan"] == ["reach(can)", "grasp(can)", "lift(can)", "move(can, box)", "place(can, box)",
                          "release(can)", "retract()"]
     assert r["unsupported"] is False and len(r["step_confidence"]) == 7 and isinstance(r["uncertain"], bool)
+    assert r["members_agree"] is True  # one clear instruction: the ensemble's members agree
 
 
 def test_file_keeps_order_and_answers_bad_lines(tmp_path, capsys):

@@ -146,8 +146,10 @@ def test_ensemble_averages_its_members_log_probabilities(tmp_path):
     t, s = ens.predict(x)
     assert torch.allclose(t, (t0 + t1) / 2, atol=1e-5) and torch.allclose(s, (s0 + s1) / 2, atol=1e-5)
     assert not torch.allclose(t0, t1)  # the members really differ
-    for d in ens.plans(x):
+    own = [load_checkpoint(tmp_path / f"m{k}.pt")[0].plans(x) for k in range(2)]
+    for d, d0, d1 in zip(ens.plans(x), *own):
         validate_plan(d.plan, unsupported=not d.plan)
+        assert d.agree == (d0.plan == d1.plan) and d0.agree and d1.agree
     assert ens.n_params() == 2 * members[0].n_params()
     # members trained with different embedders cannot be averaged
     save_checkpoint(members[1], tmp_path / "m1.pt", {"embedder": "y", "seed": 1})
@@ -178,6 +180,17 @@ def test_decoder_recovers_any_plan_and_is_always_valid():
         d = decode(a, g)
         validate_plan(d.plan, unsupported=not d.plan)
         assert len(d.step_confidence) == len(d.plan) and 0 < d.confidence <= 1
+
+
+def test_members_that_disagree_make_a_confident_plan_uncertain():
+    from instruct2act.parser.decode import Decoded
+    from instruct2act.parser.inference import is_uncertain
+
+    sure = Decoded([], ["retract()"], [0.99], 0.99)
+    assert not is_uncertain(sure)
+    assert is_uncertain(Decoded([], ["retract()"], [0.99], 0.99, agree=False))
+    assert is_uncertain(Decoded([], ["retract()"], [0.3], 0.99))
+    assert not is_uncertain(Decoded([], ["retract()"], [0.3], 0.99), threshold=0.2)
 
 
 def _shipped_accuracy(split_file, minimum):
@@ -216,6 +229,10 @@ def test_train_and_bench_smoke(tmp_path, capsys):
         assert set(res["models"][name]) >= {"step_accuracy", "exact_plan_accuracy", "weighted_f1",
                                             "weighted_recall", "params", "train_s"}
         assert 0 <= res["dev"][name]["exact_plan_accuracy"] <= 1
+        m = res["models"][name]
+        assert 0 <= m["uncertain_rate"] <= 1
+        for k in ("errors_flagged", "exact_when_confident"):
+            assert m[k] is None or 0 <= m[k] <= 1
     assert (tmp_path / "confusion_matrix.png").exists()
     assert "exact" in capsys.readouterr().out
 
