@@ -8,7 +8,14 @@ each architecture trains on the train split plus N generated rows of the develop
 material, and is scored on rows that each use a verb frame or connective of the broader
 training-only material, which none of its training rows contain. Same training as
 `instruct2act train parser` (Adam, early stopping on the validation loss, bf16), a fixed
-seed; the trained networks are not kept.
+seed; the trained networks are not kept. The rows whose only unseen item is one verb frame
+(a single template, no unseen connective) are scored apart: they are the benchmark's
+measure of reading an unseen verb, the test split's commonest held-out item.
+
+``--split verbs`` scores that alone, harder: one development verb family per template is
+left out of training and validation (:data:`~instruct2act.parser.data.generate.VERB_HOLDOUT`),
+and the scored rows are phrased with those verbs ("raise the mug", "tip the bottle into the
+glass", "mix the tea in the cup").
 """
 from __future__ import annotations
 
@@ -28,10 +35,16 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--arch", nargs="+", default=["i2a_frames", "i2a_frames_ft"], choices=ARCH_CHOICES,
                     help="architectures to compare (default: i2a_frames i2a_frames_ft); with two or more "
                          "frame networks their ensemble is scored too")
+    ap.add_argument("--split", choices=("broad", "verbs"), default="broad",
+                    help="broad: score rows phrased with the broader training-only verb frames and "
+                         "connectives; verbs: train without one verb family of each template and "
+                         "score rows phrased with those (default broad)")
     ap.add_argument("--extra", type=int, default=12000, help="generated development-material rows beside the train split")
     ap.add_argument("--eval", type=int, default=800, help="rows of the generalisation split")
     ap.add_argument("--epochs", type=int, default=12, help="most epochs (early stopping ends sooner)")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--pseudo-verbs", type=float, default=0.0, metavar="P",
+                    help="this share of the generated training clauses get made-up verbs (as train parser)")
     ap.add_argument("--ft-layers", type=int, default=FT_LAYERS, metavar="K")
     ap.add_argument("--ft-lr", type=float, default=FT_LR)
     ap.add_argument("--data", type=Path, default=DATA, help="folder with train/val.jsonl")
@@ -48,19 +61,27 @@ def main(argv: list[str], prog: str) -> int:
     import torch
 
     from instruct2act.parser.bench import evaluate, metrics
-    from instruct2act.parser.data.generate import generate_generalisation
+    from instruct2act.parser.data.generate import (generate_generalisation, generate_verb_holdout, unseen_verb_only,
+                                                   without_verb_holdout)
     from instruct2act.parser.embedder import Embedder
     from instruct2act.parser.model import FramesEnsemble
 
     torch.set_num_threads(args.threads)
     rows = {k: load_jsonl(args.data / f"{k}.jsonl")[:args.limit] for k in ("train", "val")}
-    extra, held = generate_generalisation(args.extra, args.eval, seed=args.seed)
+    if args.split == "verbs":
+        rows = {k: without_verb_holdout(v) for k, v in rows.items()}
+        extra, held = generate_verb_holdout(args.extra, args.eval, seed=args.seed, pseudo=args.pseudo_verbs)
+        verbs = [True] * len(held)
+    else:
+        extra, held = generate_generalisation(args.extra, args.eval, seed=args.seed, pseudo=args.pseudo_verbs)
+        verbs = [unseen_verb_only(r) for r in held]
     rows = {"train": rows["train"] + extra, "val": rows["val"], "generalisation": held}
     embedder = Embedder(None)
     top = args.ft_layers if "i2a_frames_ft" in args.arch else 0
     emb = embed_splits(embedder, rows, top, progress=not args.no_progress)
-    result: dict = {"n_train": len(rows["train"]), "n_val": len(rows["val"]), "n_generalisation": len(held),
-                    "seed": args.seed, "epochs": args.epochs, "models": {}}
+    result: dict = {"split": args.split, "n_train": len(rows["train"]), "n_val": len(rows["val"]),
+                    "n_generalisation": len(held), "seed": args.seed, "epochs": args.epochs,
+                    "pseudo_verbs": args.pseudo_verbs, "models": {}}
     frames, errors = {}, []
 
     def score(model, name: str) -> dict[str, float]:
@@ -68,7 +89,15 @@ def main(argv: list[str], prog: str) -> int:
         errors.extend({"model": name, "instruction": r["instruction"], "family": r["family"],
                        "category": r["category"], "plan": r["plan"], "predicted": p}
                       for r, p in zip(rows["generalisation"], preds["generalisation"]) if p != r["plan"])
-        return {k: metrics([r["plan"] for r in rows[k]], pred)["exact_plan_accuracy"] for k, pred in preds.items()}
+        out = {k: metrics([r["plan"] for r in rows[k]], pred)["exact_plan_accuracy"] for k, pred in preds.items()}
+        ok = [r["plan"] == p for r, p in zip(rows["generalisation"], preds["generalisation"])]
+        for key, part in (("verbs", True), ("rest", False)):
+            sel = [o for o, v in zip(ok, verbs) if v == part]
+            out[key] = sum(sel) / len(sel) if sel else None
+        return out
+
+    def pct(x) -> str:
+        return "-" if x is None else f"{100 * x:.1f}%"
 
     for arch in args.arch:
         t0 = time.time()
@@ -78,20 +107,26 @@ def main(argv: list[str], prog: str) -> int:
                                 embedder_path=embedder.path, ft_lr=args.ft_lr, **kw)
         s = score(model, arch)
         result["models"][arch] = {"val_exact": s["val"], "generalisation_exact": s["generalisation"],
+                                  "unseen_verb_exact": s["verbs"], "other_exact": s["rest"],
                                   "epochs_run": len(hist["train"]), "train_s": round(secs, 1),
                                   "params": model.n_params()}
         if arch in FRAME_NETS:
             frames[arch] = model
         print(f"{arch}: val {100 * s['val']:.1f} %, generalisation {100 * s['generalisation']:.1f} %"
+              f" (unseen verb only {pct(s['verbs'])}, the rest {pct(s['rest'])})"
               f" ({len(hist['train'])} epochs, {time.time() - t0:.0f} s)", flush=True)
     if len(frames) >= 2:
         name = "+".join(frames)
         s = score(FramesEnsemble(list(frames.values()), list(frames)), name)
-        result["models"][name] = {"val_exact": s["val"], "generalisation_exact": s["generalisation"]}
-    hdr = f"{'model':<28}{'val exact':>10}{'generalisation exact':>22}"
-    print(f"\n{len(rows['train'])} training rows, {len(held)} generalisation rows (seed {args.seed})\n{hdr}\n" + "-" * len(hdr))
+        result["models"][name] = {"val_exact": s["val"], "generalisation_exact": s["generalisation"],
+                                  "unseen_verb_exact": s["verbs"], "other_exact": s["rest"]}
+    result["n_unseen_verb"] = sum(verbs)
+    hdr = f"{'model':<28}{'val exact':>10}{'generalisation exact':>22}{'unseen verb only':>18}{'the rest':>10}"
+    print(f"\n{len(rows['train'])} training rows, {len(held)} generalisation rows ({sum(verbs)} whose only unseen "
+          f"item is one verb frame; seed {args.seed})\n{hdr}\n" + "-" * len(hdr))
     for name, m in result["models"].items():
-        print(f"{name:<28}{100 * m['val_exact']:>9.1f}%{100 * m['generalisation_exact']:>21.1f}%")
+        print(f"{name:<28}{100 * m['val_exact']:>9.1f}%{100 * m['generalisation_exact']:>21.1f}%"
+              f"{pct(m['unseen_verb_exact']):>18}{pct(m['other_exact']):>10}")
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.json).write_text(json.dumps(result, indent=1))

@@ -248,6 +248,10 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--lex-drop", type=float, default=None, metavar="P",
                     help="training only: hide the input embedding of this share of word pieces "
                          "(reads words through their context; default 0, or the arch's setting)")
+    ap.add_argument("--pseudo-verbs", type=float, default=0.0, metavar="P",
+                    help="generated rows: this share of clauses have made-up verbs ('blorf the milk in the "
+                         "mug with the spoon'), so the parser learns to read an unseen verb through its "
+                         "sentence (default 0)")
     ap.add_argument("--ft-layers", type=int, default=FT_LAYERS, metavar="K",
                     help=f"i2a_frames_ft: how many of the embedder's last layers train with it (default {FT_LAYERS})")
     ap.add_argument("--ft-lr", type=float, default=FT_LR,
@@ -260,6 +264,8 @@ def main(argv: list[str], prog: str) -> int:
         raise DataError("--name names one model: give exactly one --arch with it")
     if args.ft_layers < 1:
         raise DataError(f"--ft-layers must be at least 1 (got {args.ft_layers})")
+    if not 0 <= args.pseudo_verbs <= 1:
+        raise DataError(f"--pseudo-verbs is a share, 0 to 1 (got {args.pseudo_verbs})")
     if args.ensemble is not None:
         if len(args.ensemble) < 3:
             raise DataError("--ensemble NAME MEMBER MEMBER [...]: a name and at least two trained models")
@@ -283,7 +289,7 @@ def main(argv: list[str], prog: str) -> int:
         from instruct2act.parser.data.generate import generate_extra
         from instruct2act.parser.embedder import encode_cached
 
-        extra_rows = generate_extra(extra_n, seed=args.seed)
+        extra_rows = generate_extra(extra_n, seed=args.seed, pseudo=args.pseudo_verbs)
         extra_emb = encode_cached(embedder, [r["instruction"] for r in extra_rows], tag="extra", top=top)
     args.out.mkdir(parents=True, exist_ok=True)
     log_path = args.out / "train_log.json"
@@ -321,7 +327,7 @@ def main(argv: list[str], prog: str) -> int:
                 "train_s": round(secs, 1), "best_val_loss": min(hist["val"]), "lr": lr,
                 "batch": args.batch, "precision": args.precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
                 "bucketed": arch in BUCKET, "threads": args.threads, "arch": arch,
-                "lex_drop": args.lex_drop or 0.0,
+                "lex_drop": args.lex_drop or 0.0, "pseudo_verbs": args.pseudo_verbs if n_extra else 0.0,
                 **({"ft_layers": args.ft_layers, "ft_lr": args.ft_lr} if NETWORK.get(arch, arch) == "i2a_frames_ft" else {})}
         save_checkpoint(model, args.out / f"{name}.pt", meta)
         log[name] = {**meta, "params": model.n_params(), "history": hist}

@@ -85,3 +85,28 @@ def test_dev_set_sentences_are_not_in_the_data(splits):
     # a terse command can coincide by chance ("grab the teaspoon"); nothing longer may
     same = dev & ours
     assert len(same) <= 2 and all(len(s.split()) <= 4 for s in same), same
+
+
+def test_made_up_verbs_are_no_real_word_and_keep_the_plans_valid():
+    from instruct2act.parser.embedder import default_path
+
+    plain = gen.generate_extra(300, seed=4)
+    made = gen.generate_extra(300, seed=4, pseudo=0.5)
+    vocab = set((default_path() / "vocab.txt").read_text(encoding="utf-8").split())
+    words = {w for r in made for w in re.findall(r"[a-z]+", r["instruction"].lower())}
+    fresh = words - {w for r in plain for w in re.findall(r"[a-z]+", r["instruction"].lower())}
+    invented = {w for w in fresh if w not in vocab and not any(w.startswith(v) for v in gen.IRREGULAR)}
+    assert len(invented) > 50  # many rows have verbs no dictionary holds
+    for r in made:
+        validate_plan(r["plan"], r["unsupported"])
+    # a made-up verb is never a real word of the embedder nor any verb of the generator (held-out ones too)
+    r = __import__("random").Random(0)
+    for _ in range(2000):
+        w = gen.pseudo_verb(r)
+        assert w not in vocab and w not in gen.IRREGULAR and w not in gen.IRREGULAR_B and w.isalpha()
+    # a share of 0 leaves the generated rows (which the shipped weights trained on) as they were
+    # before made-up verbs existed: the fingerprint of these rows then
+    import hashlib
+
+    text = "\n".join(x["instruction"] for x in plain)
+    assert hashlib.sha1(text.encode()).hexdigest() == "6fc730399af60e48631c2f3e12d48528746e43e7"

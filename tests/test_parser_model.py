@@ -325,6 +325,27 @@ def test_generalisation_split_never_meets_its_training_rows():
         validate_plan(r["plan"], unsupported=r["unsupported"])
 
 
+def test_verb_holdout_split_keeps_its_verb_families_out_of_training():
+    import re
+
+    from instruct2act.parser.data.generate import VERB_HOLDOUT, generate_verb_holdout, without_verb_holdout
+
+    names = set(VERB_HOLDOUT.values())
+    fams = lambda r: set(re.split(r"[|/+]", r["family"]))  # noqa: E731
+    train, held = generate_verb_holdout(400, 80, seed=0, pseudo=0.2)
+    assert len(train) == 400 and len(held) == 80
+    assert not any(fams(r) & names for r in train)
+    assert all(r["family"].split("/")[0] in names and r["category"] in VERB_HOLDOUT for r in held)
+    split = [json.loads(line) for line in (DATA / "train.jsonl").read_text().splitlines()]
+    kept = without_verb_holdout(split)
+    assert 0 < len(kept) < len(split) and not any(fams(r) & names for r in kept)
+    # the held-out verbs themselves never occur in the training rows
+    words = {w for r in train + kept for w in re.findall(r"[a-z]+", r["instruction"].lower())}
+    assert not words & {"raise", "toss", "fetch", "fetched", "fetching", "tossed"}
+    for r in held:
+        validate_plan(r["plan"], unsupported=r["unsupported"])
+
+
 def test_generalisation_bench_smoke(tmp_path, capsys):
     from instruct2act.parser import generalisation
 
@@ -343,3 +364,12 @@ def test_generalisation_bench_smoke(tmp_path, capsys):
         assert len(wrong) == round(24 * (1 - m["generalisation_exact"]))
         assert all(e["predicted"] != e["plan"] for e in wrong)
     assert "generalisation exact" in capsys.readouterr().out
+    assert all(m["unseen_verb_exact"] is None or 0 <= m["unseen_verb_exact"] <= 1 for m in res["models"].values())
+    # the verb hold-out split, with made-up verbs in training
+    assert generalisation.main(["--split", "verbs", "--arch", "i2a_frames", "--limit", "48", "--extra", "64",
+                                "--eval", "16", "--epochs", "1", "--threads", "1", "--no-progress",
+                                "--pseudo-verbs", "0.3", "--json", str(out)], "bench parser-generalisation") == 0
+    res = json.loads(out.read_text())
+    assert res["split"] == "verbs" and res["n_generalisation"] == 16 and res["n_train"] < 48 + 64
+    m = res["models"]["i2a_frames"]
+    assert m["unseen_verb_exact"] == m["generalisation_exact"] and m["other_exact"] is None

@@ -17,7 +17,8 @@ import argparse
 import json
 import random
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 
 from instruct2act.parser.grammar import Frame, chain_ok, chain_steps, frame_ok
@@ -73,6 +74,10 @@ class Ctx:
     test: bool
     held: bool = False  # set when a held-out item was used in the current sentence
     broad: bool = False  # also draw the broader training material (extra rows only)
+    pseudo: float = 0.0  # share of clauses whose verbs become made-up words (extra rows only)
+    made_up: set = field(default_factory=set)  # the made-up verbs drawn so far
+    exclude: frozenset = frozenset()  # phrasing families never to use (the verb hold-out split)
+    only: frozenset = frozenset()  # phrasing families to use where a template has one
 
     def pick(self, train: list, test: list | None = None):
         if not (self.test and test):
@@ -174,11 +179,42 @@ def conj(text: str, form: str) -> str:
     """Inflect every ``<verb>`` marker: imperative, gerund ("putting") or perfect ("put")."""
     def sub(m: re.Match) -> str:
         v = m.group(1)
+        if v.startswith("_"):  # a made-up verb (pseudo_verb): regular forms
+            return v[1:] if form == "imp" else v[1:] + ("ing" if form == "ger" else "ed")
         if form == "imp":
             return v
         ing, pp = IRREGULAR[v] if v in IRREGULAR else IRREGULAR_B[v]
         return ing if form == "ger" else pp
     return re.sub(r"<(\w+)>", sub, text)
+
+
+_ONSET = ["b", "bl", "br", "d", "dr", "f", "fl", "fr", "g", "gl", "gr", "k", "kl", "kr", "l", "m", "n",
+          "p", "pl", "pr", "r", "s", "sk", "sl", "sm", "sn", "sp", "st", "str", "sw", "t", "tr", "v", "w", "z"]
+_NUCLEUS = ["a", "e", "i", "o", "u", "ai", "ee", "oo", "ou", "ea"]
+_CODA = ["", "b", "ck", "d", "f", "g", "k", "l", "m", "n", "nd", "nk", "p", "rf", "rk", "rm", "sh",
+         "sk", "st", "t", "x", "zz"]
+
+
+def pseudo_verb(r: random.Random) -> str:
+    """A made-up verb ("blorf", "trineask"). Training rows whose verbs are made up teach the
+    parser to read a verb it has never seen through its sentence (its objects, "with the
+    spoon", "into the glass", a liquid, a person), which is how a person reads one; the
+    held-out verbs of the test split are unseen words of this kind to the parser."""
+    while True:
+        w = "".join(r.choice(_ONSET) + r.choice(_NUCLEUS) for _ in range(r.choice((1, 1, 2)))) + r.choice(_CODA)
+        if len(w) >= 4 and w not in _real_words():
+            return w
+
+
+@lru_cache(maxsize=1)
+def _real_words() -> frozenset[str]:
+    """Words a made-up verb must not be: every verb of the generator (held-out ones too) and
+    every whole word of the default embedder's vocabulary (so made-up verbs are split into
+    word pieces, like the rare held-out verbs)."""
+    from instruct2act.parser.embedder import default_path
+
+    vocab = (default_path() / "vocab.txt").read_text(encoding="utf-8").split()
+    return frozenset(IRREGULAR) | frozenset(IRREGULAR_B) | frozenset(w for w in vocab if w.isalpha())
 
 
 # ---------------------------------------------------------------- phrasing families
@@ -566,7 +602,9 @@ def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = Non
     missing = missing or set()
     pron = pron or {}
     key = "pour" if f.task == "pour_put" else f.task
-    families = broad(ctx, FAMILIES[key], FAMILIES_B.get(key, []))
+    families = [x for x in broad(ctx, FAMILIES[key], FAMILIES_B.get(key, [])) if x[0] not in ctx.exclude]
+    if ctx.only:
+        families = [x for x in families if x[0] in ctx.only] or families
     fam, _, pats = ctx.family(families)
     a = f.args
     pats = list(pats)
@@ -626,17 +664,29 @@ def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = Non
         else:
             vals["in_d"] = in_d(ctx, a["d"])
             vals["d"] = mention(ctx, a["d"])
-    text = conj(pat.format(**vals), form)
+    text = conj(made_up(ctx, pat).format(**vals), form)
     if f.task == "pour_put":
         pfam, _, ppats = ctx.family(broad(ctx, PUT_AFTER, PUT_AFTER_B))
         # "it" only when the vessel was named: after "fill the glass", "it" would be the glass
         named_o = "{o}" in pat and "o" not in missing
         o2 = r.choice(["it", "it", "the " + r.choice(NOUNS[a["o"]][:3])]) if named_o \
             else "the " + r.choice(NOUNS[a["o"]][:3])
-        put = conj(r.choice(ppats).format(o2=o2, in_d=in_d(ctx, a["d"])), form)
+        put = conj(made_up(ctx, r.choice(ppats)).format(o2=o2, in_d=in_d(ctx, a["d"])), form)
         text = text + r.choice(broad(ctx, PUT_LINK, PUT_LINK_B)) + put
         fam += "+" + pfam
     return text, fam
+
+
+def made_up(ctx: Ctx, pat: str) -> str:
+    """``pat`` with, for a ``ctx.pseudo`` share of clauses, each ``<verb>`` made up."""
+    if not (ctx.pseudo and ctx.rng.random() < ctx.pseudo):
+        return pat
+
+    def sub(_m: re.Match) -> str:
+        w = pseudo_verb(ctx.rng)
+        ctx.made_up.add(w)
+        return f"<_{w}>"
+    return re.sub(r"<\w+>", sub, pat)
 
 
 def style(ctx: Ctx, text: str, form_ok: bool = True) -> tuple[str, str]:
@@ -646,7 +696,7 @@ def style(ctx: Ctx, text: str, form_ok: bool = True) -> tuple[str, str]:
     tag = "plain"
     # a request wrapper ("could you ...") only fits a clause that starts with a verb
     verbs = set(IRREGULAR) | (set(IRREGULAR_B) | {"as", "start", "step", "make"} if ctx.broad else set())
-    imperative = text.split(" ")[0] in verbs | {"first", "before", "after", "once"}
+    imperative = text.split(" ")[0] in verbs | ctx.made_up | {"first", "before", "after", "once"}
     if u < 0.35 and not imperative:
         u = 0.4
     if u < 0.35:
@@ -885,12 +935,13 @@ def generate(seed: int = 0) -> dict[str, list[dict]]:
     return splits
 
 
-def generate_extra(n: int, seed: int = 0, broad: bool = True) -> list[dict]:
+def generate_extra(n: int, seed: int = 0, broad: bool = True, pseudo: float = 0.0) -> list[dict]:
     """``n`` further training rows from the development material and the broader training
     material (``FAMILIES_B`` ...; never the test split's held-out items), none equal to a
-    row of the three splits. ``broad=False``: the development material alone."""
+    row of the three splits. ``broad=False``: the development material alone. ``pseudo``:
+    the share of clauses whose verbs are made-up words (:func:`pseudo_verb`)."""
     seen = {re.sub(r"[^a-z ]", "", r["instruction"].lower()) for rows in generate(seed).values() for r in rows}
-    ctx = Ctx(random.Random(seed + 1000), False, broad=broad)
+    ctx = Ctx(random.Random(seed + 1000), False, broad=broad, pseudo=pseudo)
     out: list[dict] = []
     while len(out) < n:
         row = sample(ctx)
@@ -912,12 +963,62 @@ def uses_broad(row: dict) -> bool:
     return any(p in BROAD_NAMES for p in re.split(r"[|/+]", row["family"]))
 
 
-def generate_generalisation(n_train: int, n_eval: int, seed: int = 0) -> tuple[list[dict], list[dict]]:
+def unseen_verb_only(row: dict) -> bool:
+    """Whether a generalisation row's one unseen item is a verb frame: a single template
+    phrased with a broader training-only family, with no connective."""
+    head = row["family"].split("/")[0]
+    return "|" not in head and "+" not in head and head in BROAD_NAMES
+
+
+# One development family per template whose verbs no other development family uses as its
+# main verb (clean has none): the verb hold-out split leaves them out of training.
+VERB_HOLDOUT = {"pick_up": "lift", "pick_place": "drop", "pour": "tip", "stir": "mix", "give": "fetch"}
+
+
+def without_verb_holdout(rows: list[dict]) -> list[dict]:
+    """``rows`` (e.g. the train split) less those phrased with a :data:`VERB_HOLDOUT` family."""
+    held = set(VERB_HOLDOUT.values())
+    return [r for r in rows if not set(re.split(r"[|/+]", r["family"])) & held]
+
+
+def generate_verb_holdout(n_train: int, n_eval: int, seed: int = 0,
+                          pseudo: float = 0.0) -> tuple[list[dict], list[dict]]:
+    """A split that measures reading an unseen verb, never touching the test split:
+    ``n_train`` rows of the development material without the :data:`VERB_HOLDOUT` families
+    (train beside :func:`without_verb_holdout` of the train split), and ``n_eval``
+    single-template rows phrased with them ("raise the mug", "toss the can in the box",
+    "mix the tea in the cup", "fetch the plate for the nurse")."""
+    held_names = frozenset(VERB_HOLDOUT.values())
+    seen = {re.sub(r"[^a-z ]", "", r["instruction"].lower()) for rows in generate(seed).values() for r in rows}
+    ctx = Ctx(random.Random(seed + 3000), False, pseudo=pseudo, exclude=held_names)
+    train: list[dict] = []
+    while len(train) < n_train:
+        row = sample(ctx)
+        key = re.sub(r"[^a-z ]", "", row["instruction"].lower())
+        if key not in seen:
+            seen.add(key)
+            row["id"], row["split"] = f"vtrain{len(train):05d}", "extra"
+            train.append(row)
+    ev = Ctx(random.Random(seed + 4000), False, only=held_names)
+    held: list[dict] = []
+    tasks = list(VERB_HOLDOUT)
+    while len(held) < n_eval:
+        row = single(ev, ev.rng.choice(tasks))
+        key = re.sub(r"[^a-z ]", "", row["instruction"].lower())
+        if row["family"].split("/")[0] in held_names and key not in seen:
+            seen.add(key)
+            row["id"], row["split"] = f"verb{len(held):04d}", "verb_holdout"
+            held.append(row)
+    return train, held
+
+
+def generate_generalisation(n_train: int, n_eval: int, seed: int = 0,
+                            pseudo: float = 0.0) -> tuple[list[dict], list[dict]]:
     """A split for choosing designs by how they generalise, never touching the test split:
     ``n_train`` rows of the development material alone (beside the train split) and ``n_eval``
     rows that each use a broader training-only verb frame or connective, which those never
     contain. None equals a row of the three shipped splits or of each other."""
-    train = generate_extra(n_train, seed=seed, broad=False)
+    train = generate_extra(n_train, seed=seed, broad=False, pseudo=pseudo)
     seen = {re.sub(r"[^a-z ]", "", r["instruction"].lower()) for rows in generate(seed).values() for r in rows}
     seen |= {re.sub(r"[^a-z ]", "", r["instruction"].lower()) for r in train}
     ctx = Ctx(random.Random(seed + 2000), False, broad=True)
