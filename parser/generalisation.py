@@ -57,6 +57,8 @@ def main(argv: list[str], prog: str) -> int:
     args = ap.parse_args(argv)
     if args.epochs < 1 or args.eval < 1 or args.extra < 0:
         raise DataError("--epochs and --eval must be at least 1 and --extra at least 0")
+    if not 0 <= args.pseudo_verbs <= 1:
+        raise DataError(f"--pseudo-verbs is a share, 0 to 1 (got {args.pseudo_verbs})")
 
     import torch
 

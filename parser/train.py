@@ -266,6 +266,10 @@ def main(argv: list[str], prog: str) -> int:
         raise DataError(f"--ft-layers must be at least 1 (got {args.ft_layers})")
     if not 0 <= args.pseudo_verbs <= 1:
         raise DataError(f"--pseudo-verbs is a share, 0 to 1 (got {args.pseudo_verbs})")
+    if args.pseudo_verbs and args.ensemble is None and \
+            not max([args.extra if args.extra is not None else EXTRA.get(a, 0) for a in args.arch]):
+        raise DataError("--pseudo-verbs changes only generated rows: give --extra N (or an arch that "
+                        "trains on them, such as i2a_frames_ft)")
     if args.ensemble is not None:
         if len(args.ensemble) < 3:
             raise DataError("--ensemble NAME MEMBER MEMBER [...]: a name and at least two trained models")

@@ -306,6 +306,10 @@ def test_train_fine_tuned_smoke(tmp_path):
     assert meta["ft_layers"] == 2 and model.cfg.n_ft == 2 and model.cfg.ft_heads == 12
     r = Parser(tmp_path / "i2a_frames_ft.pt").parse("put the can in the box")
     validate_plan(r.plan, unsupported=r.unsupported)
+    with pytest.raises(train.DataError, match="--pseudo-verbs changes only generated rows"):
+        train.main(["--arch", "lstm", "--pseudo-verbs", "0.3", "--limit", "8", "--out", str(tmp_path)], "train parser")
+    with pytest.raises(train.DataError, match="--pseudo-verbs is a share"):
+        train.main(["--arch", "i2a_frames_ft", "--pseudo-verbs", "2", "--out", str(tmp_path)], "train parser")
     with pytest.raises(train.DataError, match="--ft-layers"):
         train.main(["--arch", "i2a_frames_ft", "--ft-layers", "9", "--limit", "8", "--out", str(tmp_path)],
                    "train parser")
