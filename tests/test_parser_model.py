@@ -207,11 +207,11 @@ def _shipped_accuracy(split_file, minimum):
 
 
 def test_shipped_weights_on_the_test_split():
-    _shipped_accuracy(DATA / "test.jsonl", 0.82)  # measured 0.847 (target 0.97 not reached)
+    _shipped_accuracy(DATA / "test.jsonl", 0.86)  # measured 0.884 (target 0.97 not reached)
 
 
 def test_shipped_weights_on_the_dev_set():
-    # measured 0.925 with the shipped ensemble (target 0.95 not reached)
+    # measured 0.908 with the shipped ensemble (target 0.95 not reached)
     _shipped_accuracy(dev_set_path(), 0.89)
 
 

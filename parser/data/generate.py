@@ -671,7 +671,9 @@ def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = Non
         named_o = "{o}" in pat and "o" not in missing
         o2 = r.choice(["it", "it", "the " + r.choice(NOUNS[a["o"]][:3])]) if named_o \
             else "the " + r.choice(NOUNS[a["o"]][:3])
-        put = conj(made_up(ctx, r.choice(ppats)).format(o2=o2, in_d=in_d(ctx, a["d"])), form)
+        # the put clause keeps its real verb: with both verbs made up, "V the bottle into the
+        # glass and W it on the plate" reads as well as two templates as one pour-then-put
+        put = conj(r.choice(ppats).format(o2=o2, in_d=in_d(ctx, a["d"])), form)
         text = text + r.choice(broad(ctx, PUT_LINK, PUT_LINK_B)) + put
         fam += "+" + pfam
     return text, fam
