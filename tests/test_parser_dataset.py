@@ -88,6 +88,9 @@ def test_dev_set_sentences_are_not_in_the_data(splits):
 
 
 def test_made_up_verbs_are_no_real_word_and_keep_the_plans_valid():
+    import hashlib
+    import random
+
     from instruct2act.parser.embedder import default_path
 
     plain = gen.generate_extra(300, seed=4)
@@ -100,13 +103,11 @@ def test_made_up_verbs_are_no_real_word_and_keep_the_plans_valid():
     for r in made:
         validate_plan(r["plan"], r["unsupported"])
     # a made-up verb is never a real word of the embedder nor any verb of the generator (held-out ones too)
-    r = __import__("random").Random(0)
+    r = random.Random(0)
     for _ in range(2000):
         w = gen.pseudo_verb(r)
         assert w not in vocab and w not in gen.IRREGULAR and w not in gen.IRREGULAR_B and w.isalpha()
     # a share of 0 leaves the generated rows (which the shipped weights trained on) as they were
     # before made-up verbs existed: the fingerprint of these rows then
-    import hashlib
-
     text = "\n".join(x["instruction"] for x in plain)
     assert hashlib.sha1(text.encode()).hexdigest() == "6fc730399af60e48631c2f3e12d48528746e43e7"
