@@ -431,10 +431,13 @@ class FramesEnsemble(nn.Module):
         self.names = list(names)
         self.cfg = members[0].cfg
 
+    @staticmethod
+    def _mean(outs: list) -> tuple[torch.Tensor, torch.Tensor]:
+        return torch.stack([o[0] for o in outs]).mean(0), torch.stack([o[1] for o in outs]).mean(0)
+
     @torch.inference_mode()
     def predict(self, x: dict) -> tuple[torch.Tensor, torch.Tensor]:
-        outs = [m.predict(x) for m in self.members]
-        return (torch.stack([o[0] for o in outs]).mean(0), torch.stack([o[1] for o in outs]).mean(0))
+        return self._mean([m.predict(x) for m in self.members])
 
     def plans(self, x: dict) -> list:
         """The plans of the averaged log-probabilities, each with ``agree``: whether every member,
@@ -445,9 +448,8 @@ class FramesEnsemble(nn.Module):
         from instruct2act.parser.decode import decode_frames
 
         outs = [m.predict(x) for m in self.members]
-        t = torch.stack([o[0] for o in outs]).mean(0).numpy()
-        s = torch.stack([o[1] for o in outs]).mean(0).numpy()
-        res = [decode_frames(a, b) for a, b in zip(t, s)]
+        t, s = self._mean(outs)
+        res = [decode_frames(a, b) for a, b in zip(t.numpy(), s.numpy())]
         if len(outs) > 1:
             own = [[decode_frames(a, b).plan for a, b in zip(o[0].numpy(), o[1].numpy())] for o in outs]
             for j, d in enumerate(res):

@@ -937,22 +937,37 @@ def generate(seed: int = 0) -> dict[str, list[dict]]:
     return splits
 
 
+def _key(row: dict) -> str:
+    """A sentence's identity for "no row repeats": its letters and spaces, lower-cased."""
+    return re.sub(r"[^a-z ]", "", row["instruction"].lower())
+
+
+def _draw_new(n: int, draw, seen: set[str], prefix: str, split: str, keep=lambda row: True,
+              digits: int = 4) -> list[dict]:
+    """``n`` rows from ``draw()`` that ``keep`` accepts and whose sentence is not in ``seen``
+    (which grows with them), numbered ``prefix0000...`` in ``split``."""
+    out: list[dict] = []
+    while len(out) < n:
+        row = draw()
+        key = _key(row)
+        if keep(row) and key not in seen:
+            seen.add(key)
+            row["id"], row["split"] = f"{prefix}{len(out):0{digits}d}", split
+            out.append(row)
+    return out
+
+
+def _split_sentences(seed: int) -> set[str]:
+    return {_key(r) for rows in generate(seed).values() for r in rows}
+
+
 def generate_extra(n: int, seed: int = 0, broad: bool = True, pseudo: float = 0.0) -> list[dict]:
     """``n`` further training rows from the development material and the broader training
     material (``FAMILIES_B`` ...; never the test split's held-out items), none equal to a
     row of the three splits. ``broad=False``: the development material alone. ``pseudo``:
     the share of clauses whose verbs are made-up words (:func:`pseudo_verb`)."""
-    seen = {re.sub(r"[^a-z ]", "", r["instruction"].lower()) for rows in generate(seed).values() for r in rows}
     ctx = Ctx(random.Random(seed + 1000), False, broad=broad, pseudo=pseudo)
-    out: list[dict] = []
-    while len(out) < n:
-        row = sample(ctx)
-        key = re.sub(r"[^a-z ]", "", row["instruction"].lower())
-        if key not in seen:
-            seen.add(key)
-            row["id"], row["split"] = f"extra{len(out):05d}", "extra"
-            out.append(row)
-    return out
+    return _draw_new(n, lambda: sample(ctx), _split_sentences(seed), "extra", "extra", digits=5)
 
 
 # names of the broader training-only verb frames and connectives (the generalisation split)
@@ -991,26 +1006,13 @@ def generate_verb_holdout(n_train: int, n_eval: int, seed: int = 0,
     single-template rows phrased with them ("raise the mug", "toss the can in the box",
     "mix the tea in the cup", "fetch the plate for the nurse")."""
     held_names = frozenset(VERB_HOLDOUT.values())
-    seen = {re.sub(r"[^a-z ]", "", r["instruction"].lower()) for rows in generate(seed).values() for r in rows}
+    seen = _split_sentences(seed)
     ctx = Ctx(random.Random(seed + 3000), False, pseudo=pseudo, exclude=held_names)
-    train: list[dict] = []
-    while len(train) < n_train:
-        row = sample(ctx)
-        key = re.sub(r"[^a-z ]", "", row["instruction"].lower())
-        if key not in seen:
-            seen.add(key)
-            row["id"], row["split"] = f"vtrain{len(train):05d}", "extra"
-            train.append(row)
+    train = _draw_new(n_train, lambda: sample(ctx), seen, "vtrain", "extra", digits=5)
     ev = Ctx(random.Random(seed + 4000), False, only=held_names)
-    held: list[dict] = []
     tasks = list(VERB_HOLDOUT)
-    while len(held) < n_eval:
-        row = single(ev, ev.rng.choice(tasks))
-        key = re.sub(r"[^a-z ]", "", row["instruction"].lower())
-        if row["family"].split("/")[0] in held_names and key not in seen:
-            seen.add(key)
-            row["id"], row["split"] = f"verb{len(held):04d}", "verb_holdout"
-            held.append(row)
+    held = _draw_new(n_eval, lambda: single(ev, ev.rng.choice(tasks)), seen, "verb", "verb_holdout",
+                     keep=lambda row: row["family"].split("/")[0] in held_names)
     return train, held
 
 
@@ -1021,17 +1023,9 @@ def generate_generalisation(n_train: int, n_eval: int, seed: int = 0,
     rows that each use a broader training-only verb frame or connective, which those never
     contain. None equals a row of the three shipped splits or of each other."""
     train = generate_extra(n_train, seed=seed, broad=False, pseudo=pseudo)
-    seen = {re.sub(r"[^a-z ]", "", r["instruction"].lower()) for rows in generate(seed).values() for r in rows}
-    seen |= {re.sub(r"[^a-z ]", "", r["instruction"].lower()) for r in train}
+    seen = _split_sentences(seed) | {_key(r) for r in train}
     ctx = Ctx(random.Random(seed + 2000), False, broad=True)
-    held: list[dict] = []
-    while len(held) < n_eval:
-        row = sample(ctx)
-        key = re.sub(r"[^a-z ]", "", row["instruction"].lower())
-        if uses_broad(row) and key not in seen:
-            seen.add(key)
-            row["id"], row["split"] = f"gen{len(held):04d}", "generalisation"
-            held.append(row)
+    held = _draw_new(n_eval, lambda: sample(ctx), seen, "gen", "generalisation", keep=uses_broad)
     return train, held
 
 
