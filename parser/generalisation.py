@@ -12,6 +12,11 @@ seed; the trained networks are not kept. The rows whose only unseen item is one 
 (a single template, no unseen connective) are scored apart: they are the benchmark's
 measure of reading an unseen verb, the test split's commonest held-out item.
 
+``--split connectives`` does the same for connectives: the development connectives of
+:data:`~instruct2act.parser.data.generate.CONNECTIVE_HOLDOUT` ("followed by", "and after
+that", "and finally") are left out of training and validation, and the scored rows are
+chains joined by them.
+
 ``--split verbs`` scores that alone, harder: one development verb family per template is
 left out of training and validation (:data:`~instruct2act.parser.data.generate.VERB_HOLDOUT`),
 and the scored rows are phrased with those verbs ("raise the mug", "tip the bottle into the
@@ -35,16 +40,21 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--arch", nargs="+", default=["i2a_frames", "i2a_frames_ft"], choices=ARCH_CHOICES,
                     help="architectures to compare (default: i2a_frames i2a_frames_ft); with two or more "
                          "frame networks their ensemble is scored too")
-    ap.add_argument("--split", choices=("broad", "verbs"), default="broad",
+    ap.add_argument("--split", choices=("broad", "verbs", "connectives"), default="broad",
                     help="broad: score rows phrased with the broader training-only verb frames and "
                          "connectives; verbs: train without one verb family of each template and "
-                         "score rows phrased with those (default broad)")
+                         "score rows phrased with those; connectives: train without four forward "
+                         "connectives and score chains joined by them (default broad)")
     ap.add_argument("--extra", type=int, default=12000, help="generated development-material rows beside the train split")
     ap.add_argument("--eval", type=int, default=800, help="rows of the generalisation split")
     ap.add_argument("--epochs", type=int, default=12, help="most epochs (early stopping ends sooner)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--pseudo-verbs", type=float, default=0.0, metavar="P",
                     help="this share of the generated training clauses get made-up verbs (as train parser)")
+    ap.add_argument("--pseudo-connectives", type=float, default=0.0, metavar="Q",
+                    help="this share of the generated forward chains get made-up connectives (as train parser)")
+    ap.add_argument("--mid-politeness", type=float, default=0.0, metavar="M",
+                    help="this share of the generated chain clauses get politeness of their own (as train parser)")
     ap.add_argument("--ft-layers", type=int, default=FT_LAYERS, metavar="K")
     ap.add_argument("--ft-lr", type=float, default=FT_LR)
     ap.add_argument("--data", type=Path, default=DATA, help="folder with train/val.jsonl")
@@ -57,25 +67,34 @@ def main(argv: list[str], prog: str) -> int:
     args = ap.parse_args(argv)
     if args.epochs < 1 or args.eval < 1 or args.extra < 0:
         raise DataError("--epochs and --eval must be at least 1 and --extra at least 0")
-    if not 0 <= args.pseudo_verbs <= 1:
-        raise DataError(f"--pseudo-verbs is a share, 0 to 1 (got {args.pseudo_verbs})")
+    for flag, share in (("--pseudo-verbs", args.pseudo_verbs), ("--pseudo-connectives", args.pseudo_connectives),
+                        ("--mid-politeness", args.mid_politeness)):
+        if not 0 <= share <= 1:
+            raise DataError(f"{flag} is a share, 0 to 1 (got {share})")
 
     import torch
 
     from instruct2act.parser.bench import evaluate, metrics
-    from instruct2act.parser.data.generate import (generate_generalisation, generate_verb_holdout, unseen_verb_only,
-                                                   without_verb_holdout)
+    from instruct2act.parser.data.generate import (generate_connective_holdout, generate_generalisation,
+                                                   generate_verb_holdout, unseen_verb_only,
+                                                   without_connective_holdout, without_verb_holdout)
     from instruct2act.parser.embedder import Embedder
     from instruct2act.parser.model import FramesEnsemble
 
     torch.set_num_threads(args.threads)
     rows = {k: load_jsonl(args.data / f"{k}.jsonl")[:args.limit] for k in ("train", "val")}
+    made_up = {"pseudo": args.pseudo_verbs, "pseudo_conn": args.pseudo_connectives,
+               "mid_polite": args.mid_politeness}
     if args.split == "verbs":
         rows = {k: without_verb_holdout(v) for k, v in rows.items()}
-        extra, held = generate_verb_holdout(args.extra, args.eval, seed=args.seed, pseudo=args.pseudo_verbs)
+        extra, held = generate_verb_holdout(args.extra, args.eval, seed=args.seed, **made_up)
         verbs = [True] * len(held)
+    elif args.split == "connectives":
+        rows = {k: without_connective_holdout(v) for k, v in rows.items()}
+        extra, held = generate_connective_holdout(args.extra, args.eval, seed=args.seed, **made_up)
+        verbs = [False] * len(held)
     else:
-        extra, held = generate_generalisation(args.extra, args.eval, seed=args.seed, pseudo=args.pseudo_verbs)
+        extra, held = generate_generalisation(args.extra, args.eval, seed=args.seed, **made_up)
         verbs = [unseen_verb_only(r) for r in held]
     rows = {"train": rows["train"] + extra, "val": rows["val"], "generalisation": held}
     embedder = Embedder(None)
@@ -83,7 +102,9 @@ def main(argv: list[str], prog: str) -> int:
     emb = embed_splits(embedder, rows, top, progress=not args.no_progress)
     result: dict = {"split": args.split, "n_train": len(rows["train"]), "n_val": len(rows["val"]),
                     "n_generalisation": len(held), "seed": args.seed, "epochs": args.epochs,
-                    "pseudo_verbs": args.pseudo_verbs, "models": {}}
+                    "pseudo_verbs": args.pseudo_verbs, "pseudo_connectives": args.pseudo_connectives,
+                    "mid_politeness": args.mid_politeness,
+                    "models": {}}
     frames, errors = {}, []
 
     def score(model, name: str) -> dict[str, float]:

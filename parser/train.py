@@ -252,6 +252,14 @@ def main(argv: list[str], prog: str) -> int:
                     help="generated rows: this share of clauses have made-up verbs ('blorf the milk in the "
                          "mug with the spoon'), so the parser learns to read an unseen verb through its "
                          "sentence (default 0)")
+    ap.add_argument("--pseudo-connectives", type=float, default=0.0, metavar="Q",
+                    help="generated rows: this share of the chains said in order are joined by made-up "
+                         "connectives ('wipe the table, and skag blorf stir the tea'), so the parser "
+                         "reads an unseen joiner as 'then' (default 0)")
+    ap.add_argument("--mid-politeness", type=float, default=0.0, metavar="M",
+                    help="generated rows: this share of a chain's clauses carry politeness of their own "
+                         "('wipe the table, and then when you can, stir the tea'), so a request goes on "
+                         "after 'when you ...' or 'please' (default 0)")
     ap.add_argument("--ft-layers", type=int, default=FT_LAYERS, metavar="K",
                     help=f"i2a_frames_ft: how many of the embedder's last layers train with it (default {FT_LAYERS})")
     ap.add_argument("--ft-lr", type=float, default=FT_LR,
@@ -264,12 +272,16 @@ def main(argv: list[str], prog: str) -> int:
         raise DataError("--name names one model: give exactly one --arch with it")
     if args.ft_layers < 1:
         raise DataError(f"--ft-layers must be at least 1 (got {args.ft_layers})")
-    if not 0 <= args.pseudo_verbs <= 1:
-        raise DataError(f"--pseudo-verbs is a share, 0 to 1 (got {args.pseudo_verbs})")
-    if args.pseudo_verbs and args.ensemble is None and \
-            not max([args.extra if args.extra is not None else EXTRA.get(a, 0) for a in args.arch]):
-        raise DataError("--pseudo-verbs changes only generated rows: give --extra N (or an arch that "
-                        "trains on them, such as i2a_frames_ft)")
+    shares = (("--pseudo-verbs", args.pseudo_verbs), ("--pseudo-connectives", args.pseudo_connectives),
+              ("--mid-politeness", args.mid_politeness))
+    for flag, share in shares:
+        if not 0 <= share <= 1:
+            raise DataError(f"{flag} is a share, 0 to 1 (got {share})")
+    for flag, share in shares:
+        if share and args.ensemble is None and \
+                not max([args.extra if args.extra is not None else EXTRA.get(a, 0) for a in args.arch]):
+            raise DataError(f"{flag} changes only generated rows: give --extra N (or an arch that "
+                            "trains on them, such as i2a_frames_ft)")
     if args.ensemble is not None:
         if len(args.ensemble) < 3:
             raise DataError("--ensemble NAME MEMBER MEMBER [...]: a name and at least two trained models")
@@ -293,7 +305,8 @@ def main(argv: list[str], prog: str) -> int:
         from instruct2act.parser.data.generate import generate_extra
         from instruct2act.parser.embedder import encode_cached
 
-        extra_rows = generate_extra(extra_n, seed=args.seed, pseudo=args.pseudo_verbs)
+        extra_rows = generate_extra(extra_n, seed=args.seed, pseudo=args.pseudo_verbs,
+                                    pseudo_conn=args.pseudo_connectives, mid_polite=args.mid_politeness)
         extra_emb = encode_cached(embedder, [r["instruction"] for r in extra_rows], tag="extra", top=top)
     args.out.mkdir(parents=True, exist_ok=True)
     log_path = args.out / "train_log.json"
@@ -332,6 +345,8 @@ def main(argv: list[str], prog: str) -> int:
                 "batch": args.batch, "precision": args.precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
                 "bucketed": arch in BUCKET, "threads": args.threads, "arch": arch,
                 "lex_drop": args.lex_drop or 0.0, "pseudo_verbs": args.pseudo_verbs if n_extra else 0.0,
+                "pseudo_connectives": args.pseudo_connectives if n_extra else 0.0,
+                "mid_politeness": args.mid_politeness if n_extra else 0.0,
                 **({"ft_layers": args.ft_layers, "ft_lr": args.ft_lr} if NETWORK.get(arch, arch) == "i2a_frames_ft" else {})}
         save_checkpoint(model, args.out / f"{name}.pt", meta)
         log[name] = {**meta, "params": model.n_params(), "history": hist}

@@ -111,3 +111,36 @@ def test_made_up_verbs_are_no_real_word_and_keep_the_plans_valid():
     # before made-up verbs existed: the fingerprint of these rows then
     text = "\n".join(x["instruction"] for x in plain)
     assert hashlib.sha1(text.encode()).hexdigest() == "6fc730399af60e48631c2f3e12d48528746e43e7"
+
+
+def test_made_up_connectives_join_forward_chains_only_and_keep_the_plans_valid():
+    from instruct2act.parser.embedder import default_path
+
+    rows = gen.generate_extra(400, seed=5, pseudo_conn=1.0)
+    vocab = set((default_path() / "vocab.txt").read_text(encoding="utf-8").split())
+    links = [r for r in rows if r["family"].split("/")[0].split("|")[-1] in ("madeup", "madeup3")]
+    assert len(links) > 40
+    for r in rows:
+        validate_plan(r["plan"], r["unsupported"])
+    # a made-up connective replaces only a chain said in its order: the reversed ones stay real
+    reversed_names = {c[0] for c in gen.CONNECTIVES + gen.CONNECTIVES_B if c[3]} | {"butfirst3", "rev3_b", "rev3b_b"}
+    assert any(r["family"].split("/")[0].split("|")[-1] in reversed_names for r in rows)
+    # every made-up link brings words the embedder's vocabulary does not hold
+    for r in links:
+        words = set(re.findall(r"[a-z]+", r["instruction"].lower()))
+        assert words - vocab, r["instruction"]
+    assert "madeup" not in {p for r in gen.generate_extra(200, seed=5) for p in re.split(r"[|/+]", r["family"])}
+
+
+def test_mid_chain_politeness_keeps_every_clause_and_valid_plans():
+    plain = gen.generate_extra(300, seed=6)
+    polite = gen.generate_extra(300, seed=6, mid_polite=1.0)
+    for r in polite:
+        validate_plan(r["plan"], r["unsupported"])
+    phrases = [p.strip(" ,") for p in gen.POLITE_PRE + gen.POLITE_PRE_B + gen.POLITE_POST + gen.POLITE_POST_B]
+    inner = [r for r in polite if r["category"].startswith("chain") and not r["family"].startswith("list")
+             and any(f" {p} " in r["instruction"].lower()[len(p) + 2:-len(p) - 2] for p in phrases if len(p) > 6)]
+    assert len(inner) > 30  # politeness inside the sentence, not only around it
+    # a share of 0 draws nothing: the rows are those without the option
+    assert [r["instruction"] for r in gen.generate_extra(300, seed=6, mid_polite=0.0)] == \
+        [r["instruction"] for r in plain]

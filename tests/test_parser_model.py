@@ -310,6 +310,14 @@ def test_train_fine_tuned_smoke(tmp_path):
         train.main(["--arch", "lstm", "--pseudo-verbs", "0.3", "--limit", "8", "--out", str(tmp_path)], "train parser")
     with pytest.raises(train.DataError, match="--pseudo-verbs is a share"):
         train.main(["--arch", "i2a_frames_ft", "--pseudo-verbs", "2", "--out", str(tmp_path)], "train parser")
+    with pytest.raises(train.DataError, match="--pseudo-connectives changes only generated rows"):
+        train.main(["--arch", "lstm", "--pseudo-connectives", "0.3", "--limit", "8", "--out", str(tmp_path)],
+                   "train parser")
+    with pytest.raises(train.DataError, match="--pseudo-connectives is a share"):
+        train.main(["--arch", "i2a_frames_ft", "--pseudo-connectives", "-1", "--out", str(tmp_path)], "train parser")
+    with pytest.raises(train.DataError, match="--mid-politeness changes only generated rows"):
+        train.main(["--arch", "lstm", "--mid-politeness", "0.2", "--limit", "8", "--out", str(tmp_path)],
+                   "train parser")
     with pytest.raises(train.DataError, match="--ft-layers"):
         train.main(["--arch", "i2a_frames_ft", "--ft-layers", "9", "--limit", "8", "--out", str(tmp_path)],
                    "train parser")
@@ -350,6 +358,30 @@ def test_verb_holdout_split_keeps_its_verb_families_out_of_training():
         validate_plan(r["plan"], unsupported=r["unsupported"])
 
 
+def test_connective_holdout_split_keeps_its_connectives_out_of_training():
+    import re
+
+    from instruct2act.parser.data.generate import (CONNECTIVE_HOLDOUT, generate_connective_holdout,
+                                                   without_connective_holdout)
+
+    names = set(CONNECTIVE_HOLDOUT)
+    fams = lambda r: set(re.split(r"[|/+]", r["family"]))  # noqa: E731
+    train, held = generate_connective_holdout(400, 60, seed=0, pseudo=0.2, pseudo_conn=0.5)
+    assert len(train) == 400 and len(held) == 60
+    assert not any(fams(r) & names for r in train)
+    assert any("madeup" in fams(r) or "madeup3" in fams(r) for r in train)
+    assert all(r["family"].split("/")[0].split("|")[-1] in names and r["category"] in ("chain2", "chain3")
+               for r in held)
+    split = [json.loads(line) for line in (DATA / "train.jsonl").read_text().splitlines()]
+    kept = without_connective_holdout(split)
+    assert 0 < len(kept) < len(split) and not any(fams(r) & names for r in kept)
+    # their cue words never occur in the training rows
+    words = {w for r in train + kept for w in re.findall(r"[a-z]+", r["instruction"].lower())}
+    assert not words & {"followed", "finally"}
+    for r in held:
+        validate_plan(r["plan"], unsupported=r["unsupported"])
+
+
 def test_generalisation_bench_smoke(tmp_path, capsys):
     from instruct2act.parser import generalisation
 
@@ -377,3 +409,11 @@ def test_generalisation_bench_smoke(tmp_path, capsys):
     assert res["split"] == "verbs" and res["n_generalisation"] == 16 and res["n_train"] < 48 + 64
     m = res["models"]["i2a_frames"]
     assert m["unseen_verb_exact"] == m["generalisation_exact"] and m["other_exact"] is None
+    # the connective hold-out split, with made-up connectives in training
+    assert generalisation.main(["--split", "connectives", "--arch", "i2a_frames", "--limit", "48", "--extra", "64",
+                                "--eval", "16", "--epochs", "1", "--threads", "1", "--no-progress",
+                                "--pseudo-connectives", "0.3", "--json", str(out)], "bench parser-generalisation") == 0
+    res = json.loads(out.read_text())
+    assert res["split"] == "connectives" and res["pseudo_connectives"] == 0.3 and res["n_generalisation"] == 16
+    m = res["models"]["i2a_frames"]
+    assert m["other_exact"] == m["generalisation_exact"] and m["unseen_verb_exact"] is None

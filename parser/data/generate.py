@@ -75,6 +75,8 @@ class Ctx:
     held: bool = False  # set when a held-out item was used in the current sentence
     broad: bool = False  # also draw the broader training material (extra rows only)
     pseudo: float = 0.0  # share of clauses whose verbs become made-up words (extra rows only)
+    pseudo_conn: float = 0.0  # share of forward chains whose connective is made up (extra rows only)
+    mid_polite: float = 0.0  # share of chain clauses with their own politeness (extra rows only)
     made_up: set = field(default_factory=set)  # the made-up verbs drawn so far
     exclude: frozenset = frozenset()  # phrasing families never to use (the verb hold-out split)
     only: frozenset = frozenset()  # phrasing families to use where a template has one
@@ -691,15 +693,64 @@ def made_up(ctx: Ctx, pat: str) -> str:
     return re.sub(r"<\w+>", sub, pat)
 
 
+# made-up connectives join clauses in the order they are said: a person who meets an
+# unknown joiner between two requests does them in turn
+MADE_UP_LINKS2 = ["{A}, and {X} {B}", "{A} and {X} {B}", "{A}, {X} {B}", "{A}. {X} {B}", "{A} {X} {B}",
+                  "{A}, {X}, {B}", "{A}; {X} {B}"]
+MADE_UP_LINKS3 = ["{A}, {X} {B}, {Y} {C}", "{A}, {X} {B}, and {Y} {C}", "{A} {X} {B} and {Y} {C}",
+                  "{A}. {X} {B}. {Y} {C}", "{A} and {X} {B}, {Y} {C}"]
+
+
+def made_up_connective(ctx: Ctx, n: int) -> str:
+    """A forward chain pattern whose connectives are one to three made-up words ("{A}, and
+    skag blorf {B}"): the parser learns to read a joiner it has never seen ("next", "and
+    also") as "then" instead of dropping or reordering a clause."""
+    r = ctx.rng
+    pat = r.choice(MADE_UP_LINKS2 if n == 2 else MADE_UP_LINKS3)
+    for slot in ("{X}", "{Y}"):
+        if slot in pat:
+            words = [pseudo_verb(r) for _ in range(r.choice((1, 1, 2, 3)))]
+            ctx.made_up.update(words)
+            pat = pat.replace(slot, " ".join(words))
+    return pat
+
+
+def connectives(ctx: Ctx, items: list, extra: list) -> list:
+    """The connectives a context may use: ``broad``'s, less ``ctx.exclude``, within ``ctx.only``."""
+    items = [c for c in broad(ctx, items, extra) if c[0] not in ctx.exclude]
+    if ctx.only:
+        items = [c for c in items if c[0] in ctx.only] or items
+    return items
+
+
+def imperative(ctx: Ctx, text: str) -> bool:
+    """Whether ``text`` starts with a verb (or "first", "before" ...), so "could you" fits before it."""
+    verbs = set(IRREGULAR) | (set(IRREGULAR_B) | {"as", "start", "step", "make"} if ctx.broad else set())
+    return text.split(" ")[0] in verbs | ctx.made_up | {"first", "before", "after", "once"}
+
+
+def mid_polite(ctx: Ctx, text: str, form: str, last: bool) -> str:
+    """For a ``ctx.mid_polite`` share of a chain's clauses, politeness of their own inside the
+    sentence ("wipe the table, and then when you get a chance, stir the tea", "put the cup
+    away if you don't mind, then ..."): what follows "when you ..." or "please" is not always
+    the end of the request."""
+    r = ctx.rng
+    if not (ctx.mid_polite and r.random() < ctx.mid_polite):
+        return text
+    if form == "imp" and imperative(ctx, text) and (last or r.random() < 0.5):
+        return r.choice(broad(ctx, POLITE_PRE, POLITE_PRE_B)) + text
+    if not last:
+        return text + r.choice(broad(ctx, POLITE_POST, POLITE_POST_B))
+    return text
+
+
 def style(ctx: Ctx, text: str, form_ok: bool = True) -> tuple[str, str]:
     """Wrap a clause in politeness / rambling / terse style and surface noise."""
     r = ctx.rng
     u = r.random()
     tag = "plain"
     # a request wrapper ("could you ...") only fits a clause that starts with a verb
-    verbs = set(IRREGULAR) | (set(IRREGULAR_B) | {"as", "start", "step", "make"} if ctx.broad else set())
-    imperative = text.split(" ")[0] in verbs | ctx.made_up | {"first", "before", "after", "once"}
-    if u < 0.35 and not imperative:
+    if u < 0.35 and not imperative(ctx, text):
         u = 0.4
     if u < 0.35:
         if ctx.test and r.random() < 0.6:
@@ -807,21 +858,35 @@ def chain(ctx: Ctx, n: int) -> dict:
                 frames[i] = Frame(cur.task, {"o": prev.args["o"]})
                 pron[i] = {"o": "it"}
     if n == 2:
-        name, _, pat, rev = ctx.family(broad(ctx, CONNECTIVES, CONNECTIVES_B))
+        name, _, pat, rev = ctx.family(connectives(ctx, CONNECTIVES, CONNECTIVES_B))
         if rev and any(pron):  # a back-reference must follow its antecedent in the words
             name, _, pat, rev = next(c for c in CONNECTIVES if c[0] == "then")
+        if not rev and ctx.pseudo_conn and r.random() < ctx.pseudo_conn:
+            name, pat = "madeup", made_up_connective(ctx, 2)
         forms = {k: f for k, f in re.findall(r"\{([AB]):(\w+)\}", pat)}
         ta, fa = clause(ctx, frames[0], forms.get("A", "imp"), pron=pron[0])
         tb, fb = clause(ctx, frames[1], forms.get("B", "imp"), pron=pron[1])
+        if ctx.mid_polite:
+            a_last = pat.index("{A") > pat.index("{B")
+            ta = mid_polite(ctx, ta, forms.get("A", "imp"), a_last)
+            tb = mid_polite(ctx, tb, forms.get("B", "imp"), not a_last)
         text = re.sub(r"\{([AB])(:\w+)?\}", lambda m: ta if m.group(1) == "A" else tb, pat)
         fam = f"{fa}|{fb}|{name}"
     else:
-        name, _, pat, _ = ctx.family(broad(ctx, CONNECT3, CONNECT3_B))
+        name, _, pat, _ = ctx.family(connectives(ctx, CONNECT3, CONNECT3_B))
         order = [pat.index("{" + k) for k in "ABC"]
-        if (name == "butfirst3" or order != sorted(order)) and any(pron):
+        forward = name != "butfirst3" and order == sorted(order)
+        if not forward and any(pron):
             name, _, pat, _ = CONNECT3[0]
+            forward = True
+        if forward and ctx.pseudo_conn and r.random() < ctx.pseudo_conn:
+            name, pat = "madeup3", made_up_connective(ctx, 3)
         forms = {k: f for k, f in re.findall(r"\{([ABC]):(\w+)\}", pat)}
         parts = [clause(ctx, f, forms.get(k, "imp"), pron=p) for k, f, p in zip("ABC", frames, pron)]
+        if ctx.mid_polite:
+            at = [pat.index("{" + k) for k in "ABC"]
+            parts = [(mid_polite(ctx, t, forms.get(k, "imp"), at[i] == max(at)), fam_)
+                     for i, (k, (t, fam_)) in enumerate(zip("ABC", parts))]
         text = re.sub(r"\{([ABC])(:\w+)?\}", lambda m: parts["ABC".index(m.group(1))][0], pat)
         fam = "|".join(p[1] for p in parts) + "|" + name
     text, tag = style(ctx, text)
@@ -961,12 +1026,16 @@ def _split_sentences(seed: int) -> set[str]:
     return {_key(r) for rows in generate(seed).values() for r in rows}
 
 
-def generate_extra(n: int, seed: int = 0, broad: bool = True, pseudo: float = 0.0) -> list[dict]:
+def generate_extra(n: int, seed: int = 0, broad: bool = True, pseudo: float = 0.0,
+                   pseudo_conn: float = 0.0, mid_polite: float = 0.0) -> list[dict]:
     """``n`` further training rows from the development material and the broader training
     material (``FAMILIES_B`` ...; never the test split's held-out items), none equal to a
     row of the three splits. ``broad=False``: the development material alone. ``pseudo``:
-    the share of clauses whose verbs are made-up words (:func:`pseudo_verb`)."""
-    ctx = Ctx(random.Random(seed + 1000), False, broad=broad, pseudo=pseudo)
+    the share of clauses whose verbs are made-up words (:func:`pseudo_verb`); ``pseudo_conn``:
+    the share of forward chains whose connectives are (:func:`made_up_connective`);
+    ``mid_polite``: the share of chain clauses with politeness of their own (:func:`mid_polite`)."""
+    ctx = Ctx(random.Random(seed + 1000), False, broad=broad, pseudo=pseudo, pseudo_conn=pseudo_conn,
+              mid_polite=mid_polite)
     return _draw_new(n, lambda: sample(ctx), _split_sentences(seed), "extra", "extra", digits=5)
 
 
@@ -998,8 +1067,8 @@ def without_verb_holdout(rows: list[dict]) -> list[dict]:
     return [r for r in rows if not set(re.split(r"[|/+]", r["family"])) & held]
 
 
-def generate_verb_holdout(n_train: int, n_eval: int, seed: int = 0,
-                          pseudo: float = 0.0) -> tuple[list[dict], list[dict]]:
+def generate_verb_holdout(n_train: int, n_eval: int, seed: int = 0, pseudo: float = 0.0,
+                          pseudo_conn: float = 0.0, mid_polite: float = 0.0) -> tuple[list[dict], list[dict]]:
     """A split that measures reading an unseen verb, never touching the test split:
     ``n_train`` rows of the development material without the :data:`VERB_HOLDOUT` families
     (train beside :func:`without_verb_holdout` of the train split), and ``n_eval``
@@ -1007,7 +1076,8 @@ def generate_verb_holdout(n_train: int, n_eval: int, seed: int = 0,
     "mix the tea in the cup", "fetch the plate for the nurse")."""
     held_names = frozenset(VERB_HOLDOUT.values())
     seen = _split_sentences(seed)
-    ctx = Ctx(random.Random(seed + 3000), False, pseudo=pseudo, exclude=held_names)
+    ctx = Ctx(random.Random(seed + 3000), False, pseudo=pseudo, pseudo_conn=pseudo_conn, mid_polite=mid_polite,
+              exclude=held_names)
     train = _draw_new(n_train, lambda: sample(ctx), seen, "vtrain", "extra", digits=5)
     ev = Ctx(random.Random(seed + 4000), False, only=held_names)
     tasks = list(VERB_HOLDOUT)
@@ -1016,13 +1086,45 @@ def generate_verb_holdout(n_train: int, n_eval: int, seed: int = 0,
     return train, held
 
 
-def generate_generalisation(n_train: int, n_eval: int, seed: int = 0,
-                            pseudo: float = 0.0) -> tuple[list[dict], list[dict]]:
+# Development connectives that join clauses in their spoken order with words no other
+# development connective uses ("followed by", "and after that", "and finally"; "and after
+# that" stays in training as a link of pour-then-put): the connective hold-out split
+# leaves them out of training.
+CONNECTIVE_HOLDOUT = ("followedby", "afterthat", "afterthat3", "first3")
+
+
+def without_connective_holdout(rows: list[dict]) -> list[dict]:
+    """``rows`` less those joined by a :data:`CONNECTIVE_HOLDOUT` connective."""
+    held = set(CONNECTIVE_HOLDOUT)
+    return [r for r in rows if not set(re.split(r"[|/+]", r["family"])) & held]
+
+
+def generate_connective_holdout(n_train: int, n_eval: int, seed: int = 0, pseudo: float = 0.0,
+                                pseudo_conn: float = 0.0, mid_polite: float = 0.0) -> tuple[list[dict], list[dict]]:
+    """A split that measures reading an unseen connective, never touching the test split:
+    ``n_train`` rows of the development material without the :data:`CONNECTIVE_HOLDOUT`
+    connectives (train beside :func:`without_connective_holdout` of the train split), and
+    ``n_eval`` chains of two and three joined by them ("A, followed by B", "first A, then B,
+    and finally C")."""
+    held = frozenset(CONNECTIVE_HOLDOUT)
+    seen = _split_sentences(seed)
+    ctx = Ctx(random.Random(seed + 5000), False, pseudo=pseudo, pseudo_conn=pseudo_conn, mid_polite=mid_polite,
+              exclude=held)
+    train = _draw_new(n_train, lambda: sample(ctx), seen, "ctrain", "extra", digits=5)
+    ev = Ctx(random.Random(seed + 6000), False, only=held)
+    rows = _draw_new(n_eval, lambda: chain(ev, ev.rng.choice((2, 2, 3))), seen, "conn", "connective_holdout",
+                     keep=lambda row: row["family"].split("/")[0].split("|")[-1] in held)
+    return train, rows
+
+
+def generate_generalisation(n_train: int, n_eval: int, seed: int = 0, pseudo: float = 0.0,
+                            pseudo_conn: float = 0.0, mid_polite: float = 0.0) -> tuple[list[dict], list[dict]]:
     """A split for choosing designs by how they generalise, never touching the test split:
     ``n_train`` rows of the development material alone (beside the train split) and ``n_eval``
     rows that each use a broader training-only verb frame or connective, which those never
     contain. None equals a row of the three shipped splits or of each other."""
-    train = generate_extra(n_train, seed=seed, broad=False, pseudo=pseudo)
+    train = generate_extra(n_train, seed=seed, broad=False, pseudo=pseudo, pseudo_conn=pseudo_conn,
+                           mid_polite=mid_polite)
     seen = _split_sentences(seed) | {_key(r) for r in train}
     ctx = Ctx(random.Random(seed + 2000), False, broad=True)
     held = _draw_new(n_eval, lambda: sample(ctx), seen, "gen", "generalisation", keep=uses_broad)
