@@ -228,14 +228,15 @@ def main(argv: list[str], prog: str) -> int:
     if not args.no_timing:
         result["timing"] = timing(best, args.weights, [r["instruction"] for r in sets["test"][:100]])
     # the table
-    hdr = f"{'model':<20}{'set':<6}{'step acc':>9}{'exact':>8}{'w. F1':>8}{'w. recall':>10}{'params':>9}{'train':>8}"
+    w = max([20] + [len(n) + 2 for n in names])  # names as long as "i2a_frames_ft_pv2_ens" keep a gap
+    hdr = f"{'model':<{w}}{'set':<6}{'step acc':>9}{'exact':>8}{'w. F1':>8}{'w. recall':>10}{'params':>9}{'train':>8}"
     print(hdr)
     print("-" * len(hdr))
     for split, key in (("test", "models"), ("dev", "dev")):
         for name in names:
             m = result[key][name]
             ts = f"{m['train_s']:.0f} s" if m.get("train_s") is not None else "-"
-            print(f"{name:<20}{split:<6}{100 * m['step_accuracy']:>8.1f}%{100 * m['exact_plan_accuracy']:>7.1f}%"
+            print(f"{name:<{w}}{split:<6}{100 * m['step_accuracy']:>8.1f}%{100 * m['exact_plan_accuracy']:>7.1f}%"
                   f"{100 * m['weighted_f1']:>7.1f}%{100 * m['weighted_recall']:>9.1f}%"
                   f"{m['params'] / 1e6:>8.2f}M{ts:>8}")
     print(f"\nthe uncertain flag on the {best} plans (the executive confirms those before acting):")
