@@ -12,15 +12,15 @@ seed; the trained networks are not kept. The rows whose only unseen item is one 
 (a single template, no unseen connective) are scored apart: they are the benchmark's
 measure of reading an unseen verb, the test split's commonest held-out item.
 
-``--split connectives`` does the same for connectives: the development connectives of
-:data:`~instruct2act.parser.data.generate.CONNECTIVE_HOLDOUT` ("followed by", "and after
-that", "and finally") are left out of training and validation, and the scored rows are
-chains joined by them.
-
 ``--split verbs`` scores that alone, harder: one development verb family per template is
 left out of training and validation (:data:`~instruct2act.parser.data.generate.VERB_HOLDOUT`),
 and the scored rows are phrased with those verbs ("raise the mug", "tip the bottle into the
 glass", "mix the tea in the cup").
+
+``--split connectives`` does the same for connectives: the development connectives of
+:data:`~instruct2act.parser.data.generate.CONNECTIVE_HOLDOUT` ("followed by", "and after
+that", "and finally") are left out of training and validation, and the scored rows are
+chains joined by them.
 """
 from __future__ import annotations
 
@@ -29,8 +29,8 @@ import json
 import time
 from pathlib import Path
 
-from instruct2act.parser.train import (DATA, FRAME_NETS, FT_LAYERS, FT_LR, LR, DataError, embed_splits,
-                                       fit, ft_config, load_jsonl)
+from instruct2act.parser.train import (DATA, FRAME_NETS, FT_LAYERS, FT_LR, LR, DataError, check_shares,
+                                       embed_splits, fit, ft_config, load_jsonl)
 
 ARCH_CHOICES = ("i2a_frames", "i2a_frames_ft", "i2a_grounded", "instruct2act", "bilstm_mha", "bilstm", "lstm")
 
@@ -67,10 +67,7 @@ def main(argv: list[str], prog: str) -> int:
     args = ap.parse_args(argv)
     if args.epochs < 1 or args.eval < 1 or args.extra < 0:
         raise DataError("--epochs and --eval must be at least 1 and --extra at least 0")
-    for flag, share in (("--pseudo-verbs", args.pseudo_verbs), ("--pseudo-connectives", args.pseudo_connectives),
-                        ("--mid-politeness", args.mid_politeness)):
-        if not 0 <= share <= 1:
-            raise DataError(f"{flag} is a share, 0 to 1 (got {share})")
+    check_shares(args)
 
     import torch
 

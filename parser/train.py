@@ -272,14 +272,9 @@ def main(argv: list[str], prog: str) -> int:
         raise DataError("--name names one model: give exactly one --arch with it")
     if args.ft_layers < 1:
         raise DataError(f"--ft-layers must be at least 1 (got {args.ft_layers})")
-    shares = (("--pseudo-verbs", args.pseudo_verbs), ("--pseudo-connectives", args.pseudo_connectives),
-              ("--mid-politeness", args.mid_politeness))
-    for flag, share in shares:
-        if not 0 <= share <= 1:
-            raise DataError(f"{flag} is a share, 0 to 1 (got {share})")
-    for flag, share in shares:
-        if share and args.ensemble is None and \
-                not max([args.extra if args.extra is not None else EXTRA.get(a, 0) for a in args.arch]):
+    extra_n = max([args.extra if args.extra is not None else EXTRA.get(a, 0) for a in args.arch])
+    for flag, share in check_shares(args):
+        if share and args.ensemble is None and not extra_n:
             raise DataError(f"{flag} changes only generated rows: give --extra N (or an arch that "
                             "trains on them, such as i2a_frames_ft)")
     if args.ensemble is not None:
@@ -300,7 +295,6 @@ def main(argv: list[str], prog: str) -> int:
     if top > embedder.n_layers:
         raise DataError(f"--ft-layers {top}: the embedder has {embedder.n_layers} layers")
     emb = embed_splits(embedder, rows, top)
-    extra_n = max([args.extra if args.extra is not None else EXTRA.get(a, 0) for a in args.arch])
     if extra_n:
         from instruct2act.parser.data.generate import generate_extra
         from instruct2act.parser.embedder import encode_cached
@@ -381,6 +375,16 @@ def frame_nll(model, embedded, rows: list[dict]) -> float | None:
         nll = nll - (s.gather(-1, ys.clamp(min=0)[..., None]).squeeze(-1) * used).sum((1, 2))
         total += float(nll.sum())
     return total / len(rows)
+
+
+def check_shares(args) -> list[tuple[str, float]]:
+    """The made-up-material options (``--pseudo-verbs`` ...) as (flag, share), each checked to be 0..1."""
+    shares = [("--pseudo-verbs", args.pseudo_verbs), ("--pseudo-connectives", args.pseudo_connectives),
+              ("--mid-politeness", args.mid_politeness)]
+    for flag, share in shares:
+        if not 0 <= share <= 1:
+            raise DataError(f"{flag} is a share, 0 to 1 (got {share})")
+    return shares
 
 
 def choose_default(log: dict, out: Path) -> str:

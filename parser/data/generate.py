@@ -604,9 +604,7 @@ def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = Non
     missing = missing or set()
     pron = pron or {}
     key = "pour" if f.task == "pour_put" else f.task
-    families = [x for x in broad(ctx, FAMILIES[key], FAMILIES_B.get(key, [])) if x[0] not in ctx.exclude]
-    if ctx.only:
-        families = [x for x in families if x[0] in ctx.only] or families
+    families = allowed(ctx, FAMILIES[key], FAMILIES_B.get(key, []))
     fam, _, pats = ctx.family(families)
     a = f.args
     pats = list(pats)
@@ -715,8 +713,9 @@ def made_up_connective(ctx: Ctx, n: int) -> str:
     return pat
 
 
-def connectives(ctx: Ctx, items: list, extra: list) -> list:
-    """The connectives a context may use: ``broad``'s, less ``ctx.exclude``, within ``ctx.only``."""
+def allowed(ctx: Ctx, items: list, extra: list) -> list:
+    """The (name, ...) items a context may use (verb families, connectives): ``broad``'s,
+    less ``ctx.exclude``, within ``ctx.only`` where any item is in it."""
     items = [c for c in broad(ctx, items, extra) if c[0] not in ctx.exclude]
     if ctx.only:
         items = [c for c in items if c[0] in ctx.only] or items
@@ -742,6 +741,11 @@ def mid_polite(ctx: Ctx, text: str, form: str, last: bool) -> str:
     if not last:
         return text + r.choice(broad(ctx, POLITE_POST, POLITE_POST_B))
     return text
+
+
+def said_last(pat: str, clauses: str) -> str:
+    """Which of a chain pattern's clauses ("AB", "ABC") comes last in its words."""
+    return max(clauses, key=lambda k: pat.index("{" + k))
 
 
 def style(ctx: Ctx, text: str, form_ok: bool = True) -> tuple[str, str]:
@@ -858,7 +862,7 @@ def chain(ctx: Ctx, n: int) -> dict:
                 frames[i] = Frame(cur.task, {"o": prev.args["o"]})
                 pron[i] = {"o": "it"}
     if n == 2:
-        name, _, pat, rev = ctx.family(connectives(ctx, CONNECTIVES, CONNECTIVES_B))
+        name, _, pat, rev = ctx.family(allowed(ctx, CONNECTIVES, CONNECTIVES_B))
         if rev and any(pron):  # a back-reference must follow its antecedent in the words
             name, _, pat, rev = next(c for c in CONNECTIVES if c[0] == "then")
         if not rev and ctx.pseudo_conn and r.random() < ctx.pseudo_conn:
@@ -867,13 +871,13 @@ def chain(ctx: Ctx, n: int) -> dict:
         ta, fa = clause(ctx, frames[0], forms.get("A", "imp"), pron=pron[0])
         tb, fb = clause(ctx, frames[1], forms.get("B", "imp"), pron=pron[1])
         if ctx.mid_polite:
-            a_last = pat.index("{A") > pat.index("{B")
-            ta = mid_polite(ctx, ta, forms.get("A", "imp"), a_last)
-            tb = mid_polite(ctx, tb, forms.get("B", "imp"), not a_last)
+            last = said_last(pat, "AB")
+            ta = mid_polite(ctx, ta, forms.get("A", "imp"), last == "A")
+            tb = mid_polite(ctx, tb, forms.get("B", "imp"), last == "B")
         text = re.sub(r"\{([AB])(:\w+)?\}", lambda m: ta if m.group(1) == "A" else tb, pat)
         fam = f"{fa}|{fb}|{name}"
     else:
-        name, _, pat, _ = ctx.family(connectives(ctx, CONNECT3, CONNECT3_B))
+        name, _, pat, _ = ctx.family(allowed(ctx, CONNECT3, CONNECT3_B))
         order = [pat.index("{" + k) for k in "ABC"]
         forward = name != "butfirst3" and order == sorted(order)
         if not forward and any(pron):
@@ -884,9 +888,8 @@ def chain(ctx: Ctx, n: int) -> dict:
         forms = {k: f for k, f in re.findall(r"\{([ABC]):(\w+)\}", pat)}
         parts = [clause(ctx, f, forms.get(k, "imp"), pron=p) for k, f, p in zip("ABC", frames, pron)]
         if ctx.mid_polite:
-            at = [pat.index("{" + k) for k in "ABC"]
-            parts = [(mid_polite(ctx, t, forms.get(k, "imp"), at[i] == max(at)), fam_)
-                     for i, (k, (t, fam_)) in enumerate(zip("ABC", parts))]
+            last = said_last(pat, "ABC")
+            parts = [(mid_polite(ctx, t, forms.get(k, "imp"), k == last), fam_) for k, (t, fam_) in zip("ABC", parts)]
         text = re.sub(r"\{([ABC])(:\w+)?\}", lambda m: parts["ABC".index(m.group(1))][0], pat)
         fam = "|".join(p[1] for p in parts) + "|" + name
     text, tag = style(ctx, text)
@@ -1061,10 +1064,15 @@ def unseen_verb_only(row: dict) -> bool:
 VERB_HOLDOUT = {"pick_up": "lift", "pick_place": "drop", "pour": "tip", "stir": "mix", "give": "fetch"}
 
 
+def _without(rows: list[dict], names) -> list[dict]:
+    """``rows`` less those whose family (verb frames, connective) names any of ``names``."""
+    names = set(names)
+    return [r for r in rows if not set(re.split(r"[|/+]", r["family"])) & names]
+
+
 def without_verb_holdout(rows: list[dict]) -> list[dict]:
     """``rows`` (e.g. the train split) less those phrased with a :data:`VERB_HOLDOUT` family."""
-    held = set(VERB_HOLDOUT.values())
-    return [r for r in rows if not set(re.split(r"[|/+]", r["family"])) & held]
+    return _without(rows, VERB_HOLDOUT.values())
 
 
 def generate_verb_holdout(n_train: int, n_eval: int, seed: int = 0, pseudo: float = 0.0,
@@ -1095,8 +1103,7 @@ CONNECTIVE_HOLDOUT = ("followedby", "afterthat", "afterthat3", "first3")
 
 def without_connective_holdout(rows: list[dict]) -> list[dict]:
     """``rows`` less those joined by a :data:`CONNECTIVE_HOLDOUT` connective."""
-    held = set(CONNECTIVE_HOLDOUT)
-    return [r for r in rows if not set(re.split(r"[|/+]", r["family"])) & held]
+    return _without(rows, CONNECTIVE_HOLDOUT)
 
 
 def generate_connective_holdout(n_train: int, n_eval: int, seed: int = 0, pseudo: float = 0.0,
