@@ -21,6 +21,11 @@ glass", "mix the tea in the cup").
 :data:`~instruct2act.parser.data.generate.CONNECTIVE_HOLDOUT` ("followed by", "and after
 that", "and finally") are left out of training and validation, and the scored rows are
 chains joined by them.
+
+``--split select`` trains on everything `instruct2act train parser` may use (the
+development and broader material, beside the train split) and scores the selection split
+(``parser/data/select.jsonl``: phrasings of a material no training row uses, the split
+that chooses the default model), so a training recipe is judged where the default is.
 """
 from __future__ import annotations
 
@@ -40,11 +45,12 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--arch", nargs="+", default=["i2a_frames", "i2a_frames_ft"], choices=ARCH_CHOICES,
                     help="architectures to compare (default: i2a_frames i2a_frames_ft); with two or more "
                          "frame networks their ensemble is scored too")
-    ap.add_argument("--split", choices=("broad", "verbs", "connectives"), default="broad",
+    ap.add_argument("--split", choices=("broad", "verbs", "connectives", "select"), default="broad",
                     help="broad: score rows phrased with the broader training-only verb frames and "
                          "connectives; verbs: train without one verb family of each template and "
                          "score rows phrased with those; connectives: train without four forward "
-                         "connectives and score chains joined by them (default broad)")
+                         "connectives and score chains joined by them; select: train on all the "
+                         "training material and score the selection split (default broad)")
     ap.add_argument("--extra", type=int, default=12000, help="generated development-material rows beside the train split")
     ap.add_argument("--eval", type=int, default=800, help="rows of the generalisation split")
     ap.add_argument("--epochs", type=int, default=12, help="most epochs (early stopping ends sooner)")
@@ -55,6 +61,8 @@ def main(argv: list[str], prog: str) -> int:
                     help="this share of the generated forward chains get made-up connectives (as train parser)")
     ap.add_argument("--mid-politeness", type=float, default=0.0, metavar="M",
                     help="this share of the generated chain clauses get politeness of their own (as train parser)")
+    ap.add_argument("--pseudo-wrappers", type=float, default=0.0, metavar="W",
+                    help="this share of the generated requests are wrapped in made-up chatter (as train parser)")
     ap.add_argument("--ft-layers", type=int, default=FT_LAYERS, metavar="K")
     ap.add_argument("--ft-lr", type=float, default=FT_LR)
     ap.add_argument("--data", type=Path, default=DATA, help="folder with train/val.jsonl")
@@ -72,8 +80,9 @@ def main(argv: list[str], prog: str) -> int:
     import torch
 
     from instruct2act.parser.bench import evaluate, metrics
-    from instruct2act.parser.data.generate import (generate_connective_holdout, generate_generalisation,
-                                                   generate_verb_holdout, unseen_verb_only,
+    from instruct2act.parser.data.generate import (generate_connective_holdout, generate_extra,
+                                                   generate_generalisation, generate_verb_holdout,
+                                                   selection_verb_only, unseen_verb_only,
                                                    without_connective_holdout, without_verb_holdout)
     from instruct2act.parser.embedder import Embedder
     from instruct2act.parser.model import FramesEnsemble
@@ -81,7 +90,7 @@ def main(argv: list[str], prog: str) -> int:
     torch.set_num_threads(args.threads)
     rows = {k: load_jsonl(args.data / f"{k}.jsonl")[:args.limit] for k in ("train", "val")}
     made_up = {"pseudo": args.pseudo_verbs, "pseudo_conn": args.pseudo_connectives,
-               "mid_polite": args.mid_politeness}
+               "mid_polite": args.mid_politeness, "pseudo_wrap": args.pseudo_wrappers}
     if args.split == "verbs":
         rows = {k: without_verb_holdout(v) for k, v in rows.items()}
         extra, held = generate_verb_holdout(args.extra, args.eval, seed=args.seed, **made_up)
@@ -90,6 +99,10 @@ def main(argv: list[str], prog: str) -> int:
         rows = {k: without_connective_holdout(v) for k, v in rows.items()}
         extra, held = generate_connective_holdout(args.extra, args.eval, seed=args.seed, **made_up)
         verbs = [False] * len(held)
+    elif args.split == "select":
+        extra = generate_extra(args.extra, seed=args.seed, **made_up)
+        held = load_jsonl(args.data / "select.jsonl")[:args.eval]
+        verbs = [selection_verb_only(r) for r in held]
     else:
         extra, held = generate_generalisation(args.extra, args.eval, seed=args.seed, **made_up)
         verbs = [unseen_verb_only(r) for r in held]
@@ -100,7 +113,7 @@ def main(argv: list[str], prog: str) -> int:
     result: dict = {"split": args.split, "n_train": len(rows["train"]), "n_val": len(rows["val"]),
                     "n_generalisation": len(held), "seed": args.seed, "epochs": args.epochs,
                     "pseudo_verbs": args.pseudo_verbs, "pseudo_connectives": args.pseudo_connectives,
-                    "mid_politeness": args.mid_politeness,
+                    "mid_politeness": args.mid_politeness, "pseudo_wrappers": args.pseudo_wrappers,
                     "models": {}}
     frames, errors = {}, []
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import time
 from pathlib import Path
 
@@ -242,9 +243,12 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--name", default=None,
                     help="file name of the trained model in --out (default: the architecture's; one --arch only), "
                          "e.g. a second seed of an ensemble member")
+    ap.add_argument("--rescore", nargs="*", metavar="MODEL", default=None,
+                    help="train nothing: score trained models of --out (default: all) on the validation "
+                         "and selection splits, log the figures and re-choose the default")
     ap.add_argument("--ensemble", nargs="+", metavar=("NAME", "MEMBER"), default=None,
                     help="train nothing: combine trained i2a_frames models of --out into ensemble NAME "
-                         "(NAME.ens.json), score it on the validation split like any model")
+                         "(NAME.ens.json), score it on the validation and selection splits like any model")
     ap.add_argument("--lex-drop", type=float, default=None, metavar="P",
                     help="training only: hide the input embedding of this share of word pieces "
                          "(reads words through their context; default 0, or the arch's setting)")
@@ -260,6 +264,10 @@ def main(argv: list[str], prog: str) -> int:
                     help="generated rows: this share of a chain's clauses carry politeness of their own "
                          "('wipe the table, and then when you can, stir the tea'), so a request goes on "
                          "after 'when you ...' or 'please' (default 0)")
+    ap.add_argument("--pseudo-wrappers", type=float, default=0.0, metavar="W",
+                    help="generated rows: this share of requests are wrapped in made-up chatter ('blorf "
+                         "skag, so put the cup on the tray'), so words around a request that the parser "
+                         "does not know neither change it nor make it out of domain (default 0)")
     ap.add_argument("--ft-layers", type=int, default=FT_LAYERS, metavar="K",
                     help=f"i2a_frames_ft: how many of the embedder's last layers train with it (default {FT_LAYERS})")
     ap.add_argument("--ft-lr", type=float, default=FT_LR,
@@ -281,6 +289,8 @@ def main(argv: list[str], prog: str) -> int:
         if len(args.ensemble) < 3:
             raise DataError("--ensemble NAME MEMBER MEMBER [...]: a name and at least two trained models")
         return build_ensemble(args)
+    if args.rescore is not None:
+        return rescore(args)
 
     import torch
 
@@ -300,7 +310,8 @@ def main(argv: list[str], prog: str) -> int:
         from instruct2act.parser.embedder import encode_cached
 
         extra_rows = generate_extra(extra_n, seed=args.seed, pseudo=args.pseudo_verbs,
-                                    pseudo_conn=args.pseudo_connectives, mid_polite=args.mid_politeness)
+                                    pseudo_conn=args.pseudo_connectives, mid_polite=args.mid_politeness,
+                                    pseudo_wrap=args.pseudo_wrappers)
         extra_emb = encode_cached(embedder, [r["instruction"] for r in extra_rows], tag="extra", top=top)
     args.out.mkdir(parents=True, exist_ok=True)
     log_path = args.out / "train_log.json"
@@ -328,12 +339,11 @@ def main(argv: list[str], prog: str) -> int:
                                 **({"lex_drop": args.lex_drop} if args.lex_drop else {}),
                                 **(ft_config(embedder, args.ft_layers)
                                    if NETWORK.get(arch, arch) == "i2a_frames_ft" else {}))
-        from instruct2act.parser.bench import evaluate, metrics
-
-        val = metrics([r["plan"] for r in rows["val"]], evaluate(model, emb["val"], rows["val"]))
+        val = exact_scores(model, emb["val"], rows["val"], "val")
         nll = frame_nll(model, emb["val"], rows["val"])
-        meta = {"embedder": embedder.name, "val_exact_plan_accuracy": round(val["exact_plan_accuracy"], 4),
+        meta = {"embedder": embedder.name, **val,
                 **({"val_nll": round(nll, 5)} if nll is not None else {}),
+                **selection_score(model, embedder, args.data, args.limit),
                 "seed": args.seed, "epochs_run": len(hist["train"]),
                 "train_s": round(secs, 1), "best_val_loss": min(hist["val"]), "lr": lr,
                 "batch": args.batch, "precision": args.precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
@@ -341,12 +351,13 @@ def main(argv: list[str], prog: str) -> int:
                 "lex_drop": args.lex_drop or 0.0, "pseudo_verbs": args.pseudo_verbs if n_extra else 0.0,
                 "pseudo_connectives": args.pseudo_connectives if n_extra else 0.0,
                 "mid_politeness": args.mid_politeness if n_extra else 0.0,
+                "pseudo_wrappers": args.pseudo_wrappers if n_extra else 0.0,
                 **({"ft_layers": args.ft_layers, "ft_lr": args.ft_lr} if NETWORK.get(arch, arch) == "i2a_frames_ft" else {})}
         save_checkpoint(model, args.out / f"{name}.pt", meta)
         log[name] = {**meta, "params": model.n_params(), "history": hist}
         log_path.write_text(json.dumps(log, indent=1))
         print(f"{name}: {meta['epochs_run']} epochs, {secs:.0f} s, best val loss {meta['best_val_loss']:.4f}, "
-              f"val exact {val['exact_plan_accuracy']:.3f},"
+              f"val exact {val['val_exact_plan_accuracy']:.3f},"
               f" {model.n_params() / 1e6:.2f} M params -> {args.out / (name + '.pt')}")
     choose_default(log, args.out)
     plot_losses({k: v["history"] for k, v in log.items() if v.get("history")}, args.out / "loss_curves.png")
@@ -380,27 +391,126 @@ def frame_nll(model, embedded, rows: list[dict]) -> float | None:
 def check_shares(args) -> list[tuple[str, float]]:
     """The made-up-material options (``--pseudo-verbs`` ...) as (flag, share), each checked to be 0..1."""
     shares = [("--pseudo-verbs", args.pseudo_verbs), ("--pseudo-connectives", args.pseudo_connectives),
-              ("--mid-politeness", args.mid_politeness)]
+              ("--mid-politeness", args.mid_politeness), ("--pseudo-wrappers", args.pseudo_wrappers)]
     for flag, share in shares:
         if not 0 <= share <= 1:
             raise DataError(f"{flag} is a share, 0 to 1 (got {share})")
     return shares
 
 
+def exact_scores(model, embedded, rows: list[dict], split: str) -> dict:
+    """``{split}_exact_plan_accuracy`` and ``{split}_correct``, a '0'/'1' per row (the plan
+    right or not), which :func:`choose_default` compares models on row by row."""
+    from instruct2act.parser.bench import evaluate
+
+    ok = [p == r["plan"] for p, r in zip(evaluate(model, embedded, rows), rows)]
+    return {f"{split}_exact_plan_accuracy": round(sum(ok) / max(1, len(ok)), 4),
+            f"{split}_correct": "".join("1" if o else "0" for o in ok)}
+
+
+def selection_score(model, embedder, data: Path, limit: int | None = None) -> dict:
+    """:func:`exact_scores` on ``data``/select.jsonl (``{}`` without that file)."""
+    from instruct2act.parser.model import top_layers
+
+    path = data / "select.jsonl"
+    if not path.exists():
+        return {}
+    rows = load_jsonl(path)[:limit]
+    emb = embed_splits(embedder, {"select": rows}, top_layers(model), progress=False)["select"]
+    return exact_scores(model, emb, rows, "select")
+
+
+def rank_key(entry: dict) -> tuple[float, float]:
+    """How well a logged model generalises: the mean of its validation and selection
+    exact-plan accuracy (fit to the training families and reading phrasings no training row
+    has, weighted alike), then the validation NLL of the gold plans (lower is better)."""
+    fit = entry.get("val_exact_plan_accuracy", 0.0)
+    general = entry.get("select_exact_plan_accuracy", fit)
+    return (fit + general) / 2, -entry.get("val_nll", float("inf"))
+
+
+def fit_key(entry: dict) -> tuple[float, float]:
+    """The validation ranking: exact-plan accuracy, then the validation NLL of the gold plans."""
+    return entry.get("val_exact_plan_accuracy", 0.0), -entry.get("val_nll", float("inf"))
+
+
+SIGNIFICANCE = 0.05  # one-sided sign test on the rows two models disagree on
+
+
+def beaten(leader: dict, other: dict) -> bool:
+    """Whether ``leader`` is right on significantly more of the validation and selection rows
+    than ``other`` (exact one-sided sign test on the rows exactly one of them gets right)."""
+    a = leader.get("val_correct", "") + leader.get("select_correct", "")
+    b = other.get("val_correct", "") + other.get("select_correct", "")
+    if not a or len(a) != len(b):
+        return rank_key(leader) > rank_key(other)  # no row scores to compare: the ranking decides
+    wins = sum(x == "1" and y == "0" for x, y in zip(a, b))
+    n = wins + sum(x == "0" and y == "1" for x, y in zip(a, b))
+    p = sum(math.comb(n, k) for k in range(wins, n + 1)) / 2 ** n if n else 1.0
+    return p < SIGNIFICANCE
+
+
 def choose_default(log: dict, out: Path) -> str:
-    """The default model of `instruct2act parse`: the best on the validation split (never test
-    or dev). Exact-plan accuracy first; models that tie on it (it saturates near 100 %) are
-    ranked by the validation likelihood of the gold plans (``val_nll``, lower is better)."""
-    best = max(log, key=lambda k: (log[k].get("val_exact_plan_accuracy", 0.0),
-                                   -log[k].get("val_nll", float("inf"))))
+    """The default model of `instruct2act parse`; never the test or dev sets decide.
+
+    Validation alone saturates near 100 % (it shares the training families) and cannot see
+    a model trade fit there for generalisation, so the selection split (phrasings of a
+    material no training row uses) counts as much: the leader is the best by
+    :func:`rank_key`. The selection split's 600 rows separate models only so finely, so
+    every model the leader does not beat significantly (:func:`beaten`) is its equal, and
+    among those the best fit to validation (:func:`fit_key`) is the default. Where some
+    logged models have a selection score, only those compete (``--rescore`` scores the others)."""
+    scored = [k for k in log if "select_exact_plan_accuracy" in log[k]] or list(log)
+    leader = max(scored, key=lambda k: rank_key(log[k]))
+    equals = [k for k in scored if k == leader or not beaten(log[leader], log[k])]
+    best = max(equals, key=lambda k: fit_key(log[k]))
     (out / "DEFAULT").write_text(best + "\n")
-    nll = f", val NLL {log[best]['val_nll']:.4f}" if "val_nll" in log[best] else ""
-    print(f"default model: {best} (validation exact-plan accuracy {log[best]['val_exact_plan_accuracy']:.3f}{nll})")
+    e = log[best]
+    sel = f", selection {e['select_exact_plan_accuracy']:.3f}" if "select_exact_plan_accuracy" in e else ""
+    nll = f", val NLL {e['val_nll']:.4f}" if "val_nll" in e else ""
+    ties = f"; not significantly below the leader {leader}: {', '.join(equals)}" if len(equals) > 1 else ""
+    print(f"default model: {best} (exact-plan accuracy: validation {e['val_exact_plan_accuracy']:.3f}{sel}{nll}{ties})")
     return best
 
 
+def rescore(args) -> int:
+    """``--rescore [MODEL ...]``: score trained models on the validation and selection splits, log it."""
+    from instruct2act.parser.embedder import Embedder
+    from instruct2act.parser.model import load_checkpoint, model_names, top_layers, weights_file
+
+    names = args.rescore or model_names(args.out)
+    missing = [n for n in names if not weights_file(n, args.out).exists()]
+    if missing or not names:
+        raise DataError(f"no trained model {', '.join(missing) or 'at all'} in {args.out} (train it first)")
+    log_path = args.out / "train_log.json"
+    log = json.loads(log_path.read_text()) if log_path.exists() else {}
+    rows = load_jsonl(args.data / "val.jsonl")[:args.limit]
+    embedders: dict = {}
+    for name in names:
+        model, meta = load_checkpoint(weights_file(name, args.out))
+        key = meta.get("embedder", "all-MiniLM-L6-v2")
+        if key not in embedders:
+            embedders[key] = Embedder(None if key == "all-MiniLM-L6-v2" else key)
+        embedder = embedders[key]
+        emb = embed_splits(embedder, {"val": rows}, top_layers(model), progress=False)["val"]
+        val = exact_scores(model, emb, rows, "val")
+        nll = frame_nll(model, emb, rows)
+        entry = log.setdefault(name, {k: v for k, v in meta.items() if k != "partial"})
+        entry.update({**val, **({"val_nll": round(nll, 5)} if nll is not None else {}),
+                      **selection_score(model, embedder, args.data, args.limit)})
+        entry.setdefault("params", model.n_params())
+        sel = entry.get("select_exact_plan_accuracy")
+        print(f"{name}: val exact {val['val_exact_plan_accuracy']:.3f}"
+              + (f", selection exact {sel:.3f}" if sel is not None else "")
+              + (f", val NLL {nll:.4f}" if nll is not None else ""), flush=True)
+    log_path.write_text(json.dumps(log, indent=1))
+    choose_default(log, args.out)
+    return 0
+
+
 def build_ensemble(args) -> int:
-    """``--ensemble NAME M1 M2 ...``: write NAME.ens.json, score it on validation, log it, re-choose the default."""
+    """``--ensemble NAME M1 M2 ...``: write NAME.ens.json, score it on validation and selection, log it,
+    re-choose the default."""
     from instruct2act.parser.bench import evaluate, metrics
     from instruct2act.parser.embedder import Embedder
     from instruct2act.parser.model import ENSEMBLE_SUFFIX, load_checkpoint, top_layers, write_ensemble
@@ -419,16 +529,17 @@ def build_ensemble(args) -> int:
     rows = load_jsonl(args.data / "val.jsonl")[:args.limit]
     embedder = Embedder(None if meta["embedder"] == "all-MiniLM-L6-v2" else meta["embedder"])
     emb = embed_splits(embedder, {"val": rows}, top_layers(model))
-    val = metrics([r["plan"] for r in rows], evaluate(model, emb["val"], rows))
-    info = {"embedder": meta["embedder"], "val_exact_plan_accuracy": round(val["exact_plan_accuracy"], 4),
+    val = exact_scores(model, emb["val"], rows, "val")
+    info = {"embedder": meta["embedder"], **val,
             "val_nll": round(frame_nll(model, emb["val"], rows), 5),
+            **selection_score(model, embedder, args.data, args.limit),
             "members": members, "train_s": meta["train_s"]}
     write_ensemble(path, members, info)
     log_path = args.out / "train_log.json"
     log = json.loads(log_path.read_text()) if log_path.exists() else {}
     log[name] = {**info, "params": model.n_params()}
     log_path.write_text(json.dumps(log, indent=1))
-    print(f"{name}: ensemble of {', '.join(members)}, val exact {val['exact_plan_accuracy']:.3f}, "
+    print(f"{name}: ensemble of {', '.join(members)}, val exact {val['val_exact_plan_accuracy']:.3f}, "
           f"val NLL {info['val_nll']:.4f}, "
           f"{model.n_params() / 1e6:.2f} M params -> {path}")
     choose_default(log, args.out)

@@ -144,3 +144,62 @@ def test_mid_chain_politeness_keeps_every_clause_and_valid_plans():
     # a share of 0 draws nothing: the rows are those without the option
     assert [r["instruction"] for r in gen.generate_extra(300, seed=6, mid_polite=0.0)] == \
         [r["instruction"] for r in plain]
+
+
+def _families(row):
+    return set(re.split(r"[|/+]", row["family"]))
+
+
+def _selection_words():
+    """Every form of the selection material's verbs and its connectives' own words."""
+    verbs = {w for v, forms in gen.IRREGULAR_S.items() for w in (v, *forms)}
+    return verbs | {"whereupon", "thereafter", "beforehand", "obliged", "windowsill", "toaster", "radiator"}
+
+
+def test_selection_split_is_what_the_seed_generates_and_uses_its_own_material(splits):
+    select = _load("select")
+    assert len(select) == gen.N_SELECT == 600
+    fresh = gen.generate_selection(seed=0)
+    assert [r["instruction"] for r in fresh] == [r["instruction"] for r in select]
+    assert [r["plan"] for r in fresh] == [r["plan"] for r in select]
+    sel_names = {n for fams in gen.FAMILIES_S.values() for n, *_ in fams} | {c[0] for c in gen.CONNECTIVES_S + gen.CONNECT3_S}
+    test_held = {n for fams in gen.FAMILIES.values() for n, h, _ in fams if h} | \
+        {c[0] for c in gen.CONNECTIVES + gen.CONNECT3 if c[1]} | {"polite_test"}
+    ours = {_key(r["instruction"]) for rows in splits.values() for r in rows}
+    for r in select:
+        validate_plan(r["plan"], r["unsupported"])
+        assert not _families(r) & test_held, r  # never the test split's held-out material
+        assert _key(r["instruction"]) not in ours
+    # every row uses the selection material; its families cover every template and chain kind
+    used = set().union(*(_families(r) for r in select))
+    assert sel_names <= used
+    assert {r["category"] for r in select} == {r["category"] for r in splits["train"]}
+
+
+def test_no_training_material_uses_the_selection_material(splits):
+    words = _selection_words()
+    rows = splits["train"] + splits["val"] + gen.generate_extra(
+        1500, seed=3, pseudo=0.3, pseudo_conn=0.3, mid_polite=0.3, pseudo_wrap=0.3)
+    rows += gen.generate_generalisation(300, 50, seed=1)[0] + gen.generate_verb_holdout(300, 10, seed=1)[0]
+    rows += gen.generate_connective_holdout(300, 10, seed=1)[0]
+    for r in rows:
+        assert not any(f.endswith("_s") for f in _families(r)), r
+        assert not set(re.findall(r"[a-z]+", r["instruction"].lower())) & words, r["instruction"]
+    # nor does the test split, whose held-out material is another
+    assert not any(set(re.findall(r"[a-z]+", r["instruction"].lower())) & words for r in splits["test"])
+
+
+def test_made_up_wrappers_keep_the_request_and_are_no_real_words():
+    from instruct2act.parser.embedder import default_path
+
+    vocab = set((default_path() / "vocab.txt").read_text(encoding="utf-8").split())
+    rows = gen.generate_extra(400, seed=7, pseudo_wrap=1.0)
+    wrapped = [r for r in rows if r["family"].endswith("+wrap")]
+    assert len(wrapped) > 250 and any(r["unsupported"] for r in wrapped)  # out-of-domain ones stay so
+    for r in rows:
+        validate_plan(r["plan"], r["unsupported"])
+    for r in wrapped:
+        assert set(re.findall(r"[a-z]+", r["instruction"].lower())) - vocab, r["instruction"]
+    # a share of 0 draws nothing: the rows are those without the option
+    assert [r["instruction"] for r in gen.generate_extra(200, seed=7, pseudo_wrap=0.0)] == \
+        [r["instruction"] for r in gen.generate_extra(200, seed=7)]

@@ -252,6 +252,17 @@ def test_train_named_members_and_ensemble_smoke(tmp_path, capsys):
     assert log["f1"]["seed"] == 1 and (tmp_path / "DEFAULT").read_text().strip() in log
     r = Parser(tmp_path / f"ens{ENSEMBLE_SUFFIX}").parse("put the can in the box")
     validate_plan(r.plan, unsupported=r.unsupported)
+    # every model is scored on the selection split too, which chooses the default with validation
+    assert all(0 <= log[k]["select_exact_plan_accuracy"] <= 1 for k in ("f0", "f1", "ens"))
+    # --rescore scores a model whose log entry is gone, and re-chooses the default
+    log.pop("f1")
+    (tmp_path / "train_log.json").write_text(json.dumps(log))
+    assert train.main(["--rescore", "f1", "--limit", "24", "--out", str(tmp_path)], "train parser") == 0
+    log = json.loads((tmp_path / "train_log.json").read_text())
+    assert log["f1"]["seed"] == 1 and 0 <= log["f1"]["select_exact_plan_accuracy"] <= 1
+    assert (tmp_path / "DEFAULT").read_text().strip() == max(log, key=lambda k: train.rank_key(log[k]))
+    with pytest.raises(train.DataError, match="no trained model nope"):
+        train.main(["--rescore", "nope", "--out", str(tmp_path)], "train parser")
     with pytest.raises(train.DataError, match="no trained model nope"):
         train.main(["--ensemble", "bad", "f0", "nope", "--out", str(tmp_path)], "train parser")
     with pytest.raises(train.DataError, match="exactly one --arch"):
@@ -321,6 +332,36 @@ def test_train_fine_tuned_smoke(tmp_path):
     with pytest.raises(train.DataError, match="--ft-layers"):
         train.main(["--arch", "i2a_frames_ft", "--ft-layers", "9", "--limit", "8", "--out", str(tmp_path)],
                    "train parser")
+
+
+def test_default_is_chosen_on_validation_and_selection_alike(tmp_path):
+    from instruct2act.parser.train import choose_default
+
+    def entry(val_ok, sel_ok, nll):  # 100 validation and 100 selection rows, the first ones right
+        return {"val_exact_plan_accuracy": val_ok / 100, "val_correct": "1" * val_ok + "0" * (100 - val_ok),
+                "select_exact_plan_accuracy": sel_ok / 100, "select_correct": "1" * sel_ok + "0" * (100 - sel_ok),
+                "val_nll": nll}
+
+    log = {"leader": entry(100, 90, 0.05), "close": entry(100, 86, 0.01), "far": entry(100, 70, 0.001)}
+    # "close" is right on 4 rows fewer than the leader and on none more: not significant
+    # (p = 1/16), so the two are equals and the better validation fit of "close" wins;
+    # "far" fits validation best of all but generalises significantly worse
+    assert choose_default(log, tmp_path) == "close"
+    assert (tmp_path / "DEFAULT").read_text().strip() == "close"
+    log["close"] = entry(100, 84, 0.01)  # 6 rows fewer: p = 1/64
+    assert choose_default(log, tmp_path) == "leader"
+    log["fits"] = entry(100, 89, 0.0)  # one row below the leader, the best validation fit
+    assert choose_default(log, tmp_path) == "fits"
+    # "reads" now leads (validation counts as much as selection: mean 0.98), but it is right
+    # on 11 rows more than "fits" and 4 fewer (p = 0.06): "fits" stays the default
+    log["reads"] = entry(96, 100, 0.5)
+    assert choose_default(log, tmp_path) == "fits"
+    log["reads"] = entry(99, 100, 0.5)  # 11 more, 1 fewer: significant
+    assert choose_default(log, tmp_path) == "reads"
+    # a model never scored on the selection split does not compete with those that were
+    log["old"] = {"val_exact_plan_accuracy": 1.0, "val_nll": 0.0}
+    assert choose_default(log, tmp_path) != "old"
+    assert choose_default({"old": log["old"], "other": {"val_exact_plan_accuracy": 0.9}}, tmp_path) == "old"
 
 
 def test_generalisation_split_never_meets_its_training_rows():
@@ -417,3 +458,10 @@ def test_generalisation_bench_smoke(tmp_path, capsys):
     assert res["split"] == "connectives" and res["pseudo_connectives"] == 0.3 and res["n_generalisation"] == 16
     m = res["models"]["i2a_frames"]
     assert m["other_exact"] == m["generalisation_exact"] and m["unseen_verb_exact"] is None
+    # the selection split, with made-up chatter in training
+    assert generalisation.main(["--split", "select", "--arch", "i2a_frames", "--limit", "48", "--extra", "64",
+                                "--eval", "40", "--epochs", "1", "--threads", "1", "--no-progress",
+                                "--pseudo-wrappers", "0.3", "--json", str(out)], "bench parser-generalisation") == 0
+    res = json.loads(out.read_text())
+    assert res["split"] == "select" and res["pseudo_wrappers"] == 0.3
+    assert res["n_generalisation"] == 40 and res["n_train"] == 48 + 64 and 0 < res["n_unseen_verb"] < 40

@@ -77,11 +77,15 @@ class Ctx:
     pseudo: float = 0.0  # share of clauses whose verbs become made-up words (extra rows only)
     pseudo_conn: float = 0.0  # share of forward chains whose connective is made up (extra rows only)
     mid_polite: float = 0.0  # share of chain clauses with their own politeness (extra rows only)
+    pseudo_wrap: float = 0.0  # share of requests wrapped in made-up chatter (extra rows only)
     made_up: set = field(default_factory=set)  # the made-up verbs drawn so far
     exclude: frozenset = frozenset()  # phrasing families never to use (the verb hold-out split)
     only: frozenset = frozenset()  # phrasing families to use where a template has one
+    select: bool = False  # with test: the selection material takes the test material's place
 
-    def pick(self, train: list, test: list | None = None):
+    def pick(self, train: list, test: list | None = None, sel: list | None = None):
+        if self.select:
+            test = sel
         if not (self.test and test):
             return self.rng.choice(train)
         pool = test if self.rng.random() < 0.5 else train + test
@@ -110,14 +114,14 @@ def mention(ctx: Ctx, obj: str, bare: bool = False, det: bool = True) -> str:
         return noun
     words = []
     if r.random() < 0.3 and " " not in noun:
-        words.append(ctx.pick(broad(ctx, ADJ, ADJ_B), TEST_ADJ))
+        words.append(ctx.pick(broad(ctx, ADJ, ADJ_B), TEST_ADJ, SEL_ADJ))
     np_ = " ".join(words + [noun])
     u = r.random()
     if u < 0.12:
         other = r.choice([o for o in NOUNS if o != obj])
-        np_ += " " + ctx.pick(broad(ctx, RELPOS, RELPOS_B), TEST_RELPOS).format(x=r.choice(NOUNS[other][:2]))
+        np_ += " " + ctx.pick(broad(ctx, RELPOS, RELPOS_B), TEST_RELPOS, SEL_RELPOS).format(x=r.choice(NOUNS[other][:2]))
     elif u < 0.25:
-        np_ += " " + ctx.pick(broad(ctx, PLACES, PLACES_B), TEST_PLACES)
+        np_ += " " + ctx.pick(broad(ctx, PLACES, PLACES_B), TEST_PLACES, SEL_PLACES)
     if not det or (ctx.broad and r.random() < 0.08):  # terse speech drops the article
         return np_
     d = r.random()
@@ -131,7 +135,7 @@ def mention(ctx: Ctx, obj: str, bare: bool = False, det: bool = True) -> str:
 
 
 def person(ctx: Ctx) -> str:
-    return ctx.pick(broad(ctx, PERSON, PERSON_B), TEST_PERSON)
+    return ctx.pick(broad(ctx, PERSON, PERSON_B), TEST_PERSON, SEL_PERSON)
 
 
 def surface(ctx: Ctx) -> str:
@@ -185,7 +189,7 @@ def conj(text: str, form: str) -> str:
             return v[1:] if form == "imp" else v[1:] + ("ing" if form == "ger" else "ed")
         if form == "imp":
             return v
-        ing, pp = IRREGULAR[v] if v in IRREGULAR else IRREGULAR_B[v]
+        ing, pp = IRREGULAR.get(v) or IRREGULAR_B.get(v) or IRREGULAR_S[v]
         return ing if form == "ger" else pp
     return re.sub(r"<(\w+)>", sub, text)
 
@@ -534,6 +538,64 @@ FOREIGN_B = ["pon el vaso en la bandeja", "prends la tasse s'il te plaît", "nim
              "дай мне ложку", "podaj mi kubek"]
 NOISE_B = ["ok thanks", "wait", "sorry what", "bye", "ummm", "nevermind", "is it working", "robot",
            "hey", "huh", "great", "cool", "fine", "done", "uh huh", "what was that", "good job"]
+# Used only by generate_selection: phrasings of no other material (development, broader
+# training, test), written from the test split's definition (unseen verb frames, connectives,
+# wrappers and words), never from its items. The selection split they make chooses the
+# default model by how it generalises (train.choose_default); no training row uses them.
+IRREGULAR_S = {"nab": ("nabbing", "nabbed"), "clutch": ("clutching", "clutched"),
+               "scoop": ("scooping", "scooped"), "clasp": ("clasping", "clasped"),
+               "tuck": ("tucking", "tucked"), "plant": ("planting", "planted"),
+               "perch": ("perching", "perched"), "nestle": ("nestling", "nestled"),
+               "dump": ("dumping", "dumped"), "dribble": ("dribbling", "dribbled"),
+               "trickle": ("trickling", "trickled"), "ladle": ("ladling", "ladled"),
+               "drizzle": ("drizzling", "drizzled"), "dispense": ("dispensing", "dispensed"),
+               "churn": ("churning", "churned"), "agitate": ("agitating", "agitated"),
+               "beat": ("beating", "beaten"), "buff": ("buffing", "buffed"), "sanitise": ("sanitising", "sanitised"),
+               "disinfect": ("disinfecting", "disinfected"), "rub": ("rubbing", "rubbed"),
+               "spruce": ("sprucing", "spruced"), "lend": ("lending", "lent"),
+               "present": ("presenting", "presented"), "supply": ("supplying", "supplied"),
+               "provide": ("providing", "provided")}
+FAMILIES_S: dict[str, list[tuple[str, bool, list[str]]]] = {
+    "pick_up": [("nab_s", True, ["<nab> {o}", "<clutch> {o}", "<scoop> up {o}", "<clasp> {o}"])],
+    "pick_place": [("tuck_s", True, ["<tuck> {o} {in_d}", "<plant> {o} {in_d}", "<perch> {o} {in_d}",
+                                     "<nestle> {o} {in_d}", "<dump> {o} {in_d}"])],
+    "pour": [("dribble_s", True, ["<dribble> some {liq} into {c}", "<trickle> the {liq} from {o} into {c}",
+                                  "<ladle> some {liq} into {c}", "<drizzle> {liq} into {c}",
+                                  "<dispense> {o} into {c}"])],
+    "stir": [("churn_s", True, ["<churn> the {cont} in {c}", "<agitate> {c} with {t}", "<beat> the {cont} in {c}",
+                                "<churn> {c} with {t}"])],
+    "clean": [("buff_s", True, ["<buff> {s}", "<sanitise> {s}", "<disinfect> {s} with {t}", "<rub> down {s}",
+                                "<spruce> up {s}"])],
+    "give": [("lend_s", True, ["<lend> {p} {o}", "<present> {o} to {p}", "<supply> {p} with {o}",
+                               "<provide> {p} with {o}"]),
+             ("asking_s", True, ["{p} is asking for {o}", "{p} has been wanting {o}"])],
+}
+PUT_AFTER_S = [("tuck_s", True, ["<tuck> {o2} {in_d}", "<perch> {o2} {in_d}", "<plant> {o2} {in_d}"])]
+CONNECTIVES_S = [
+    ("fromthere_s", True, "{A}, and from there {B}", False), ("whereupon_s", True, "{A}, whereupon {B}", False),
+    ("followingthat_s", True, "{A}; following that, {B}", False),
+    ("thereafter_s", True, "{A}, and thereafter {B}", False),
+    ("withthat_s", True, "{A}, and with that done, {B}", False),
+    ("aheadof_s", True, "ahead of {B:ger}, {A}", True), ("beforehand_s", True, "{B}, though {A} beforehand", True),
+]
+CONNECT3_S = [
+    ("fromthere3_s", True, "{A}, from there {B}, and to finish {C}", (0, 1, 2)),
+    ("begin3_s", True, "begin by {A:ger}, move on to {B:ger}, and wrap up by {C:ger}", (0, 1, 2)),
+    ("thereafter3_s", True, "{A}, thereafter {B}, and last of all {C}", (0, 1, 2)),
+]
+SEL_PRE = ["might you ", "if you would, ", "i'd be thankful if you'd ", "would you care to ",
+           "robot, if it's no bother, "]
+SEL_POST = [" much obliged", " in a sec", " if you'd be so good", " when it suits", " appreciated"]
+SEL_RAMBLE = ["gosh, what a morning. so ", "bit of a mess in here, ", "the guests have gone, so ", "honestly, "]
+SEL_ADJ = ["enamel", "steel", "chunky", "speckled", "dented"]
+SEL_PLACES = ["on the windowsill", "beside the toaster", "by the radiator"]
+SEL_RELPOS = ["just right of the {x}", "a little behind the {x}"]
+SEL_PERSON = ["the porter", "my neighbour", "the cleaner", "auntie"]
+SEL_OOD = ["knead the dough", "repair the lamp", "hoover the rug", "brush my teeth", "sew on a button",
+           "mow the lawn", "plug in the phone", "juggle the apples"]
+SEL_FOREIGN = ["metti la tazza sul vassoio", "coloca la manzana en el plato", "zet het bord in de doos",
+               "wirf die dose in den karton", "verse l'eau dans le verre"]
+SEL_NOISE = ["erm hang on", "oops", "forget it", "uh oh", "bless you"]
 FILLERS = ["um", "uh", "er", "like", "you know", "erm", "i mean"]
 STT = {"two": "to", "tray": "trey", "mug": "mag", "cup": "cop", "the": "a", "bowl": "bowel",
        "spoon": "spun", "plate": "plait", "put": "but", "glass": "class",
@@ -604,7 +666,7 @@ def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = Non
     missing = missing or set()
     pron = pron or {}
     key = "pour" if f.task == "pour_put" else f.task
-    families = allowed(ctx, FAMILIES[key], FAMILIES_B.get(key, []))
+    families = allowed(ctx, FAMILIES[key], FAMILIES_B.get(key, []), FAMILIES_S.get(key, []))
     fam, _, pats = ctx.family(families)
     a = f.args
     pats = list(pats)
@@ -666,7 +728,7 @@ def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = Non
             vals["d"] = mention(ctx, a["d"])
     text = conj(made_up(ctx, pat).format(**vals), form)
     if f.task == "pour_put":
-        pfam, _, ppats = ctx.family(broad(ctx, PUT_AFTER, PUT_AFTER_B))
+        pfam, _, ppats = ctx.family(selection(ctx, broad(ctx, PUT_AFTER, PUT_AFTER_B), PUT_AFTER_S))
         # "it" only when the vessel was named: after "fill the glass", "it" would be the glass
         named_o = "{o}" in pat and "o" not in missing
         o2 = r.choice(["it", "it", "the " + r.choice(NOUNS[a["o"]][:3])]) if named_o \
@@ -713,10 +775,35 @@ def made_up_connective(ctx: Ctx, n: int) -> str:
     return pat
 
 
-def allowed(ctx: Ctx, items: list, extra: list) -> list:
-    """The (name, ...) items a context may use (verb families, connectives): ``broad``'s,
-    less ``ctx.exclude``, within ``ctx.only`` where any item is in it."""
-    items = [c for c in broad(ctx, items, extra) if c[0] not in ctx.exclude]
+def selection(ctx: Ctx, items: list, sel: list) -> list:
+    """``items``; for the selection split, their training ones and ``sel`` as the held-out ones."""
+    return [c for c in items if not c[1]] + sel if ctx.select else items
+
+
+# made-up chatter around a request: what a person says besides the request itself
+MADE_UP_WRAPS = ["{X}, {T}", "{X} so {T}", "{X}. {T}", "{X}, so {T}", "{X} and {T}", "{T}, {X}", "{T} {X}",
+                 "{T}. {X}"]
+MADE_UP = ("pseudo", "pseudo_conn", "mid_polite", "pseudo_wrap")  # the Ctx shares generate_extra takes
+
+
+def made_up_wrapper(ctx: Ctx, text: str) -> str:
+    """For a ``ctx.pseudo_wrap`` share of requests, one to four made-up words said before or
+    after it ("blorf skag, so put the cup on the tray", "wipe the table, trineask"): chatter
+    the parser does not know ("gosh, what a morning", "be a dear and") is not the request,
+    and does not make it out of domain."""
+    r = ctx.rng
+    if not (ctx.pseudo_wrap and r.random() < ctx.pseudo_wrap):
+        return text
+    words = [pseudo_verb(r) for _ in range(r.choice((1, 2, 2, 3, 4)))]
+    ctx.made_up.update(words)
+    return r.choice(MADE_UP_WRAPS).replace("{X}", " ".join(words)).replace("{T}", text)
+
+
+def allowed(ctx: Ctx, items: list, extra: list, sel: list = ()) -> list:
+    """The (name, ...) items a context may use (verb families, connectives): ``broad``'s (or
+    the selection split's, :func:`selection`), less ``ctx.exclude``, within ``ctx.only``
+    where any item is in it."""
+    items = [c for c in selection(ctx, broad(ctx, items, extra), list(sel)) if c[0] not in ctx.exclude]
     if ctx.only:
         items = [c for c in items if c[0] in ctx.only] or items
     return items
@@ -724,7 +811,8 @@ def allowed(ctx: Ctx, items: list, extra: list) -> list:
 
 def imperative(ctx: Ctx, text: str) -> bool:
     """Whether ``text`` starts with a verb (or "first", "before" ...), so "could you" fits before it."""
-    verbs = set(IRREGULAR) | (set(IRREGULAR_B) | {"as", "start", "step", "make"} if ctx.broad else set())
+    verbs = set(IRREGULAR) | (set(IRREGULAR_B) | {"as", "start", "step", "make"} if ctx.broad else set()) \
+        | (set(IRREGULAR_S) | {"ahead", "begin"} if ctx.select else set())
     return text.split(" ")[0] in verbs | ctx.made_up | {"first", "before", "after", "once"}
 
 
@@ -758,20 +846,21 @@ def style(ctx: Ctx, text: str, form_ok: bool = True) -> tuple[str, str]:
         u = 0.4
     if u < 0.35:
         if ctx.test and r.random() < 0.6:
-            text = r.choice(TEST_PRE) + text
-            tag = "polite_test"
+            text = r.choice(SEL_PRE if ctx.select else TEST_PRE) + text
+            tag = "polite_select" if ctx.select else "polite_test"
             ctx.held = True
         else:
             text = r.choice(broad(ctx, POLITE_PRE, POLITE_PRE_B)) + text
             tag = "polite"
     elif u < 0.5:
-        text = text + ctx.pick(broad(ctx, POLITE_POST, POLITE_POST_B), TEST_POST)
+        text = text + ctx.pick(broad(ctx, POLITE_POST, POLITE_POST_B), TEST_POST, SEL_POST)
         tag = "polite_post"
     elif u < 0.62:
-        text = ctx.pick(broad(ctx, RAMBLE, RAMBLE_B), TEST_RAMBLE) + text + \
+        text = ctx.pick(broad(ctx, RAMBLE, RAMBLE_B), TEST_RAMBLE, SEL_RAMBLE) + text + \
             (r.choice(broad(ctx, TAIL, TAIL_B)) if r.random() < 0.5 else "")
         tag = "rambling"
-    return text, tag
+    wrapped = made_up_wrapper(ctx, text)
+    return wrapped, tag + ("+wrap" if wrapped != text else "")
 
 
 def typo(r: random.Random, text: str) -> str:
@@ -862,7 +951,7 @@ def chain(ctx: Ctx, n: int) -> dict:
                 frames[i] = Frame(cur.task, {"o": prev.args["o"]})
                 pron[i] = {"o": "it"}
     if n == 2:
-        name, _, pat, rev = ctx.family(allowed(ctx, CONNECTIVES, CONNECTIVES_B))
+        name, _, pat, rev = ctx.family(allowed(ctx, CONNECTIVES, CONNECTIVES_B, CONNECTIVES_S))
         if rev and any(pron):  # a back-reference must follow its antecedent in the words
             name, _, pat, rev = next(c for c in CONNECTIVES if c[0] == "then")
         if not rev and ctx.pseudo_conn and r.random() < ctx.pseudo_conn:
@@ -877,7 +966,7 @@ def chain(ctx: Ctx, n: int) -> dict:
         text = re.sub(r"\{([AB])(:\w+)?\}", lambda m: ta if m.group(1) == "A" else tb, pat)
         fam = f"{fa}|{fb}|{name}"
     else:
-        name, _, pat, _ = ctx.family(allowed(ctx, CONNECT3, CONNECT3_B))
+        name, _, pat, _ = ctx.family(allowed(ctx, CONNECT3, CONNECT3_B, CONNECT3_S))
         order = [pat.index("{" + k) for k in "ABC"]
         forward = name != "butfirst3" and order == sorted(order)
         if not forward and any(pron):
@@ -924,21 +1013,21 @@ def unsupported(ctx: Ctx) -> dict:
     r = ctx.rng
     u = r.random()
     if u < 0.4:
-        text = ctx.pick(broad(ctx, OOD, OOD_B), TEST_OOD)
+        text = ctx.pick(broad(ctx, OOD, OOD_B), TEST_OOD, SEL_OOD)
         text, tag = style(ctx, text)
         fam = "ood/" + tag
     elif u < 0.7:  # supported in part: still the empty plan
         f = rand_frame(ctx, r.choice(list(FAMILIES)))
         ta, fa = clause(ctx, f)
-        ood = ctx.pick(broad(ctx, OOD, OOD_B), TEST_OOD)
+        ood = ctx.pick(broad(ctx, OOD, OOD_B), TEST_OOD, SEL_OOD)
         text = r.choice([f"{ta} and {ood}", f"{ood}, then {ta}", f"{ta}, then {ood}",
                          f"{ood} and {ta}", f"first {ood}, then {ta}"])
         text, tag = style(ctx, text)
         fam = "partial/" + fa
     elif u < 0.88:
-        text, fam = ctx.pick(broad(ctx, FOREIGN, FOREIGN_B), TEST_FOREIGN), "foreign"
+        text, fam = ctx.pick(broad(ctx, FOREIGN, FOREIGN_B), TEST_FOREIGN, SEL_FOREIGN), "foreign"
     else:
-        text, fam = ctx.pick(broad(ctx, NOISE, NOISE_B), TEST_NOISE), "noise"
+        text, fam = ctx.pick(broad(ctx, NOISE, NOISE_B), TEST_NOISE, SEL_NOISE), "noise"
     return _row(ctx, text, [], "unsupported", fam, unsupported=True)
 
 
@@ -1029,16 +1118,16 @@ def _split_sentences(seed: int) -> set[str]:
     return {_key(r) for rows in generate(seed).values() for r in rows}
 
 
-def generate_extra(n: int, seed: int = 0, broad: bool = True, pseudo: float = 0.0,
-                   pseudo_conn: float = 0.0, mid_polite: float = 0.0) -> list[dict]:
+def generate_extra(n: int, seed: int = 0, broad: bool = True, **made_up: float) -> list[dict]:
     """``n`` further training rows from the development material and the broader training
     material (``FAMILIES_B`` ...; never the test split's held-out items), none equal to a
-    row of the three splits. ``broad=False``: the development material alone. ``pseudo``:
-    the share of clauses whose verbs are made-up words (:func:`pseudo_verb`); ``pseudo_conn``:
-    the share of forward chains whose connectives are (:func:`made_up_connective`);
-    ``mid_polite``: the share of chain clauses with politeness of their own (:func:`mid_polite`)."""
-    ctx = Ctx(random.Random(seed + 1000), False, broad=broad, pseudo=pseudo, pseudo_conn=pseudo_conn,
-              mid_polite=mid_polite)
+    row of the three splits. ``broad=False``: the development material alone. ``made_up``:
+    the shares of made-up material (:data:`MADE_UP`): ``pseudo``, of clauses whose verbs are
+    made-up words (:func:`pseudo_verb`); ``pseudo_conn``, of forward chains whose connectives
+    are (:func:`made_up_connective`); ``mid_polite``, of chain clauses with politeness of
+    their own (:func:`mid_polite`); ``pseudo_wrap``, of requests wrapped in made-up chatter
+    (:func:`made_up_wrapper`)."""
+    ctx = Ctx(random.Random(seed + 1000), False, broad=broad, **made_up)
     return _draw_new(n, lambda: sample(ctx), _split_sentences(seed), "extra", "extra", digits=5)
 
 
@@ -1059,6 +1148,13 @@ def unseen_verb_only(row: dict) -> bool:
     return "|" not in head and "+" not in head and head in BROAD_NAMES
 
 
+def selection_verb_only(row: dict) -> bool:
+    """Whether a selection row's one unseen item is a verb frame (a single template phrased
+    with a selection family, no connective)."""
+    head = row["family"].split("/")[0]
+    return "|" not in head and "+" not in head and head.endswith("_s")
+
+
 # One development family per template whose verbs no other development family uses as its
 # main verb (clean has none): the verb hold-out split leaves them out of training.
 VERB_HOLDOUT = {"pick_up": "lift", "pick_place": "drop", "pour": "tip", "stir": "mix", "give": "fetch"}
@@ -1075,8 +1171,7 @@ def without_verb_holdout(rows: list[dict]) -> list[dict]:
     return _without(rows, VERB_HOLDOUT.values())
 
 
-def generate_verb_holdout(n_train: int, n_eval: int, seed: int = 0, pseudo: float = 0.0,
-                          pseudo_conn: float = 0.0, mid_polite: float = 0.0) -> tuple[list[dict], list[dict]]:
+def generate_verb_holdout(n_train: int, n_eval: int, seed: int = 0, **made_up: float) -> tuple[list[dict], list[dict]]:
     """A split that measures reading an unseen verb, never touching the test split:
     ``n_train`` rows of the development material without the :data:`VERB_HOLDOUT` families
     (train beside :func:`without_verb_holdout` of the train split), and ``n_eval``
@@ -1084,8 +1179,7 @@ def generate_verb_holdout(n_train: int, n_eval: int, seed: int = 0, pseudo: floa
     "mix the tea in the cup", "fetch the plate for the nurse")."""
     held_names = frozenset(VERB_HOLDOUT.values())
     seen = _split_sentences(seed)
-    ctx = Ctx(random.Random(seed + 3000), False, pseudo=pseudo, pseudo_conn=pseudo_conn, mid_polite=mid_polite,
-              exclude=held_names)
+    ctx = Ctx(random.Random(seed + 3000), False, exclude=held_names, **made_up)
     train = _draw_new(n_train, lambda: sample(ctx), seen, "vtrain", "extra", digits=5)
     ev = Ctx(random.Random(seed + 4000), False, only=held_names)
     tasks = list(VERB_HOLDOUT)
@@ -1106,8 +1200,7 @@ def without_connective_holdout(rows: list[dict]) -> list[dict]:
     return _without(rows, CONNECTIVE_HOLDOUT)
 
 
-def generate_connective_holdout(n_train: int, n_eval: int, seed: int = 0, pseudo: float = 0.0,
-                                pseudo_conn: float = 0.0, mid_polite: float = 0.0) -> tuple[list[dict], list[dict]]:
+def generate_connective_holdout(n_train: int, n_eval: int, seed: int = 0, **made_up: float) -> tuple[list[dict], list[dict]]:
     """A split that measures reading an unseen connective, never touching the test split:
     ``n_train`` rows of the development material without the :data:`CONNECTIVE_HOLDOUT`
     connectives (train beside :func:`without_connective_holdout` of the train split), and
@@ -1115,8 +1208,7 @@ def generate_connective_holdout(n_train: int, n_eval: int, seed: int = 0, pseudo
     and finally C")."""
     held = frozenset(CONNECTIVE_HOLDOUT)
     seen = _split_sentences(seed)
-    ctx = Ctx(random.Random(seed + 5000), False, pseudo=pseudo, pseudo_conn=pseudo_conn, mid_polite=mid_polite,
-              exclude=held)
+    ctx = Ctx(random.Random(seed + 5000), False, exclude=held, **made_up)
     train = _draw_new(n_train, lambda: sample(ctx), seen, "ctrain", "extra", digits=5)
     ev = Ctx(random.Random(seed + 6000), False, only=held)
     rows = _draw_new(n_eval, lambda: chain(ev, ev.rng.choice((2, 2, 3))), seen, "conn", "connective_holdout",
@@ -1124,18 +1216,34 @@ def generate_connective_holdout(n_train: int, n_eval: int, seed: int = 0, pseudo
     return train, rows
 
 
-def generate_generalisation(n_train: int, n_eval: int, seed: int = 0, pseudo: float = 0.0,
-                            pseudo_conn: float = 0.0, mid_polite: float = 0.0) -> tuple[list[dict], list[dict]]:
+def generate_generalisation(n_train: int, n_eval: int, seed: int = 0, **made_up: float) -> tuple[list[dict], list[dict]]:
     """A split for choosing designs by how they generalise, never touching the test split:
     ``n_train`` rows of the development material alone (beside the train split) and ``n_eval``
     rows that each use a broader training-only verb frame or connective, which those never
     contain. None equals a row of the three shipped splits or of each other."""
-    train = generate_extra(n_train, seed=seed, broad=False, pseudo=pseudo, pseudo_conn=pseudo_conn,
-                           mid_polite=mid_polite)
+    train = generate_extra(n_train, seed=seed, broad=False, **made_up)
     seen = _split_sentences(seed) | {_key(r) for r in train}
     ctx = Ctx(random.Random(seed + 2000), False, broad=True)
     held = _draw_new(n_eval, lambda: sample(ctx), seen, "gen", "generalisation", keep=uses_broad)
     return train, held
+
+
+N_SELECT = 600
+
+
+def generate_selection(n: int = N_SELECT, seed: int = 0) -> list[dict]:
+    """The selection split: ``n`` rows of the development material in which each row uses at
+    least one item of the selection material (``FAMILIES_S``, ``CONNECTIVES_S``, ``SEL_*``),
+    drawn as the test split draws its held-out items. No training row (train split,
+    :func:`generate_extra`, the generalisation splits) ever uses that material, so the
+    selection split measures generalisation for choosing among trained models, as the test
+    split does for reporting."""
+    ctx = Ctx(random.Random(seed + 7000), True, select=True)
+
+    def draw() -> dict:
+        ctx.held = False
+        return sample(ctx)
+    return _draw_new(n, draw, _split_sentences(seed), "select", "select", keep=lambda row: ctx.held)
 
 
 def write(splits: dict[str, list[dict]], out: Path) -> None:
@@ -1152,7 +1260,7 @@ def main(argv: list[str] | None = None, prog: str = "generate") -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", type=Path, default=DATA_DIR)
     args = ap.parse_args(argv)
-    splits = generate(args.seed)
+    splits = {**generate(args.seed), "select": generate_selection(seed=args.seed)}
     write(splits, args.out)
     print(", ".join(f"{k}: {len(v)}" for k, v in splits.items()), "->", args.out)
     return 0
