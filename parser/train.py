@@ -339,11 +339,11 @@ def main(argv: list[str], prog: str) -> int:
                                 **({"lex_drop": args.lex_drop} if args.lex_drop else {}),
                                 **(ft_config(embedder, args.ft_layers)
                                    if NETWORK.get(arch, arch) == "i2a_frames_ft" else {}))
-        val = exact_scores(model, emb["val"], rows["val"], "val")
+        scores = {**exact_scores(model, emb["val"], rows["val"], "val"),
+                  **selection_score(model, embedder, args.data, args.limit)}
         nll = frame_nll(model, emb["val"], rows["val"])
-        meta = {"embedder": embedder.name, **val,
+        meta = {"embedder": embedder.name, **accuracies(scores),
                 **({"val_nll": round(nll, 5)} if nll is not None else {}),
-                **selection_score(model, embedder, args.data, args.limit),
                 "seed": args.seed, "epochs_run": len(hist["train"]),
                 "train_s": round(secs, 1), "best_val_loss": min(hist["val"]), "lr": lr,
                 "batch": args.batch, "precision": args.precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
@@ -354,10 +354,10 @@ def main(argv: list[str], prog: str) -> int:
                 "pseudo_wrappers": args.pseudo_wrappers if n_extra else 0.0,
                 **({"ft_layers": args.ft_layers, "ft_lr": args.ft_lr} if NETWORK.get(arch, arch) == "i2a_frames_ft" else {})}
         save_checkpoint(model, args.out / f"{name}.pt", meta)
-        log[name] = {**meta, "params": model.n_params(), "history": hist}
+        log[name] = {**meta, **scores, "params": model.n_params(), "history": hist}
         log_path.write_text(json.dumps(log, indent=1))
         print(f"{name}: {meta['epochs_run']} epochs, {secs:.0f} s, best val loss {meta['best_val_loss']:.4f}, "
-              f"val exact {val['val_exact_plan_accuracy']:.3f},"
+              f"val exact {scores['val_exact_plan_accuracy']:.3f},"
               f" {model.n_params() / 1e6:.2f} M params -> {args.out / (name + '.pt')}")
     choose_default(log, args.out)
     plot_losses({k: v["history"] for k, v in log.items() if v.get("history")}, args.out / "loss_curves.png")
@@ -406,6 +406,11 @@ def exact_scores(model, embedded, rows: list[dict], split: str) -> dict:
     ok = [p == r["plan"] for p, r in zip(evaluate(model, embedded, rows), rows)]
     return {f"{split}_exact_plan_accuracy": round(sum(ok) / max(1, len(ok)), 4),
             f"{split}_correct": "".join("1" if o else "0" for o in ok)}
+
+
+def accuracies(scores: dict) -> dict:
+    """``scores`` without the per-row strings (for checkpoints and manifests; the log keeps them)."""
+    return {k: v for k, v in scores.items() if not k.endswith("_correct")}
 
 
 def selection_score(model, embedder, data: Path, limit: int | None = None) -> dict:
@@ -511,7 +516,6 @@ def rescore(args) -> int:
 def build_ensemble(args) -> int:
     """``--ensemble NAME M1 M2 ...``: write NAME.ens.json, score it on validation and selection, log it,
     re-choose the default."""
-    from instruct2act.parser.bench import evaluate, metrics
     from instruct2act.parser.embedder import Embedder
     from instruct2act.parser.model import ENSEMBLE_SUFFIX, load_checkpoint, top_layers, write_ensemble
 
@@ -529,17 +533,16 @@ def build_ensemble(args) -> int:
     rows = load_jsonl(args.data / "val.jsonl")[:args.limit]
     embedder = Embedder(None if meta["embedder"] == "all-MiniLM-L6-v2" else meta["embedder"])
     emb = embed_splits(embedder, {"val": rows}, top_layers(model))
-    val = exact_scores(model, emb["val"], rows, "val")
-    info = {"embedder": meta["embedder"], **val,
+    scores = {**exact_scores(model, emb["val"], rows, "val"), **selection_score(model, embedder, args.data, args.limit)}
+    info = {"embedder": meta["embedder"], **accuracies(scores),
             "val_nll": round(frame_nll(model, emb["val"], rows), 5),
-            **selection_score(model, embedder, args.data, args.limit),
             "members": members, "train_s": meta["train_s"]}
     write_ensemble(path, members, info)
     log_path = args.out / "train_log.json"
     log = json.loads(log_path.read_text()) if log_path.exists() else {}
-    log[name] = {**info, "params": model.n_params()}
+    log[name] = {**info, **scores, "params": model.n_params()}
     log_path.write_text(json.dumps(log, indent=1))
-    print(f"{name}: ensemble of {', '.join(members)}, val exact {val['val_exact_plan_accuracy']:.3f}, "
+    print(f"{name}: ensemble of {', '.join(members)}, val exact {scores['val_exact_plan_accuracy']:.3f}, "
           f"val NLL {info['val_nll']:.4f}, "
           f"{model.n_params() / 1e6:.2f} M params -> {path}")
     choose_default(log, args.out)
