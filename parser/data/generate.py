@@ -1,4 +1,4 @@
-"""Generate the parser's instruction-plan dataset (train / validation / test JSONL).
+"""Generate the parser's instruction-plan dataset (train / validation / test / selection JSONL).
 
     python -m instruct2act.parser.data.generate [--seed 0] [--out DIR]
 
@@ -9,7 +9,9 @@ connectives, politeness wrappers, rambling context and noise (typos, speech-to-t
 lower case). The test split is built only from held-out material: phrasing families,
 connective styles, politeness wrappers and out-of-domain requests that training and
 validation never contain, so it measures generalisation to new wordings.
-The validation split is a random 20 % of the development pool.
+The validation split is a random 20 % of the development pool. The selection split, which
+chooses the default model with validation, is built like the test split from a held-out
+material of its own (the ``*_S`` lists), which no other split or training row contains.
 """
 from __future__ import annotations
 
