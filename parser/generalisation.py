@@ -34,8 +34,9 @@ import json
 import time
 from pathlib import Path
 
-from instruct2act.parser.train import (DATA, FRAME_NETS, FT_LAYERS, FT_LR, LR, DataError, check_shares,
-                                       embed_splits, fit, ft_config, load_jsonl)
+from instruct2act.parser.train import (DATA, FRAME_NETS, FT_LAYERS, FT_LR, LR, DataError, add_made_up_options,
+                                       check_shares, embed_splits, fit, ft_config, load_jsonl, made_up_record,
+                                       made_up_shares)
 
 ARCH_CHOICES = ("i2a_frames", "i2a_frames_ft", "i2a_grounded", "instruct2act", "bilstm_mha", "bilstm", "lstm")
 
@@ -55,14 +56,7 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--eval", type=int, default=800, help="rows of the generalisation split")
     ap.add_argument("--epochs", type=int, default=12, help="most epochs (early stopping ends sooner)")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--pseudo-verbs", type=float, default=0.0, metavar="P",
-                    help="this share of the generated training clauses get made-up verbs (as train parser)")
-    ap.add_argument("--pseudo-connectives", type=float, default=0.0, metavar="Q",
-                    help="this share of the generated forward chains get made-up connectives (as train parser)")
-    ap.add_argument("--mid-politeness", type=float, default=0.0, metavar="M",
-                    help="this share of the generated chain clauses get politeness of their own (as train parser)")
-    ap.add_argument("--pseudo-wrappers", type=float, default=0.0, metavar="W",
-                    help="this share of the generated requests are wrapped in made-up chatter (as train parser)")
+    add_made_up_options(ap)
     ap.add_argument("--ft-layers", type=int, default=FT_LAYERS, metavar="K")
     ap.add_argument("--ft-lr", type=float, default=FT_LR)
     ap.add_argument("--data", type=Path, default=DATA, help="folder with train/val.jsonl")
@@ -89,8 +83,7 @@ def main(argv: list[str], prog: str) -> int:
 
     torch.set_num_threads(args.threads)
     rows = {k: load_jsonl(args.data / f"{k}.jsonl")[:args.limit] for k in ("train", "val")}
-    made_up = {"pseudo": args.pseudo_verbs, "pseudo_conn": args.pseudo_connectives,
-               "mid_polite": args.mid_politeness, "pseudo_wrap": args.pseudo_wrappers}
+    made_up = made_up_shares(args)
     if args.split == "verbs":
         rows = {k: without_verb_holdout(v) for k, v in rows.items()}
         extra, held = generate_verb_holdout(args.extra, args.eval, seed=args.seed, **made_up)
@@ -112,9 +105,7 @@ def main(argv: list[str], prog: str) -> int:
     emb = embed_splits(embedder, rows, top, progress=not args.no_progress)
     result: dict = {"split": args.split, "n_train": len(rows["train"]), "n_val": len(rows["val"]),
                     "n_generalisation": len(held), "seed": args.seed, "epochs": args.epochs,
-                    "pseudo_verbs": args.pseudo_verbs, "pseudo_connectives": args.pseudo_connectives,
-                    "mid_politeness": args.mid_politeness, "pseudo_wrappers": args.pseudo_wrappers,
-                    "models": {}}
+                    **made_up_record(args), "models": {}}
     frames, errors = {}, []
 
     def score(model, name: str) -> dict[str, float]:

@@ -252,22 +252,7 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--lex-drop", type=float, default=None, metavar="P",
                     help="training only: hide the input embedding of this share of word pieces "
                          "(reads words through their context; default 0, or the arch's setting)")
-    ap.add_argument("--pseudo-verbs", type=float, default=0.0, metavar="P",
-                    help="generated rows: this share of clauses have made-up verbs ('blorf the milk in the "
-                         "mug with the spoon'), so the parser learns to read an unseen verb through its "
-                         "sentence (default 0)")
-    ap.add_argument("--pseudo-connectives", type=float, default=0.0, metavar="Q",
-                    help="generated rows: this share of the chains said in order are joined by made-up "
-                         "connectives ('wipe the table, and skag blorf stir the tea'), so the parser "
-                         "reads an unseen joiner as 'then' (default 0)")
-    ap.add_argument("--mid-politeness", type=float, default=0.0, metavar="M",
-                    help="generated rows: this share of a chain's clauses carry politeness of their own "
-                         "('wipe the table, and then when you can, stir the tea'), so a request goes on "
-                         "after 'when you ...' or 'please' (default 0)")
-    ap.add_argument("--pseudo-wrappers", type=float, default=0.0, metavar="W",
-                    help="generated rows: this share of requests are wrapped in made-up chatter ('blorf "
-                         "skag, so put the cup on the tray'), so words around a request that the parser "
-                         "does not know neither change it nor make it out of domain (default 0)")
+    add_made_up_options(ap)
     ap.add_argument("--ft-layers", type=int, default=FT_LAYERS, metavar="K",
                     help=f"i2a_frames_ft: how many of the embedder's last layers train with it (default {FT_LAYERS})")
     ap.add_argument("--ft-lr", type=float, default=FT_LR,
@@ -309,9 +294,7 @@ def main(argv: list[str], prog: str) -> int:
         from instruct2act.parser.data.generate import generate_extra
         from instruct2act.parser.embedder import encode_cached
 
-        extra_rows = generate_extra(extra_n, seed=args.seed, pseudo=args.pseudo_verbs,
-                                    pseudo_conn=args.pseudo_connectives, mid_polite=args.mid_politeness,
-                                    pseudo_wrap=args.pseudo_wrappers)
+        extra_rows = generate_extra(extra_n, seed=args.seed, **made_up_shares(args))
         extra_emb = encode_cached(embedder, [r["instruction"] for r in extra_rows], tag="extra", top=top)
     args.out.mkdir(parents=True, exist_ok=True)
     log_path = args.out / "train_log.json"
@@ -348,10 +331,8 @@ def main(argv: list[str], prog: str) -> int:
                 "train_s": round(secs, 1), "best_val_loss": min(hist["val"]), "lr": lr,
                 "batch": args.batch, "precision": args.precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
                 "bucketed": arch in BUCKET, "threads": args.threads, "arch": arch,
-                "lex_drop": args.lex_drop or 0.0, "pseudo_verbs": args.pseudo_verbs if n_extra else 0.0,
-                "pseudo_connectives": args.pseudo_connectives if n_extra else 0.0,
-                "mid_politeness": args.mid_politeness if n_extra else 0.0,
-                "pseudo_wrappers": args.pseudo_wrappers if n_extra else 0.0,
+                "lex_drop": args.lex_drop or 0.0,
+                **{dest: share if n_extra else 0.0 for dest, share in made_up_record(args).items()},
                 **({"ft_layers": args.ft_layers, "ft_lr": args.ft_lr} if NETWORK.get(arch, arch) == "i2a_frames_ft" else {})}
         save_checkpoint(model, args.out / f"{name}.pt", meta)
         log[name] = {**meta, **scores, "params": model.n_params(), "history": hist}
@@ -388,10 +369,45 @@ def frame_nll(model, embedded, rows: list[dict]) -> float | None:
     return total / len(rows)
 
 
+# The made-up-material options of `train parser` and `bench parser-generalisation`: (flag,
+# the generator's share it sets (a field of generate.Ctx), metavar, what it does)
+MADE_UP_OPTIONS = [
+    ("--pseudo-verbs", "pseudo", "P", "generated rows: this share of clauses have made-up verbs ('blorf the "
+     "milk in the mug with the spoon'), so the parser learns to read an unseen verb through its sentence"),
+    ("--pseudo-connectives", "pseudo_conn", "Q", "generated rows: this share of the chains said in order are "
+     "joined by made-up connectives ('wipe the table, and skag blorf stir the tea'), so the parser reads "
+     "an unseen joiner as 'then'"),
+    ("--mid-politeness", "mid_polite", "M", "generated rows: this share of a chain's clauses carry politeness "
+     "of their own ('wipe the table, and then when you can, stir the tea'), so a request goes on after "
+     "'when you ...' or 'please'"),
+    ("--pseudo-wrappers", "pseudo_wrap", "W", "generated rows: this share of requests are wrapped in made-up "
+     "chatter ('blorf skag, so put the cup on the tray'), so words around a request that the parser does "
+     "not know neither change it nor make it out of domain"),
+]
+
+
+def _dest(flag: str) -> str:
+    return flag[2:].replace("-", "_")
+
+
+def add_made_up_options(ap: argparse.ArgumentParser) -> None:
+    for flag, _, metavar, text in MADE_UP_OPTIONS:
+        ap.add_argument(flag, type=float, default=0.0, metavar=metavar, help=text + " (default 0)")
+
+
+def made_up_record(args) -> dict[str, float]:
+    """The made-up-material shares by option name (``pseudo_verbs`` ...), for logs and reports."""
+    return {_dest(flag): getattr(args, _dest(flag)) for flag, *_ in MADE_UP_OPTIONS}
+
+
+def made_up_shares(args) -> dict[str, float]:
+    """The made-up-material shares as the generator takes them (``pseudo=...``)."""
+    return {key: getattr(args, _dest(flag)) for flag, key, *_ in MADE_UP_OPTIONS}
+
+
 def check_shares(args) -> list[tuple[str, float]]:
     """The made-up-material options (``--pseudo-verbs`` ...) as (flag, share), each checked to be 0..1."""
-    shares = [("--pseudo-verbs", args.pseudo_verbs), ("--pseudo-connectives", args.pseudo_connectives),
-              ("--mid-politeness", args.mid_politeness), ("--pseudo-wrappers", args.pseudo_wrappers)]
+    shares = [(flag, getattr(args, _dest(flag))) for flag, *_ in MADE_UP_OPTIONS]
     for flag, share in shares:
         if not 0 <= share <= 1:
             raise DataError(f"{flag} is a share, 0 to 1 (got {share})")

@@ -442,26 +442,24 @@ def test_generalisation_bench_smoke(tmp_path, capsys):
         assert all(e["predicted"] != e["plan"] for e in wrong)
     assert "generalisation exact" in capsys.readouterr().out
     assert all(m["unseen_verb_exact"] is None or 0 <= m["unseen_verb_exact"] <= 1 for m in res["models"].values())
+
+    def split(name, n_eval, *made_up):  # one frozen-feature model on a split, its figures
+        assert generalisation.main(["--split", name, "--arch", "i2a_frames", "--limit", "48", "--extra", "64",
+                                    "--eval", str(n_eval), "--epochs", "1", "--threads", "1", "--no-progress",
+                                    *made_up, "--json", str(out)], "bench parser-generalisation") == 0
+        return json.loads(out.read_text())
+
     # the verb hold-out split, with made-up verbs in training
-    assert generalisation.main(["--split", "verbs", "--arch", "i2a_frames", "--limit", "48", "--extra", "64",
-                                "--eval", "16", "--epochs", "1", "--threads", "1", "--no-progress",
-                                "--pseudo-verbs", "0.3", "--json", str(out)], "bench parser-generalisation") == 0
-    res = json.loads(out.read_text())
+    res = split("verbs", 16, "--pseudo-verbs", "0.3")
     assert res["split"] == "verbs" and res["n_generalisation"] == 16 and res["n_train"] < 48 + 64
     m = res["models"]["i2a_frames"]
     assert m["unseen_verb_exact"] == m["generalisation_exact"] and m["other_exact"] is None
     # the connective hold-out split, with made-up connectives in training
-    assert generalisation.main(["--split", "connectives", "--arch", "i2a_frames", "--limit", "48", "--extra", "64",
-                                "--eval", "16", "--epochs", "1", "--threads", "1", "--no-progress",
-                                "--pseudo-connectives", "0.3", "--json", str(out)], "bench parser-generalisation") == 0
-    res = json.loads(out.read_text())
+    res = split("connectives", 16, "--pseudo-connectives", "0.3")
     assert res["split"] == "connectives" and res["pseudo_connectives"] == 0.3 and res["n_generalisation"] == 16
     m = res["models"]["i2a_frames"]
     assert m["other_exact"] == m["generalisation_exact"] and m["unseen_verb_exact"] is None
     # the selection split, with made-up chatter in training
-    assert generalisation.main(["--split", "select", "--arch", "i2a_frames", "--limit", "48", "--extra", "64",
-                                "--eval", "40", "--epochs", "1", "--threads", "1", "--no-progress",
-                                "--pseudo-wrappers", "0.3", "--json", str(out)], "bench parser-generalisation") == 0
-    res = json.loads(out.read_text())
+    res = split("select", 40, "--pseudo-wrappers", "0.3")
     assert res["split"] == "select" and res["pseudo_wrappers"] == 0.3
     assert res["n_generalisation"] == 40 and res["n_train"] == 48 + 64 and 0 < res["n_unseen_verb"] < 40

@@ -785,7 +785,6 @@ def selection(ctx: Ctx, items: list, sel: list) -> list:
 # made-up chatter around a request: what a person says besides the request itself
 MADE_UP_WRAPS = ["{X}, {T}", "{X} so {T}", "{X}. {T}", "{X}, so {T}", "{X} and {T}", "{T}, {X}", "{T} {X}",
                  "{T}. {X}"]
-MADE_UP = ("pseudo", "pseudo_conn", "mid_polite", "pseudo_wrap")  # the Ctx shares generate_extra takes
 
 
 def made_up_wrapper(ctx: Ctx, text: str) -> str:
@@ -1124,7 +1123,7 @@ def generate_extra(n: int, seed: int = 0, broad: bool = True, **made_up: float) 
     """``n`` further training rows from the development material and the broader training
     material (``FAMILIES_B`` ...; never the test split's held-out items), none equal to a
     row of the three splits. ``broad=False``: the development material alone. ``made_up``:
-    the shares of made-up material (:data:`MADE_UP`): ``pseudo``, of clauses whose verbs are
+    the shares of made-up material (fields of :class:`Ctx`): ``pseudo``, of clauses whose verbs are
     made-up words (:func:`pseudo_verb`); ``pseudo_conn``, of forward chains whose connectives
     are (:func:`made_up_connective`); ``mid_polite``, of chain clauses with politeness of
     their own (:func:`mid_polite`); ``pseudo_wrap``, of requests wrapped in made-up chatter
@@ -1138,23 +1137,30 @@ BROAD_NAMES = ({n for fams in FAMILIES_B.values() for n, *_ in fams} | {n for n,
                | {c[0] for c in CONNECTIVES_B} | {c[0] for c in CONNECT3_B} | {"polite_ger"})
 
 
+SELECTION_NAMES = frozenset(n for fams in FAMILIES_S.values() for n, *_ in fams)
+
+
 def uses_broad(row: dict) -> bool:
     """Whether a generated row was built with a broader training-only verb frame or connective."""
     return any(p in BROAD_NAMES for p in re.split(r"[|/+]", row["family"]))
 
 
+def _verb_only(row: dict, names) -> bool:
+    """Whether a row is a single template phrased with one of the families ``names``, with no connective."""
+    head = row["family"].split("/")[0]
+    return "|" not in head and "+" not in head and head in names
+
+
 def unseen_verb_only(row: dict) -> bool:
     """Whether a generalisation row's one unseen item is a verb frame: a single template
     phrased with a broader training-only family, with no connective."""
-    head = row["family"].split("/")[0]
-    return "|" not in head and "+" not in head and head in BROAD_NAMES
+    return _verb_only(row, BROAD_NAMES)
 
 
 def selection_verb_only(row: dict) -> bool:
     """Whether a selection row's one unseen item is a verb frame (a single template phrased
     with a selection family, no connective)."""
-    head = row["family"].split("/")[0]
-    return "|" not in head and "+" not in head and head.endswith("_s")
+    return _verb_only(row, SELECTION_NAMES)
 
 
 # One development family per template whose verbs no other development family uses as its
