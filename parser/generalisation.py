@@ -7,7 +7,7 @@ from training material alone (:func:`~instruct2act.parser.data.generate.generate
 each architecture trains on the train split plus N generated rows of the development
 material, and is scored on rows that each use a verb frame or connective of the broader
 training-only material, which none of its training rows contain. Same training as
-`instruct2act train parser` (Adam, early stopping on the validation loss, bf16), a fixed
+`instruct2act train parser` (Adam, early stopping on the validation loss, bf16 where the processor has it), a fixed
 seed; the trained networks are not kept. The rows whose only unseen item is one verb frame
 (a single template, no unseen connective) are scored apart: they are the benchmark's
 measure of reading an unseen verb, the test split's commonest held-out item.
@@ -103,7 +103,11 @@ def main(argv: list[str], prog: str) -> int:
     embedder = Embedder(None)
     top = args.ft_layers if "i2a_frames_ft" in args.arch else 0
     emb = embed_splits(embedder, rows, top, progress=not args.no_progress)
-    result: dict = {"split": args.split, "n_train": len(rows["train"]), "n_val": len(rows["val"]),
+    from instruct2act.parser.precision import resolve
+
+    precision = resolve("auto")
+    result: dict = {"split": args.split, "precision": precision,
+                    "n_train": len(rows["train"]), "n_val": len(rows["val"]),
                     "n_generalisation": len(held), "seed": args.seed, "epochs": args.epochs,
                     **made_up_record(args), "models": {}}
     frames, errors = {}, []
@@ -128,6 +132,7 @@ def main(argv: list[str], prog: str) -> int:
         kw = ft_config(embedder, args.ft_layers) if arch == "i2a_frames_ft" else {}
         model, hist, secs = fit(arch, emb, rows, embedder.dim, seed=args.seed, epochs=args.epochs,
                                 lr=LR.get(arch, 1e-4), progress=not args.no_progress, bucket=arch in FRAME_NETS,
+                                bf16=precision == "bf16",
                                 embedder_path=embedder.path, ft_lr=args.ft_lr, **kw)
         s = score(model, arch)
         result["models"][arch] = {"val_exact": s["val"], "generalisation_exact": s["generalisation"],

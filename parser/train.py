@@ -14,6 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
+from instruct2act.parser.precision import CHOICES as PRECISIONS
+from instruct2act.parser.precision import bf16_supported
+from instruct2act.parser.precision import resolve as resolve_precision
 from instruct2act.parser.grammar import ACTIONS, DEFAULT_TOOL, MAX_STEPS, TEMPLATES, VALUES, parse_step
 
 HERE = Path(__file__).resolve().parent
@@ -119,19 +122,23 @@ def _batches(rng: np.random.Generator, lengths: np.ndarray, batch: int, bucket: 
 
 def fit(arch: str, emb: dict, rows: dict, d: int, seed: int = 0, epochs: int = 300,
         lr: float = 1e-4, batch: int = 64, patience: int = 5, min_delta: float = 1e-6,
-        progress: bool = True, bf16: bool = True, max_minutes: float | None = None,
+        progress: bool = True, bf16: bool | None = None, max_minutes: float | None = None,
         on_improve=None, bucket: bool = False, embedder_path=None, ft_lr: float = FT_LR, **cfg_kw):
     """Train one architecture; returns (model, history, train seconds).
 
     ``bf16``: mixed precision (bf16 matrix products, fp32 weights and losses), about three
-    times faster on CPUs with AMX / AVX-512 bf16. ``bucket``: batches of similar length
+    times faster on CPUs with AMX / AVX-512 bf16; ``None`` uses it only where this processor
+    supports it (``precision.resolve("auto")``). ``bucket``: batches of similar length
     (see ``_batches``). ``i2a_frames_ft`` starts its top layers from ``embedder_path``'s
     weights and trains them at ``ft_lr``."""
     import torch
     from tqdm import tqdm
 
     from instruct2act.parser.model import ParserConfig, build, collate
+    from instruct2act.parser.precision import resolve
 
+    if bf16 is None:
+        bf16 = resolve("auto") == "bf16"
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
     model = build(ParserConfig(arch=NETWORK.get(arch, arch), d=d, **cfg_kw))
@@ -232,8 +239,10 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--embedder", default=None, help="local path or cached name (default all-MiniLM-L6-v2)")
     ap.add_argument("--out", type=Path, default=WEIGHTS)
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--precision", choices=("bf16", "fp32"), default="bf16",
-                    help="matrix-product precision during training (weights stay fp32)")
+    ap.add_argument("--precision", choices=PRECISIONS, default="auto",
+                    help="matrix-product precision during training (weights stay fp32); auto: bf16 "
+                         "where oneDNN has bf16 kernels (AVX-512 / AMX), else fp32 (default auto; "
+                         "the log records which ran)")
     ap.add_argument("--max-minutes", type=float, default=None,
                     help="stop a model's training after this many minutes (best weights kept)")
     ap.add_argument("--limit", type=int, default=None, help="first N rows of train and val (smoke runs)")
@@ -276,6 +285,10 @@ def main(argv: list[str], prog: str) -> int:
         return build_ensemble(args)
     if args.rescore is not None:
         return rescore(args)
+    precision = resolve_precision(args.precision)
+    if not args.no_progress:
+        print(f"precision: {precision} ({'requested' if args.precision != 'auto' else 'auto'}: "
+              f"{bf16_supported()[1]})")
 
     import torch
 
@@ -317,7 +330,7 @@ def main(argv: list[str], prog: str) -> int:
         model, hist, secs = fit(arch, a_emb, a_rows, embedder.dim, max_minutes=args.max_minutes,
                                 on_improve=save_partial, seed=args.seed, epochs=args.epochs,
                                 lr=lr, batch=args.batch, progress=not args.no_progress,
-                                bf16=args.precision == "bf16", bucket=arch in BUCKET,
+                                bf16=precision == "bf16", bucket=arch in BUCKET,
                                 embedder_path=embedder.path, ft_lr=args.ft_lr,
                                 **({"lex_drop": args.lex_drop} if args.lex_drop else {}),
                                 **(ft_config(embedder, args.ft_layers)
@@ -329,7 +342,7 @@ def main(argv: list[str], prog: str) -> int:
                 **({"val_nll": round(nll, 5)} if nll is not None else {}),
                 "seed": args.seed, "epochs_run": len(hist["train"]),
                 "train_s": round(secs, 1), "best_val_loss": min(hist["val"]), "lr": lr,
-                "batch": args.batch, "precision": args.precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
+                "batch": args.batch, "precision": precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
                 "bucketed": arch in BUCKET, "threads": args.threads, "arch": arch,
                 "lex_drop": args.lex_drop or 0.0,
                 **{dest: share if n_extra else 0.0 for dest, share in made_up_record(args).items()},

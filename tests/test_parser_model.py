@@ -463,3 +463,35 @@ def test_generalisation_bench_smoke(tmp_path, capsys):
     res = split("select", 40, "--pseudo-wrappers", "0.3")
     assert res["split"] == "select" and res["pseudo_wrappers"] == 0.3
     assert res["n_generalisation"] == 40 and res["n_train"] == 48 + 64 and 0 < res["n_unseen_verb"] < 40
+
+
+def test_precision_auto_never_picks_bf16_where_it_is_unsupported(monkeypatch):
+    from instruct2act.parser import precision
+
+    monkeypatch.setenv(precision.ENV_OFF, "1")
+    assert precision.bf16_supported() == (False, f"{precision.ENV_OFF} is set")
+    assert precision.resolve("auto") == "fp32" and precision.resolve("fp32") == "fp32"
+    with pytest.raises(precision.PrecisionError, match="--precision bf16: not available.*auto or fp32"):
+        precision.resolve("bf16")
+    monkeypatch.delenv(precision.ENV_OFF)
+    # what the processor says decides auto: oneDNN's own flag gates the probe
+    if not torch.ops.mkldnn._is_mkldnn_bf16_supported():
+        assert precision.resolve("auto") == "fp32"
+    ok, why = precision.bf16_supported()
+    assert precision.resolve("auto") == ("bf16" if ok else "fp32") and why
+
+
+def test_fp32_training_path_trains_on_every_processor(tmp_path, monkeypatch, capsys):
+    from instruct2act.executive import cli
+    from instruct2act.parser import precision, train
+
+    assert train.main(["--arch", "lstm", "--epochs", "2", "--limit", "48", "--out", str(tmp_path),
+                       "--no-progress", "--threads", "1", "--precision", "fp32"], "train parser") == 0
+    entry = json.loads((tmp_path / "train_log.json").read_text())["lstm"]
+    assert entry["precision"] == "fp32" and entry["epochs_run"] == 2
+    assert entry["history"]["train"][1] < entry["history"]["train"][0]      # it learns
+    monkeypatch.setenv(precision.ENV_OFF, "1")
+    code = cli.main(["train", "parser", "--arch", "lstm", "--epochs", "1", "--limit", "8", "--out",
+                     str(tmp_path), "--no-progress", "--precision", "bf16"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "--precision bf16: not available" in err
