@@ -1,12 +1,22 @@
-"""`instruct2act bench datrn`: DATRN against DMP, DMP+GA and movement_primitives' DMP.
+"""`instruct2act bench datrn`: DATRN (the project's task-frame form and the paper's
+equation as written) against DMP, DMP+GA and movement_primitives' DMP.
 
 On the 30 LASA handwriting shapes and the project's discrete robot demonstrations
-(``primitives/demos``, reported in mm under ``robot_demos``), per shape:
-the reproduction's position MSE (per axis too), the fit time, and the endpoint error of a
-rollout to a goal shifted by 20 % of the start-goal distance, perpendicular to the
-start-goal line. Every method gets 50 weights per dimension (DATRN: its two networks
-together; DMP+GA: at most 50) and runs in this process on the same data. The peer is
-configured from each demonstration: execution time = its duration, dt = its mean step.
+(``primitives/demos``, reported in mm under ``robot_demos``), per shape and method:
+
+- aligned MSE: the reproduction's position MSE against the demonstration after the best
+  time shift of at most ``ALIGN`` samples, searched the same way for every method over the
+  same core samples, so no method's time-labelling convention (movement_primitives returns
+  its positions one sample ahead of its time vector) decides the ranking; per axis too;
+- path error: the mean distance from the reproduced points to the demonstrated path
+  (a polyline), which ignores timing altogether;
+- endpoint error of the reproduction, and of a rollout to a goal shifted by 20 % of the
+  start-goal distance, perpendicular to the start-goal line;
+- the fit time (best of three).
+
+Every method gets 50 weights per dimension (DATRN: its two networks together; DMP+GA: at
+most 50) and runs in this process on the same data. The peer is configured from each
+demonstration: execution time = its duration, dt = its mean step.
 """
 from __future__ import annotations
 
@@ -23,9 +33,13 @@ from .datrn import DATRN
 from .dmp import DMP
 from .dmp_ga import DMPGA
 
-METHODS = ("datrn", "dmp", "dmp_ga", "movement_primitives_dmp")
+METHODS = ("datrn", "datrn_paper", "dmp", "dmp_ga", "movement_primitives_dmp")
 N_WEIGHTS = 50
 GOAL_SHIFT = 0.2
+ALIGN = 3          # samples: the time shift searched for every method's best alignment
+HOW = (f"aligned MSE: position MSE after the best time shift of at most {ALIGN} samples (same search, "
+       "same samples for every method); path error: mean distance from the reproduced points to the "
+       "demonstrated path; end error: distance between the reproduction's and the demonstration's last point")
 
 
 class BenchError(ValueError):
@@ -34,8 +48,12 @@ class BenchError(ValueError):
 
 @dataclass
 class Result:
-    mse: float
+    mse: float                # after the best alignment (see ``aligned_mse``)
     mse_axis: list[float]
+    shift: int                # the best shift, in samples (positive: the reproduction runs late)
+    mse_unaligned: float
+    path_err: float
+    endpoint_err: float
     fit_s: float
     shifted_err: float        # fraction of the shifted task's start-goal distance
     shifted_err_abs: float    # in the data's units
@@ -45,6 +63,31 @@ class Result:
 
 def _interp(t_src: np.ndarray, y_src: np.ndarray, t: np.ndarray) -> np.ndarray:
     return np.column_stack([np.interp(t, t_src, y_src[:, j]) for j in range(y_src.shape[1])])
+
+
+def aligned_mse(y_hat: np.ndarray, y: np.ndarray, max_shift: int = ALIGN) -> tuple[float, np.ndarray, int]:
+    """(MSE, per-axis MSE, shift) of ``y_hat`` against ``y`` at the shift in -max_shift..max_shift
+    samples that fits best; every shift is scored on the same core samples of ``y``."""
+    n = len(y)
+    core = y[max_shift:n - max_shift]
+    best = (np.inf, None, 0)
+    for s in range(-max_shift, max_shift + 1):
+        err = ((y_hat[max_shift + s:n - max_shift + s] - core) ** 2).mean(0)
+        if err.mean() < best[0]:
+            best = (float(err.mean()), err, s)
+    return best
+
+
+def path_error(y_hat: np.ndarray, y: np.ndarray, chunk: int = 256) -> float:
+    """Mean distance from the points of ``y_hat`` to the polyline through ``y``."""
+    a, ab = y[:-1], np.diff(y, axis=0)
+    ab2 = np.maximum((ab * ab).sum(1), 1e-18)
+    out = []
+    for i in range(0, len(y_hat), chunk):
+        p = y_hat[i:i + chunk, None, :]
+        t = np.clip(((p - a) * ab).sum(-1) / ab2, 0.0, 1.0)
+        out.append(np.linalg.norm(p - (a + t[..., None] * ab), axis=-1).min(1))
+    return float(np.concatenate(out).mean())
 
 
 def shifted_goal(y: np.ndarray, fraction: float = GOAL_SHIFT) -> np.ndarray:
@@ -80,6 +123,7 @@ class _Peer:
 def _builders(ga_population: int, ga_generations: int, seed: int) -> dict[str, Callable[[], object]]:
     return {
         "datrn": lambda: DATRN(n_centres=N_WEIGHTS),
+        "datrn_paper": lambda: DATRN(n_centres=N_WEIGHTS, task_frame=False),
         "dmp": lambda: DMP(n_basis=N_WEIGHTS),
         "dmp_ga": lambda: DMPGA(population=ga_population, generations=ga_generations,
                                 max_basis=N_WEIGHTS, seed=seed),
@@ -97,11 +141,12 @@ def evaluate(method: str, build: Callable[[], object], t: np.ndarray, y: np.ndar
         model.fit(t, y)
         fit_s = min(fit_s, time.perf_counter() - t0)
     _, y_fit = model.rollout(y[0], y[-1])
-    err = (y_fit - y) ** 2
+    mse, axis, shift = aligned_mse(y_fit, y)
     g2 = shifted_goal(y)
     _, y_shift = model.rollout(y[0], g2)
     abs_err = float(np.linalg.norm(y_shift[-1] - g2))
-    return Result(float(err.mean()), err.mean(0).tolist(), float(fit_s),
+    return Result(mse, axis.tolist(), shift, float(((y_fit - y) ** 2).mean()), path_error(y_fit, y),
+                  float(np.linalg.norm(y_fit[-1] - y[-1])), float(fit_s),
                   abs_err / float(np.linalg.norm(y[0] - g2)), abs_err, y_fit, y_shift)
 
 
@@ -115,6 +160,10 @@ def _evaluate_all(items, methods, builders, bar) -> tuple[list[dict], dict]:
             r = evaluate(m, builders[m], t, y)
             row[f"{m}_mse"] = r.mse
             row[f"{m}_mse_axis"] = r.mse_axis
+            row[f"{m}_shift"] = r.shift
+            row[f"{m}_mse_unaligned"] = r.mse_unaligned
+            row[f"{m}_path_err"] = r.path_err
+            row[f"{m}_endpoint_err"] = r.endpoint_err
             row[f"{m}_fit_s"] = r.fit_s
             row[f"{m}_shifted_goal_endpoint_err"] = r.shifted_err
             row[f"{m}_shifted_goal_endpoint_err_abs"] = r.shifted_err_abs
@@ -155,48 +204,65 @@ def run(shapes: list[str], methods: tuple[str, ...] = METHODS, ga_population: in
 def summarise(rows: list[dict], methods: tuple[str, ...], dataset: str = "lasa") -> dict:
     summary = {}
     for m in methods:
-        mse = np.array([r[f"{m}_mse"] for r in rows])
-        fit = np.array([r[f"{m}_fit_s"] for r in rows])
-        err = np.array([r[f"{m}_shifted_goal_endpoint_err"] for r in rows])
+        col = {k: np.array([r[f"{m}_{k}"] for r in rows], dtype=float)
+               for k in ("mse", "mse_unaligned", "path_err", "endpoint_err", "fit_s", "shifted_goal_endpoint_err")}
         axis = np.array([r[f"{m}_mse_axis"] for r in rows])
-        summary[m] = {"mse_median": float(np.median(mse)), "mse_mean": float(mse.mean()),
-                      "fit_s_median": float(np.median(fit)),
-                      "shifted_goal_endpoint_err_median": float(np.median(err)),
-                      "shifted_goal_endpoint_err_max": float(err.max()),
+        shifts = [int(r[f"{m}_shift"]) for r in rows]
+        summary[m] = {"mse_median": float(np.median(col["mse"])), "mse_mean": float(col["mse"].mean()),
+                      "mse_unaligned_median": float(np.median(col["mse_unaligned"])),
+                      "path_err_median": float(np.median(col["path_err"])),
+                      "path_err_mean": float(col["path_err"].mean()),
+                      "endpoint_err_median": float(np.median(col["endpoint_err"])),
+                      "fit_s_median": float(np.median(col["fit_s"])),
+                      "shifted_goal_endpoint_err_median": float(np.median(col["shifted_goal_endpoint_err"])),
+                      "shifted_goal_endpoint_err_max": float(col["shifted_goal_endpoint_err"].max()),
+                      "shift_counts": {str(k): shifts.count(k) for k in sorted(set(shifts))},
                       "mse_axis_mean": axis.mean(0).tolist(), "mse_axis_median": np.median(axis, 0).tolist(),
                       "mse_axis_q25": np.percentile(axis, 25, axis=0).tolist(),
                       "mse_axis_q75": np.percentile(axis, 75, axis=0).tolist()}
-    report = {"dataset": dataset, "units": {"mse": "mm^2", "fit_s": "s",
+    report = {"dataset": dataset, "units": {"mse": "mm^2", "path_err": "mm", "endpoint_err": "mm", "fit_s": "s",
                                            "shifted_goal_endpoint_err": "fraction of start-goal distance"},
+              "metrics": HOW, "align_max_shift": ALIGN,
               "goal_shift": GOAL_SHIFT, "weights_per_dim": N_WEIGHTS, "methods": summary, "shapes": rows}
     for m in methods:
         if m != "datrn" and "datrn" in methods:
             report[f"datrn_beats_{m}"] = int(sum(r["datrn_mse"] < r[f"{m}_mse"] for r in rows))
+            report[f"datrn_beats_{m}_path"] = int(sum(r["datrn_path_err"] < r[f"{m}_path_err"] for r in rows))
     return report
 
 
 def table(report: dict, title: str = "LASA") -> str:
-    """A readable terminal table: per-shape MSE, then the per-method summary."""
+    """A readable terminal table: per-shape aligned MSE and path error, then the per-method summary."""
     methods = list(report["methods"])
     w = max(len(m) for m in methods) + 2
-    lines = [f"{title}: position MSE per shape (mm^2)", "shape".ljust(18) + "".join(m.rjust(w) for m in methods)]
+    head = "shape".ljust(18) + "".join(m.rjust(w) for m in methods)
+    lines = [f"{title}: aligned position MSE per shape (mm^2) | path error (mm)", head]
     for r in report["shapes"]:
-        lines.append(r["name"].ljust(18) + "".join(f"{r[m + '_mse']:{w}.5f}" for m in methods))
-    lines += ["", "method".ljust(w + 2) + "mse median".rjust(12) + "mse mean".rjust(12) + "fit median".rjust(13)
-              + "shifted-goal end err, % of distance (median / max)".rjust(52)]
+        lines.append(r["name"].ljust(18) + "".join(f"{r[m + '_mse']:{w}.2e}" for m in methods))
+        lines.append("".ljust(18) + "".join(f"{r[m + '_path_err']:{w}.4f}" for m in methods))
+    lines += ["", "method".ljust(w + 2) + "aligned mse median / mean".rjust(26) + "path err med".rjust(14)
+              + "end err med".rjust(13) + "fit median".rjust(13)
+              + "shifted-goal end err, % (median / max)".rjust(40)]
     for m, s in report["methods"].items():
-        lines.append(m.ljust(w + 2) + f"{s['mse_median']:12.5f}{s['mse_mean']:12.5f}"
+        lines.append(m.ljust(w + 2) + f"{s['mse_median']:15.2e} / {s['mse_mean']:.2e}"
+                     + f"{s['path_err_median']:11.4f} mm{s['endpoint_err_median']:10.4f} mm"
                      + f"{s['fit_s_median'] * 1e3:10.2f} ms"
-                     + f"{100 * s['shifted_goal_endpoint_err_median']:38.3f} / {100 * s['shifted_goal_endpoint_err_max']:.3f}")
+                     + f"{100 * s['shifted_goal_endpoint_err_median']:26.3f} / {100 * s['shifted_goal_endpoint_err_max']:.3f}")
+    n = len(report["shapes"])
     for k, v in report.items():
-        if k.startswith("datrn_beats_"):
-            lines.append(f"DATRN MSE below {k[len('datrn_beats_'):]} on {v} of {len(report['shapes'])} shapes")
+        if k.startswith("datrn_beats_") and not k.endswith("_path"):
+            other = k[len("datrn_beats_"):]
+            lines.append(f"DATRN aligned MSE below {other} on {v} of {n} shapes; "
+                         f"path error below on {report[k + '_path']} of {n}")
+    lines.append("best shifts (samples, count): " + "; ".join(
+        f"{m} " + ", ".join(f"{s}: {c}" for s, c in report["methods"][m]["shift_counts"].items()) for m in methods))
+    lines.append(report["metrics"])
     if "robot_demos" in report:
         lines += ["", table(report["robot_demos"], "robot demonstrations (in mm)")]
     return "\n".join(lines)
 
 
-COLOURS = ("tab:red", "tab:blue", "tab:green", "tab:purple")
+COLOURS = ("tab:red", "tab:orange", "tab:blue", "tab:green", "tab:purple")
 
 
 def _overlays(plt, report: dict, curves: dict, path: Path, three_d: bool = False) -> Path:

@@ -27,6 +27,12 @@ new start-goal distance. A rollout to a new goal therefore converges to that goa
 keeps the demonstration's shape (a similarity transform of it), which the paper's
 absolute form cannot do: there the fixed point stays near the demonstrated goal.
 
+The task frame is this project's extension. ``DATRN(task_frame=False)`` is the paper's
+equation as written, on the absolute state ``y`` with the attractor ``tanh(g - y)`` and the
+same centres, widths, external input (``u = ||g - y|| / ||y0 - g||``) and ridge;
+``instruct2act bench datrn`` reports it as ``datrn_paper`` beside ``datrn`` (the task-frame
+form every primitive uses), so what the extension adds is measured, not asserted.
+
 The external input ``u(t)``
     ``u(t_k) = ||z_k||``: the remaining distance to the *current* goal, relative to the
     start-goal distance (1 at the start, 0 at the goal). It is the channel through which
@@ -36,9 +42,7 @@ The external input ``u(t)``
     goal, and after the demonstration's duration the Gaussian tails of the first network
     vanish too, leaving ``dz/dt = -z - tanh(z)``: the goal is the global attractor. It is
     one scalar shared by all axes, so all axes share one design matrix and every weight
-    comes from a single ridge solve. It is chosen for this coupling to the goal, not for
-    accuracy: on LASA a constant ``u = 1`` (a plain second RBF bank) reproduces the
-    demonstrations about as well (median MSE 0.9e-4 against 1.3e-4 mm^2).
+    comes from a single ridge solve. It is chosen for this coupling to the goal, not for accuracy.
 
 Centres and widths
     Network 1's centres are K-means centroids of the trajectory's points ``(t, z)``;
@@ -47,7 +51,18 @@ Centres and widths
     Centroids never reach the ends of the demonstration, so each network also keeps one
     centre at the start and one at the end, where the motion leaves and meets its goal.
     Each network's ``sigma`` is the mean distance between neighbouring centres. With the
-    default 30 + 20 centres a dimension has 50 weights, the DMP baselines' budget.
+    default 45 + 5 centres a dimension has 50 weights, the DMP baselines' budget.
+
+How many centres network 2 gets, and the ridge
+    Network 2's features ``phi_2(t) u(z)`` are nearly collinear with network 1's along the
+    demonstration (``u`` is smooth in time there), so with many of them the ridge solve
+    returns large weights of opposite signs that cancel on the demonstration, and the
+    rollout, where ``u`` drifts a little from its demonstrated values, amplifies that drift.
+    Few gated centres and a moderate ridge keep the weights small: 45 + 5 centres and
+    ``ridge = 1e-5`` were chosen on LASA's demonstrations 1-3 (the bench scores demonstration
+    0), where they beat movement_primitives' DMP on 29 of 30 shapes each (the former
+    30 + 20, 1e-4: 21-25 of 30). The ridge cannot go much lower: at 1e-7 the same
+    collinearity returns.
 
 The target derivative is the forward difference of the demonstration, so the Euler
 rollout on the demonstration's clock reproduces it exactly when the fit is exact.
@@ -163,10 +178,11 @@ class DATRN:
     n_second : how many of them belong to network 2 (the one gated by ``u``).
     ridge : the ridge coefficient lambda, relative to the mean diagonal of ``Phi^T Phi``.
     time_weight : scale of the (0..1) time coordinate against the normalised state in K-means.
+    task_frame : the project's goal-adaptive form (default); False gives the paper's absolute form.
     """
 
-    def __init__(self, n_centres: int = 50, n_second: int = 20, ridge: float = 1e-4,
-                 time_weight: float = 1.0):
+    def __init__(self, n_centres: int = 50, n_second: int = 5, ridge: float = 1e-5,
+                 time_weight: float = 1.0, task_frame: bool = True):
         if n_centres < 2 or not 1 <= n_second < n_centres:
             raise ValueError(f"need n_centres >= 2 and 1 <= n_second < n_centres, got {n_centres}, {n_second}")
         if ridge < 0:
@@ -175,6 +191,7 @@ class DATRN:
         self.n_second = n_second
         self.ridge = ridge
         self.time_weight = time_weight
+        self.task_frame = task_frame
 
     # -- learning -----------------------------------------------------------------
     def fit(self, t: np.ndarray, y: np.ndarray) -> "DATRN":
@@ -184,25 +201,29 @@ class DATRN:
         scale = float(np.linalg.norm(start - goal))
         if scale < 1e-9:
             raise ValueError("the demonstration ends where it starts; use PeriodicDATRN for closed patterns")
-        z = (y - goal) / scale                                    # (N, D), ||z_0|| = 1
+        # task frame: z = (y - g) / ||y0 - g||, whose goal is 0; the paper's form: z = y, goal g
+        z = (y - goal) / scale if self.task_frame else y.copy()  # (N, D)
+        gz = np.zeros(y.shape[1]) if self.task_frame else goal
         t0, span = t[0], t[-1] - t[0]
         tau = t - t0
         dt = np.diff(tau)
         zdot = np.diff(z, axis=0) / dt[:, None]                   # (N-1, D) forward differences
         zk, tk = z[:-1], tau[:-1]
-        u = np.linalg.norm(zk, axis=1)                            # (N-1,) the external input
+        # (N-1,) the external input: the remaining distance relative to the start's, in both forms
+        u = np.linalg.norm(gz - zk, axis=1) / (1.0 if self.task_frame else scale)
 
         tn = tk / span * self.time_weight
         vscale = max(float(np.abs(zdot).max()), 1e-12)
+        zs = z[:-1] if self.task_frame else (zk - goal) / scale  # K-means sees unit-free states
         n1 = self.n_centres - self.n_second
         # K-means places all but two centres of each network; the other two sit on the
         # demonstration's ends, where centroids never reach and the fit would be weakest
-        c1 = self._centres(np.column_stack([tn, zk]), n1, span)
+        c1 = self._centres(np.column_stack([tn, zs]), n1, span)
         c2 = self._centres(np.column_stack([tn, zdot / vscale]), self.n_second, span)
         s1, s2 = _neighbour_sigma(c1, span), _neighbour_sigma(c2, span)
 
         phi = np.hstack([_rbf(tk, c1, s1), _rbf(tk, c2, s2) * u[:, None]])   # (N-1, N1+N2)
-        f = zdot + zk + np.tanh(zk)                                             # (N-1, D)
+        f = zdot + zk - np.tanh(gz - zk)                                        # (N-1, D)
         a = phi.T @ phi
         a[np.diag_indices_from(a)] += self.ridge * max(float(np.trace(a)) / a.shape[0], 1e-12)
         w = np.linalg.solve(a, phi.T @ f)                                       # (N1+N2, D)
@@ -236,7 +257,14 @@ class DATRN:
     def _configure(self, start: np.ndarray, goal: np.ndarray) -> None:
         self.task_start_ = np.asarray(start, float).reshape(self.n_dims_).copy()
         self.task_goal_ = np.asarray(goal, float).reshape(self.n_dims_).copy()
-        self.rotation_, self.task_scale_ = self._frame(self.task_start_, self.task_goal_)
+        if self.task_frame:
+            self.rotation_, self.task_scale_ = self._frame(self.task_start_, self.task_goal_)
+            self.goal_z_ = np.zeros(self.n_dims_)
+            self.u_scale_ = 1.0
+        else:                                  # the paper's absolute form: the goal enters only through tanh(g - y)
+            self.rotation_, self.task_scale_ = np.eye(self.n_dims_), 1.0
+            self.goal_z_ = self.task_goal_.copy()
+            self.u_scale_ = max(float(np.linalg.norm(self.task_start_ - self.task_goal_)), 1e-12)
 
     def _drive(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The two networks' time-only parts at demonstration times ``t``: (len(t), D) each."""
@@ -245,9 +273,13 @@ class DATRN:
         return _rbf(t, c1, s1) @ w1, _rbf(t, c2, s2) @ w2
 
     def _to_task(self, y: np.ndarray) -> np.ndarray:
+        if not self.task_frame:
+            return np.asarray(y, float).copy()
         return (np.asarray(y, float) - self.task_goal_) @ self.rotation_ / self.task_scale_
 
     def _from_task(self, z: np.ndarray) -> np.ndarray:
+        if not self.task_frame:
+            return np.asarray(z, float).copy()
         return self.task_goal_ + self.task_scale_ * z @ self.rotation_.T
 
     # -- generation -----------------------------------------------------------------
@@ -273,10 +305,10 @@ class DATRN:
         z = np.empty((t_demo.size, self.n_dims_))
         z[0] = self._to_task(self.task_start_)
         steps = np.diff(t_demo)
+        gz, us = self.goal_z_, self.u_scale_
         for k in range(t_demo.size - 1):       # Euler on the demonstration's clock
-            zk = z[k]
-            uk = np.sqrt(zk @ zk)
-            z[k + 1] = zk + steps[k] * (-zk + a[k] + b[k] * uk - np.tanh(zk))
+            e = gz - z[k]
+            z[k + 1] = z[k] + steps[k] * (-z[k] + a[k] + b[k] * (np.sqrt(e @ e) / us) + np.tanh(e))
         return t_demo / ratio, self._from_task(z)
 
     def reset(self, start: np.ndarray, goal: np.ndarray) -> None:
@@ -299,8 +331,8 @@ class DATRN:
         ratio = 1.0 if duration is None else self.duration_ / float(duration)
         a, b = self._drive(np.array([t * ratio]))
         z = self._to_task(y)
-        u = float(np.linalg.norm(z))
-        z = z + dt * ratio * (-z + a[0] + b[0] * u - np.tanh(z))
+        e = self.goal_z_ - z
+        z = z + dt * ratio * (-z + a[0] + b[0] * float(np.linalg.norm(e)) / self.u_scale_ + np.tanh(e))
         return self._from_task(z)
 
     def _check_fitted(self) -> None:

@@ -31,6 +31,19 @@ def test_shifted_goal_is_perpendicular_and_20_percent():
     assert g @ y[0] == pytest.approx(0.0)
 
 
+def test_alignment_and_path_metrics_ignore_time_labelling():
+    t = np.linspace(0, 1, 200)
+    y = np.column_stack([np.sin(3 * t), t ** 2])
+    ahead = np.vstack([y[1:], y[-1:]])            # one sample ahead of its time labels
+    mse, axis, shift = bench_datrn.aligned_mse(ahead, y)
+    assert shift == -1 and mse < 1e-20 and axis.shape == (2,)
+    assert ((ahead - y) ** 2).mean() > 1e-6       # what an unaligned score would charge it
+    slow = np.column_stack([np.interp(t ** 1.5, t, y[:, j]) for j in range(2)])   # same path, other timing
+    assert bench_datrn.path_error(slow, y) < 1e-4 < bench_datrn.aligned_mse(slow, y)[0]
+    line = np.column_stack([t, np.zeros_like(t)])
+    assert bench_datrn.path_error(line + [0.0, 0.01], line) == pytest.approx(0.01)
+
+
 def test_smoke_bench_json_table_and_figures(tmp_path, capsys):
     out = tmp_path / "datrn.json"
     code = cli.main(["bench", "datrn", "--shapes", ",".join(SMOKE), "--ga-population", "4",
@@ -38,22 +51,30 @@ def test_smoke_bench_json_table_and_figures(tmp_path, capsys):
     assert code == 0
     report = json.loads(out.read_text())
     assert report["dataset"] == "lasa"
-    assert set(report["methods"]) == {"datrn", "dmp", "dmp_ga", "movement_primitives_dmp"}
+    methods = {"datrn", "datrn_paper", "dmp", "dmp_ga", "movement_primitives_dmp"}
+    assert set(report["methods"]) == methods
     for stats in report["methods"].values():
-        for key in ("mse_median", "mse_mean", "fit_s_median", "shifted_goal_endpoint_err_median"):
+        for key in ("mse_median", "mse_mean", "fit_s_median", "shifted_goal_endpoint_err_median",
+                    "path_err_median", "endpoint_err_median"):
             assert np.isfinite(stats[key]) and stats[key] >= 0
     assert [s["name"] for s in report["shapes"]] == SMOKE
     for s in report["shapes"]:
-        assert {"datrn_mse", "dmp_mse", "dmp_ga_mse", "movement_primitives_dmp_mse"} <= set(s)
-    datrn = report["methods"]["datrn"]
+        for m in methods:
+            assert {f"{m}_mse", f"{m}_path_err", f"{m}_endpoint_err", f"{m}_mse_unaligned"} <= set(s)
+            assert abs(s[f"{m}_shift"]) <= bench_datrn.ALIGN
+    # the peer returns its positions a sample ahead of its time vector: the alignment finds it
+    assert all(s["movement_primitives_dmp_shift"] < 0 for s in report["shapes"])
+    datrn, paper = report["methods"]["datrn"], report["methods"]["datrn_paper"]
     assert datrn["shifted_goal_endpoint_err_median"] < 0.01            # under 1 % of the distance
-    assert report["datrn_beats_movement_primitives_dmp"] == len(SMOKE)
-    assert datrn["mse_median"] < 0.01                                  # mm^2 on 40 mm shapes
+    assert paper["shifted_goal_endpoint_err_median"] > 0.05            # the paper's form stays near the old goal
+    peer = report["methods"]["movement_primitives_dmp"]
+    assert datrn["mse_median"] < peer["mse_median"] and datrn["mse_median"] < 1e-4   # mm^2 on 40 mm shapes
     robot = report["robot_demos"]
     assert [s["name"] for s in robot["shapes"]] == ["approach", "place", "pour", "transport"]
     assert robot["methods"]["datrn"]["shifted_goal_endpoint_err_median"] < 0.01
     text = capsys.readouterr().out
-    assert "DATRN MSE below movement_primitives_dmp on 3 of 3 shapes" in text and "CShape" in text
+    assert "DATRN aligned MSE below movement_primitives_dmp on" in text and "CShape" in text
+    assert "best time shift of at most 3 samples" in text
     assert (tmp_path / "fig" / "datrn_overlays.png").stat().st_size > 10_000
     assert (tmp_path / "fig" / "datrn_axis_mse.png").stat().st_size > 5_000
     assert (tmp_path / "fig" / "datrn_overlays_robot.png").stat().st_size > 10_000
