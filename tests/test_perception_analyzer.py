@@ -1,7 +1,9 @@
 """The environment analyzer: locate, instance choice, not-found, scan, re-localisation.
 
-Geometry is tested with the segmentation ORACLE as detector, so these tests
-measure the analyzer itself, not the network.
+locate, relocalise and scan run twice: with the shipped YOLO weights (what the robot
+uses) and with the segmentation ORACLE (``OracleDetector``, exact boxes), which measures
+the analyzer's geometry alone. The geometry-only cases (surface point, instance choice,
+the self filter) use the oracle and say so.
 """
 import numpy as np
 import pytest
@@ -19,6 +21,19 @@ def rw():
     w.close()
 
 
+@pytest.fixture(scope="module")
+def yolo():
+    from instruct2act.perception.detector import YoloDetector
+    return YoloDetector()
+
+
+DETECTORS = ["yolo", "oracle"]   # both are held to the same centimetre
+
+
+def _detector(kind, world, yolo):
+    return yolo if kind == "yolo" else OracleDetector(world.name_of)
+
+
 def _stage(w, placements, eye, target):
     """Only the named objects on the table at (x, y, yaw); the camera at ``eye`` looking at ``target``."""
     import pybullet as p
@@ -33,10 +48,11 @@ def _stage(w, placements, eye, target):
     return {n: ds.object_centre(w, n) for n in placements}
 
 
+@pytest.mark.parametrize("kind", DETECTORS)
 @pytest.mark.parametrize("name", ["can", "apple", "mug", "glass", "bowl", "sponge"])
-def test_locate_finds_the_centre_within_a_centimetre(rw, name):
+def test_locate_finds_the_centre_within_a_centimetre(rw, yolo, kind, name):
     truth = _stage(rw, {name: (0.52, 0.06, 0.4)}, eye=[0.38, 0.02, 0.40], target=[0.52, 0.06, 0.0])[name]
-    a = an.EnvironmentAnalyzer(rw.camera.capture, OracleDetector(rw.name_of))
+    a = an.EnvironmentAnalyzer(rw.camera.capture, _detector(kind, rw, yolo))
     hit = a.locate(name)
     assert hit.found and hit.name == name
     assert np.linalg.norm(hit.position - truth) < 0.01
@@ -49,7 +65,7 @@ def test_locate_finds_the_centre_within_a_centimetre(rw, name):
         assert np.linalg.norm(hit.surface - cam) > np.linalg.norm(truth - cam)
 
 
-def test_surface_point_is_the_back_projected_box_centre(rw):
+def test_surface_point_is_the_back_projected_box_centre_oracle(rw):
     _stage(rw, {"box": (0.5, 0.0, 0.0)}, eye=[0.5, 0.0, 0.45], target=[0.5, 0.0, 0.0])
     f = rw.camera.capture()
     a = an.EnvironmentAnalyzer(lambda: f, OracleDetector(rw.name_of), centre_offsets={})
@@ -59,9 +75,10 @@ def test_surface_point_is_the_back_projected_box_centre(rw):
                                                       f.T_base_cam), atol=1e-9)
 
 
-def test_absent_object_is_not_found_never_guessed(rw):
+@pytest.mark.parametrize("kind", DETECTORS)
+def test_absent_object_is_not_found_never_guessed(rw, yolo, kind):
     _stage(rw, {"can": (0.5, 0.0, 0.0)}, eye=[0.4, 0.0, 0.4], target=[0.5, 0.0, 0.0])
-    res = an.EnvironmentAnalyzer(rw.camera.capture, OracleDetector(rw.name_of)).locate("bottle")
+    res = an.EnvironmentAnalyzer(rw.camera.capture, _detector(kind, rw, yolo)).locate("bottle")
     assert not res.found and res.reason == "bottle not found in the wrist camera view"
     assert not hasattr(res, "position")
 
@@ -77,7 +94,7 @@ class _Fixed:
         return self.dets
 
 
-def test_instances_most_confident_or_nearest_to_the_hint(rw):
+def test_instances_most_confident_or_nearest_to_the_hint_oracle(rw):
     truth = _stage(rw, {"can": (0.45, -0.1, 0.0), "apple": (0.5, 0.12, 0.0)},
                    eye=[0.35, 0.0, 0.45], target=[0.5, 0.0, 0.0])
     f = rw.camera.capture()
@@ -93,9 +110,10 @@ def test_instances_most_confident_or_nearest_to_the_hint(rw):
     assert not an.EnvironmentAnalyzer(lambda: f, _Fixed(dets), conf=0.95).locate("can").found
 
 
-def test_relocalise_follows_small_moves_and_ignores_jumps(rw):
+@pytest.mark.parametrize("kind", DETECTORS)
+def test_relocalise_follows_small_moves_and_ignores_jumps(rw, yolo, kind):
     truth = _stage(rw, {"can": (0.5, 0.0, 0.0)}, eye=[0.4, 0.0, 0.4], target=[0.5, 0.0, 0.0])["can"]
-    a = an.EnvironmentAnalyzer(rw.camera.capture, OracleDetector(rw.name_of))
+    a = an.EnvironmentAnalyzer(rw.camera.capture, _detector(kind, rw, yolo))
     first = a.locate("can")
     stale = an.Located("can", first.position + [0.03, 0, 0], first.surface, 1.0, first.box, first.depth,
                        first.T_base_cam)
@@ -127,13 +145,14 @@ def test_joint_move_is_smooth_and_ends_at_the_goal():
     assert np.abs(np.diff(v, axis=0) * 240).max() <= 2.0 + 1e-3  # acceleration bound
 
 
-def test_scan_in_the_world_finds_an_object_out_of_view_and_reports_a_missing_one():
+@pytest.mark.parametrize("kind", DETECTORS)
+def test_scan_in_the_world_finds_an_object_out_of_view_and_reports_a_missing_one(yolo, kind):
     from instruct2act.worlds.robot import HOME
     from instruct2act.worlds.world import World
 
     with World(scene="tabletop", seed=0) as w:
         w.robot.reset(HOME)  # home looks over the table at the horizon: nothing in view
-        a = an.EnvironmentAnalyzer(w.camera.capture, OracleDetector(w.name_of))
+        a = an.EnvironmentAnalyzer(w.camera.capture, _detector(kind, w, yolo))
         assert not a.locate("sponge").found
         hit = a.scan(w, "sponge")
         assert hit.found
@@ -173,7 +192,7 @@ def test_self_filter_covers_the_gripper_from_kinematics_alone(rw, opening):
     assert not sf.mask(f).any()                    # no joint angles, nothing claimed
 
 
-def test_object_under_the_gripper_is_flagged_partial_and_its_pixels_kept_apart(rw):
+def test_object_under_the_gripper_is_flagged_partial_and_its_pixels_kept_apart_oracle(rw):
     from instruct2act.perception.selfmask import SelfFilter
 
     sf = SelfFilter(rw.robot.kin)
@@ -185,7 +204,7 @@ def test_object_under_the_gripper_is_flagged_partial_and_its_pixels_kept_apart(r
     assert not an.EnvironmentAnalyzer(rw.camera.capture, OracleDetector(rw.name_of)).locate("box").partial
 
 
-def test_scan_looks_again_at_a_partly_seen_object_in_the_world():
+def test_scan_looks_again_at_a_partly_seen_object_in_the_world_oracle():
     from instruct2act.perception.selfmask import SelfFilter
     from instruct2act.worlds.objects import CATALOGUE
     from instruct2act.worlds.world import World
