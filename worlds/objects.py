@@ -40,6 +40,32 @@ class Inner:
 
 
 @dataclass(frozen=True)
+class Grasp:
+    """How the parallel gripper takes an object (read by :mod:`.grasping`).
+
+    ``style``: ``"top"`` (tool straight down) or ``"side"`` (tool horizontal, at ``height``
+    on the body, the pads on two of its ``faces`` flat wall faces). ``height``: of the pads'
+    centre above the object's bottom (``None``: 0.6 of its height). ``closing``: the direction
+    the pads close along: ``"tangent"`` (across the robot's line of sight to the object:
+    needs no yaw, for round things) or ``"object_x"`` / ``"object_y"`` (an axis of the object's
+    own frame: needs its yaw). ``point``: for long things, the grasp point in the object
+    frame instead of its centre line. ``absolute``: ``height`` is above the table, not the
+    object (a low sponge is taken just above the table whatever its estimate).
+    """
+
+    style: str = "top"
+    height: float | None = None
+    closing: str = "tangent"
+    faces: int = 0
+    point: tuple[float, float, float] | None = None
+    absolute: bool = False
+
+    @property
+    def needs_yaw(self) -> bool:
+        return self.closing != "tangent" or self.style == "side"
+
+
+@dataclass(frozen=True)
 class ObjectModel:
     name: str
     parts: tuple[Part, ...]
@@ -52,6 +78,7 @@ class ObjectModel:
     tip: tuple[float, float, float] | None = None     # tools: the end that stirs
     support: tuple[float, float] | None = None        # destinations: half extents of the surface things rest on
     extra: dict = field(default_factory=dict)
+    grasp: Grasp = field(default_factory=Grasp)
 
 
 def _ring(r_in: float, t: float, h: float, z0: float, n: int) -> list[Part]:
@@ -110,14 +137,15 @@ def _bottle() -> ObjectModel:
     return ObjectModel("bottle", tuple(parts), mass=0.06, friction=1.0, colour=(0.15, 0.45, 0.95, 1),
                        height=top, com=(0, 0, 0.07),
                        inner=Inner("cylinder", (b["r_in"], b["r_in"]), b["bottom"], top),
-                       extra={"mouth": (0.0, 0.0, top), "neck_radius": b["neck_r_in"], "radius": r_out})
+                       extra={"mouth": (0.0, 0.0, top), "neck_radius": b["neck_r_in"], "radius": r_out},
+                       grasp=Grasp("side", height=0.10, faces=12))
 
 
 def _glass() -> ObjectModel:
     parts = _disc(0.035, 0.006) + _ring(0.031, 0.004, 0.094, 0.006, 14)
     return ObjectModel("glass", tuple(parts), mass=0.22, friction=0.4, colour=(0.65, 0.92, 0.95, 1),
                        height=0.10, com=(0, 0, 0.035), inner=Inner("cylinder", (0.031, 0.031), 0.006, 0.10),
-                       extra={"radius": 0.035})
+                       extra={"radius": 0.035}, grasp=Grasp(height=0.07))
 
 
 def _mug() -> ObjectModel:
@@ -128,7 +156,7 @@ def _mug() -> ObjectModel:
               ("box", (0.005, 0.006, 0.030), (0.058, 0, 0.050), 0.0)]
     return ObjectModel("mug", tuple(parts), mass=0.30, friction=0.5, colour=(0.55, 0.25, 0.75, 1),
                        height=0.095, com=(0.005, 0, 0.04), inner=Inner("cylinder", (0.032, 0.032), 0.007, 0.095),
-                       extra={"radius": 0.036})
+                       extra={"radius": 0.036}, grasp=Grasp(height=0.06, closing="object_x"))   # pads off the handle
 
 
 def _bowl() -> ObjectModel:
@@ -166,32 +194,36 @@ def _spoon() -> ObjectModel:
              ("cyl", (0.021, 0.008), (0.058, 0, 0.004), 0.0))
     return ObjectModel("spoon", parts, mass=0.045, friction=0.5, colour=(0.72, 0.74, 0.78, 1),
                        height=0.014, com=(0, 0, 0.006), tip=(0.058, 0, 0.004),
-                       extra={"grasp": (-0.035, 0.0, 0.007)})
+                       extra={"grasp": (-0.035, 0.0, 0.007)},
+                       grasp=Grasp(closing="object_y", point=(-0.035, 0.0, 0.007)))   # across the handle
 
 
 def _marker() -> ObjectModel:
     return ObjectModel("marker", (("box", (0.0675, 0.009, 0.009), (0, 0, 0.009), 0.0),), mass=0.015,
                        friction=0.5, colour=(0.95, 0.25, 0.6, 1), height=0.018, com=(0, 0, 0.009),
-                       tip=(-0.0675, 0, 0.009), extra={"grasp": (0.035, 0.0, 0.009)})
+                       tip=(-0.0675, 0, 0.009), extra={"grasp": (0.035, 0.0, 0.009)},
+                       grasp=Grasp(closing="object_y", point=(0.035, 0.0, 0.009)))
 
 
 def _sponge() -> ObjectModel:
     # a damp kitchen sponge (a dry one weighs 20 g)
     return ObjectModel("sponge", (("box", (0.045, 0.03, 0.0175), (0, 0, 0.0175), 0.0),), mass=0.05,
                        friction=1.0, colour=(1.0, 0.88, 0.2, 1), height=0.035, com=(0, 0, 0.0175),
-                       extra={"half": (0.045, 0.03)})
+                       extra={"half": (0.045, 0.03)},
+                       grasp=Grasp(height=0.02475, closing="object_y", absolute=True))   # across the 60 mm width
 
 
 def _can() -> ObjectModel:
     return ObjectModel("can", (("cyl", (0.033, 0.122), (0, 0, 0.061), 0.0),), mass=0.37, friction=0.4,
-                       colour=(0.85, 0.08, 0.1, 1), height=0.122, com=(0, 0, 0.061), extra={"radius": 0.033})
+                       colour=(0.85, 0.08, 0.1, 1), height=0.122, com=(0, 0, 0.061), extra={"radius": 0.033},
+                       grasp=Grasp(height=0.085))
 
 
 def _apple() -> ObjectModel:
     # a sphere on a small flat patch, so it rests instead of rolling away
     parts = (("sphere", (0.036,), (0, 0, 0.037), 0.0), ("cyl", (0.014, 0.002), (0, 0, 0.001), 0.0))
     return ObjectModel("apple", parts, mass=0.18, friction=0.6, colour=(0.55, 0.85, 0.15, 1),
-                       height=0.073, com=(0, 0, 0.037), extra={"radius": 0.036})
+                       height=0.073, com=(0, 0, 0.037), extra={"radius": 0.036}, grasp=Grasp(height=0.037))
 
 
 CATALOGUE: dict[str, ObjectModel] = {m.name: m for m in (

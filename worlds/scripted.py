@@ -17,52 +17,21 @@ from typing import Callable
 
 import numpy as np
 
+from .grasping import PAD_HALF, PAD_OFFSET, SAFE_Z, TABLE_CLEARANCE  # noqa: F401 (re-exported)
+from .grasping import axis_angle as _axis_angle
+from .grasping import grasp_candidates, pregrasp
+from .grasping import pose as _pose
+from .grasping import rotz as _rotz
+from .grasping import side_on, support_height, top_down  # noqa: F401 (re-exported)
 from .objects import CATALOGUE
 from .robot import RETRACT
 from .world import World
 
-PAD_OFFSET = 0.0103        # the pads' centre lies this far beyond the tool frame along the tool axis
-PAD_HALF = 0.01875         # half the pad length along the tool axis
-TABLE_CLEARANCE = 0.004    # keep the pad tips this far above the table
-SAFE_Z = 0.26              # tool height at which an empty gripper clears everything on the table
 TRANSIT_SPEED = 0.3        # m/s peak for moves high above the table
 
 
 def _minjerk(s: np.ndarray) -> np.ndarray:
     return 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
-
-
-def _rotz(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
-
-
-def _axis_angle(axis: np.ndarray, a: float) -> np.ndarray:
-    axis = axis / np.linalg.norm(axis)
-    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + math.sin(a) * K + (1 - math.cos(a)) * K @ K
-
-
-def _pose(R: np.ndarray, p) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, :3], T[:3, 3] = R, p
-    return T
-
-
-def top_down(closing: np.ndarray) -> np.ndarray:
-    """Tool rotation pointing straight down with the pads closing along horizontal ``closing``."""
-    x = np.array([closing[0], closing[1], 0.0])
-    x /= np.linalg.norm(x)
-    z = np.array([0.0, 0.0, -1.0])
-    return np.column_stack([x, np.cross(z, x), z])
-
-
-def side_on(approach: np.ndarray) -> np.ndarray:
-    """Tool rotation pointing horizontally along ``approach``, pads closing horizontally, camera up."""
-    z = np.array([approach[0], approach[1], 0.0])
-    z /= np.linalg.norm(z)
-    x = np.cross([0.0, 0.0, 1.0], z)
-    return np.column_stack([x, np.cross(z, x), z])
 
 
 class TaskFailed(RuntimeError):
@@ -182,54 +151,16 @@ class Oracle:
 
     # ------------------------------------------------------------------ grasps
     def grasp_pose(self, name: str) -> np.ndarray:
-        """The tool pose that grasps ``name`` where it stands now (top-down, or side-on for the bottle)."""
-        w = self.world
-        T = w.transform(name)
-        m = CATALOGUE[name]
-        pos, R = T[:3, 3], T[:3, :3]
-        if name == "bottle":
-            # side-on at mid-height, from whichever horizontal direction the arm reaches best
-            axis = pos + R[:, 2] * 0.10
-            radial = axis[:2] / np.linalg.norm(axis[:2])
-            tangent = np.array([-radial[1], radial[0]])
-            yaw = math.atan2(R[1, 0], R[0, 0])
-            step = 2 * math.pi / 12                     # the wall's twelve faces
-            for a in (tangent, -tangent, radial, (radial + tangent) / 1.414, (radial - tangent) / 1.414):
-                # snap to a face normal, so both pads land flat on a face, not on an edge
-                ang = math.atan2(a[1], a[0])
-                ang = yaw + step * round((ang - yaw) / step)
-                a = np.array([math.cos(ang), math.sin(ang)])
-                Rt = side_on(a)
-                Tg = _pose(Rt, axis - Rt[:, 2] * PAD_OFFSET)
-                if self.reachable([self._pregrasp(name, Tg), Tg]):
-                    return Tg
-            raise TaskFailed(f"reach({name}): no side-on grasp of the {name} is reachable")
-        if name in ("spoon", "marker"):
-            g = T @ np.array([*m.extra["grasp"], 1.0])
-            closing = R[:, 1]                      # across the handle
-            h = max(g[2], PAD_HALF + TABLE_CLEARANCE)
-            return _pose(self._yaw_nearest(top_down(closing)), [g[0], g[1], h + PAD_OFFSET])
-        if name == "sponge":
-            closing = R[:, 1]                      # across the 60 mm width
-            h = PAD_HALF + TABLE_CLEARANCE + 0.002
-            return _pose(self._yaw_nearest(top_down(closing)), [pos[0], pos[1], h + PAD_OFFSET])
-        # upright round things: grasp high on the body, pads closing along the robot's radial line
-        h = {"can": 0.085, "apple": 0.037, "glass": 0.07, "mug": 0.06}.get(name, 0.6 * m.height)
-        radial = pos[:2] / np.linalg.norm(pos[:2])
-        closing = np.array([-radial[1], radial[0]])
-        if name == "mug":                          # keep the pads off the handle
-            closing = R[:2, 0]
-        return _pose(self._yaw_nearest(top_down(closing)), [pos[0], pos[1], max(h, PAD_HALF + TABLE_CLEARANCE)
-                                                            + PAD_OFFSET])
+        """The tool pose that grasps ``name`` where it stands now (its catalogue grasp, from the
+        true pose): the first candidate the arm reaches with its pre-grasp."""
+        for Tg in grasp_candidates(name, self.world.transform(name), self.tool()[:3, :3]):
+            if self.reachable([pregrasp(Tg), Tg]):
+                return Tg
+        raise TaskFailed(f"reach({name}): no grasp of the {name} is reachable")
 
     @staticmethod
     def _pregrasp(name: str, Tg: np.ndarray) -> np.ndarray:
-        back = Tg.copy()
-        if name == "bottle":
-            back[:3, 3] -= Tg[:3, 2] * 0.10        # come in horizontally
-        else:
-            back[2, 3] += 0.10                     # come down from above
-        return back
+        return pregrasp(Tg)
 
     def reachable(self, poses: list[np.ndarray]) -> list[np.ndarray] | None:
         """IK of each pose in turn (each seeded with the last); None if one is out of reach."""
@@ -241,13 +172,6 @@ class Oracle:
                 return None
             qs.append(q)
         return qs
-
-    def _yaw_nearest(self, R: np.ndarray) -> np.ndarray:
-        """A parallel gripper is symmetric: of R and R turned 180 degrees about the tool axis,
-        take the one closer to the current wrist."""
-        flip = R @ np.diag([-1.0, -1.0, 1.0])
-        cur = self.tool()[:3, :3]
-        return R if np.trace(cur.T @ R) >= np.trace(cur.T @ flip) else flip
 
     def pick(self, name: str, lift: float = 0.12) -> np.ndarray:
         """Reach, grasp and lift ``name``; returns the object's pose in the tool frame."""
@@ -280,10 +204,7 @@ class Oracle:
     def support_height(self, dest: str) -> tuple[np.ndarray, float]:
         if dest == "table":
             raise ValueError("use an explicit xy for the table")
-        T = self.world.transform(dest)
-        m = CATALOGUE[dest]
-        z = m.inner.z0 if m.inner is not None and dest != "plate" else m.height
-        return T[:2, 3], T[2, 3] + z
+        return support_height(dest, self.world.transform(dest))
 
     def carry(self, name: str, T_tool_obj: np.ndarray, xy, z_bottom: float, carry_z: float = 0.16) -> None:
         """Carry the held object high, over to (xy) and down until its bottom is at ``z_bottom``."""

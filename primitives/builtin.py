@@ -1,0 +1,381 @@
+"""The built-in leaves: locate, reach, grasp, lift, move, place, release, retract.
+
+They follow the paper's robot action network: ``locate`` finds source and goal with the
+wrist camera *before* the grasp (once something is held the view is partly blocked),
+``reach`` flies a DATRN reference fitted on the ``approach`` demonstration to the
+pre-grasp pose and re-localises its target at camera rate on the way, updating the
+DATRN goal; ``move`` and ``place`` fly the ``transport`` and ``place`` demonstrations.
+Every reference is tracked by the PD loop (:class:`~.control.CartesianTracker`, damped
+least squares on pinocchio's Jacobian, ruckig limiting every command); ``retract`` is a
+ruckig joint move. Grasp poses come from :mod:`instruct2act.worlds.grasping` applied to
+the camera's *estimate*; a leaf never reads a true pose.
+
+Each leaf's work is a generator, :meth:`_Leaf.run`, that yields once per control
+period; ``update`` advances it by one step. So a leaf never blocks, and the loop that
+ticks the tree is the only place the physics is stepped.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from py_trees.common import Status
+
+from instruct2act.worlds import grasping as G
+
+from .base import Arg, Held, Primitive
+from .control import CartesianTracker, DatrnReference, JointMove, TrajectoryReference
+
+CAMERA_PERIOD = 0.1        # s between re-localisations while reaching (a 10 Hz wrist frame)
+CARRY_CLEARANCE = 0.10     # m the held object's bottom stays above its destination while carried
+PLACE_CLEARANCE = 0.012    # m above the support where place lets the object down
+LIFT = 0.12                # m
+
+
+class LeafFailed(Exception):
+    """Raised inside a leaf's run(): the leaf fails with this reason."""
+
+
+def _minjerk(s):
+    return 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
+
+
+def _log_rot(R: np.ndarray) -> np.ndarray:
+    ang = math.acos(max(-1.0, min(1.0, (np.trace(R) - 1) / 2)))
+    if ang < 1e-9:
+        return np.zeros(3)
+    axis = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    n = np.linalg.norm(axis)
+    if n < 1e-9:                       # a half turn: any axis of the symmetric part
+        w, v = np.linalg.eigh((R + np.eye(3)) / 2)
+        axis = v[:, -1]
+        return axis * ang
+    return axis / n * ang
+
+
+def _turning(R0: np.ndarray, R1: np.ndarray, duration: float):
+    """The tool rotation over time: from ``R0`` to ``R1`` along the shortest turn, min-jerk in time."""
+    w = _log_rot(R0.T @ R1)
+    ang = float(np.linalg.norm(w))
+    if ang < 1e-6:
+        return R1.copy()
+    axis = w / ang
+
+    def at(t: float) -> np.ndarray:
+        s = _minjerk(min(max(t / max(duration, 1e-6), 0.0), 1.0))
+        return R0 @ G.axis_angle(axis, s * ang)
+    return at
+
+
+def line_reference(p0: np.ndarray, p1: np.ndarray, speed: float, dt: float, min_s: float = 0.3):
+    """A straight line from ``p0`` to ``p1`` with min-jerk timing at about ``speed`` m/s."""
+    d = float(np.linalg.norm(p1 - p0))
+    duration = max(1.875 * d / speed, min_s)
+    t = np.arange(0.0, duration + dt, dt)
+    s = _minjerk(np.clip(t / duration, 0, 1))
+    return TrajectoryReference(t, p0 + s[:, None] * (p1 - p0)), duration
+
+
+class _Leaf(Primitive):
+    """A leaf whose work is the generator :meth:`run` (one ``yield`` per control period)."""
+
+    TIMEOUT = 30.0            # simulated s; the executive adds its own timeout on top
+
+    def initialise(self) -> None:
+        self.feedback_message = ""
+        self._t0 = self.io.t
+        self._gen = self.run()
+
+    def update(self) -> Status:
+        if self.io.t - self._t0 > self.TIMEOUT:
+            return self.fail(f"did not finish within {self.TIMEOUT:.0f} s")
+        try:
+            next(self._gen)
+        except StopIteration:
+            self.io.hold()
+            return Status.SUCCESS
+        except LeafFailed as e:
+            return self.fail(str(e))
+        return Status.RUNNING
+
+    def run(self):
+        raise NotImplementedError
+        yield
+
+    # -- motions (generators) ------------------------------------------------------
+    def track(self, tracker):
+        io = self.io
+        while True:
+            cmd = tracker.step(io.q, io.dq, io.t)
+            if tracker.done:
+                io.hold()
+                return
+            io.command_velocities(cmd)
+            yield
+
+    def line_to(self, T_goal: np.ndarray, speed: float = 0.1):
+        T0 = self.io.tool_pose()
+        ref, duration = line_reference(T0[:3, 3], T_goal[:3, 3], speed, self.io.dt)
+        yield from self.track(CartesianTracker(self.io.kin, ref, rotation=_turning(T0[:3, :3], T_goal[:3, :3], duration),
+                                               limits=self.io.limits, dt=self.io.dt))
+
+    def datrn_to(self, demo: str, T_goal: np.ndarray, speed: float = 0.12, retarget=None):
+        """Fly the DATRN of ``demo`` from here to ``T_goal``; ``retarget()`` (called at camera rate)
+        may return a new goal position, which the DATRN takes on the way."""
+        io = self.io
+        T0 = io.tool_pose()
+        d = float(np.linalg.norm(T_goal[:3, 3] - T0[:3, 3]))
+        duration = max(1.875 * d / speed, 1.0)
+        ref = DatrnReference(io.demo_model(demo), T0[:3, 3], T_goal[:3, 3], duration=duration, dt=io.dt)
+        tracker = CartesianTracker(io.kin, ref, rotation=_turning(T0[:3, :3], T_goal[:3, :3], duration),
+                                   limits=io.limits, dt=io.dt)
+        next_look = io.t + CAMERA_PERIOD
+        while True:
+            if retarget is not None and io.t >= next_look and io.t - self._t0 < duration:
+                next_look = io.t + CAMERA_PERIOD
+                goal = retarget()
+                if goal is not None:
+                    tracker.set_target(goal)
+            cmd = tracker.step(io.q, io.dq, io.t)
+            if tracker.done:
+                io.hold()
+                return
+            io.command_velocities(cmd)
+            yield
+
+    def wait_gripper(self, limit: float = 1.2):
+        """Let the fingers run until they stop (or ``limit`` s)."""
+        io = self.io
+        last, t_end, k = io.opening, io.t + limit, 0
+        while io.t < t_end:
+            io.hold()
+            yield
+            k += 1
+            if k % 6 == 0:
+                now = io.opening
+                if abs(now - last) < 2e-5:
+                    return
+                last = now
+
+    # -- what the leaves know -----------------------------------------------------------
+    def need_located(self, o: str):
+        loc = self.located(o)
+        if loc is None:
+            raise LeafFailed(f"the {o} has not been located (a locate({o}) step comes first)")
+        return loc
+
+    def need_held(self, o: str) -> Held:
+        held = self.held
+        if held is None or held.name != o:
+            raise LeafFailed(f"the {o} is not in the gripper")
+        if not self.io.something_between_pads():
+            raise LeafFailed(f"the gripper has lost the {o}")
+        return held
+
+    def reachable(self, poses) -> bool:
+        q = self.io.q
+        for T in poses:
+            try:
+                q = self.io.kin.ik(T[:3, 3], T[:3, :3], q0=q, tol=5e-4, rot_tol=5e-3, restarts=8)
+            except ValueError:
+                return False
+        return True
+
+    def held_object_pose(self, held: Held) -> np.ndarray:
+        """Where the held object is believed to be now: the tool pose times the grasp."""
+        return self.io.tool_pose() @ held.T_tool_obj
+
+
+def _obj(name="o", kind="object", help=""):
+    return Arg(name, kind, help)
+
+
+class Locate(_Leaf):
+    NAME = "locate"
+    ARGS = (_obj(help="the object to find"),)
+    HELP = "find o with the wrist camera: the current view, then a scan of observation poses"
+
+    def run(self):
+        from instruct2act.perception.analyzer import observation_poses
+
+        (o,) = self.values
+        prev = self.located(o)
+        for result in self.io.analyzer.scan_steps(o, self.io, observation_poses(self.io), self.io.dt,
+                                                  hint=None if prev is None else prev.position):
+            if result is None:
+                yield
+            elif result.found:
+                self.remember(result)
+                return
+            else:
+                raise LeafFailed(result.reason)
+
+
+class Reach(_Leaf):
+    NAME = "reach"
+    ARGS = (_obj(help="the object to go to"),)
+    POST = ()
+    HELP = "move the open gripper to a pre-grasp pose at o (DATRN 'approach', re-localising o on the way)"
+
+    def run(self):
+        io, (o,) = self.io, self.values
+        loc = self.need_located(o)
+        if G.needs_yaw(o):
+            raise LeafFailed(f"grasping the {o} needs its yaw, which the camera's estimate does not give yet")
+        Tg = self._grasp(o, loc)
+        io.open_gripper()
+        state = {"loc": loc}
+
+        def retarget():
+            new = io.analyzer.relocalise(o, state["loc"])
+            # a partly seen object (under the gripper, at the border) is not centred on its
+            # visible part: keep the whole view's estimate rather than follow it
+            if new is state["loc"] or new.partial:
+                return None
+            state["loc"] = new
+            self.remember(new)
+            return G.pregrasp(self._grasp(o, new, check=False))[:3, 3]
+
+        yield from self.datrn_to("approach", G.pregrasp(Tg), retarget=retarget)
+        self.bb.set(f"/objects/{o}", state["loc"], overwrite=True)
+
+    def _grasp(self, o: str, loc, check: bool = True) -> np.ndarray:
+        T_obj = G.object_pose(loc.position, 0.0, o)
+        for Tg in G.grasp_candidates(o, T_obj, self.io.tool_pose()[:3, :3]):
+            if not check or self.reachable([G.pregrasp(Tg), Tg]):
+                return Tg
+        dist = float(np.linalg.norm(loc.position[:2]))
+        raise LeafFailed(f"the {o} is out of reach at {dist:.2f} m")
+
+
+class Grasp(_Leaf):
+    NAME = "grasp"
+    ARGS = (_obj(help="the object to close the gripper on"),)
+    POST = ("held(o)",)
+    HELP = "descend from the pre-grasp pose and close the gripper on o"
+
+    def run(self):
+        io, (o,) = self.io, self.values
+        loc = self.need_located(o)
+        T_obj = G.object_pose(loc.position, 0.0, o)
+        Tg = G.grasp_candidates(o, T_obj, io.tool_pose()[:3, :3])
+        Tg = next((T for T in Tg if self.reachable([T])), None)
+        if Tg is None:
+            raise LeafFailed(f"the {o} is out of reach at {np.linalg.norm(loc.position[:2]):.2f} m")
+        yield from self.line_to(Tg, speed=0.08)
+        io.close_gripper()
+        yield from self.wait_gripper()
+        if not io.something_between_pads():
+            io.open_gripper()
+            raise LeafFailed("the gripper closed on nothing")
+        self.held = Held(o, np.linalg.inv(io.tool_pose()) @ T_obj)
+
+
+class Lift(_Leaf):
+    NAME = "lift"
+    ARGS = (_obj(help="the held object"),)
+    PRE = ("held(o)",)
+    POST = ("held(o)",)
+    HELP = f"raise the held o {100 * LIFT:.0f} cm clear of its support"
+
+    def run(self):
+        o, = self.values
+        self.need_held(o)
+        up = self.io.tool_pose()
+        up[2, 3] += LIFT
+        yield from self.line_to(up, speed=0.12)
+        if not self.io.something_between_pads():
+            raise LeafFailed(f"the {o} slipped out of the gripper")
+
+
+class Move(_Leaf):
+    NAME = "move"
+    ARGS = (_obj(), Arg("d", "location", "an object to put it on or in, table (where it was picked from) or person"))
+    PRE = ("held(o)",)
+    POST = ("held(o)",)
+    HELP = "carry the held o to above d (DATRN 'transport')"
+
+    def run(self):
+        io, (o, d) = self.io, self.values
+        held = self.need_held(o)
+        xy, z = self.destination(o, d)
+        T_obj = self.held_object_pose(held)
+        goal = T_obj.copy()
+        goal[:3, 3] = [xy[0], xy[1], z + CARRY_CLEARANCE]
+        T_tool = G.tool_for(goal, held.T_tool_obj)
+        if not self.reachable([T_tool]):
+            raise LeafFailed(f"above the {d} is out of reach at {np.linalg.norm(xy):.2f} m with the {o} held this way")
+        yield from self.datrn_to("transport", T_tool)
+        if not io.something_between_pads():
+            raise LeafFailed(f"the {o} slipped out of the gripper on the way")
+
+    def destination(self, o: str, d: str) -> tuple[np.ndarray, float]:
+        if d == "person":
+            p = self.io.hand_over_point
+            return p[:2].copy(), float(p[2])
+        if d == "table":             # back where it was picked from (its estimate before the grasp)
+            loc = self.need_located(o)
+            return loc.position[:2].copy(), 0.0
+        loc = self.need_located(d)
+        return G.support_height(d, G.object_pose(loc.position, 0.0, d))
+
+
+class Place(Move):
+    NAME = "place"
+    ARGS = (_obj(), Arg("l", "location", "an object to put it on or in, or table"))
+    PRE = ("held(o)",)
+    POST = ("held(o)",)
+    HELP = "lower the held o onto l until it rests there (DATRN 'place'); release lets go"
+
+    def run(self):
+        io, (o, l) = self.io, self.values
+        held = self.need_held(o)
+        xy, z = self.destination(o, l)
+        goal = self.held_object_pose(held)
+        goal[:3, 3] = [xy[0], xy[1], z + PLACE_CLEARANCE]
+        T_tool = G.tool_for(goal, held.T_tool_obj)
+        if not self.reachable([T_tool]):
+            raise LeafFailed(f"the {l} is out of reach at {np.linalg.norm(xy):.2f} m with the {o} held this way")
+        yield from self.datrn_to("place", T_tool, speed=0.08)
+
+
+class Release(_Leaf):
+    NAME = "release"
+    ARGS = (_obj(help="the held object"),)
+    HELP = "open the gripper, let go of o and back off along the approach"
+
+    def run(self):
+        io, (o,) = self.io, self.values
+        if self.held is None or self.held.name != o:
+            raise LeafFailed(f"the {o} is not in the gripper")
+        approach = io.tool_pose()[:3, 2]
+        io.open_gripper()
+        yield from self.wait_gripper()
+        self.held = None
+        back = io.tool_pose()
+        if approach[2] < -0.5:                 # top-down: straight up
+            back[2, 3] += 0.10
+        else:                                  # side-on: back out, then up
+            back[:3, 3] -= approach * 0.10
+        yield from self.line_to(back, speed=0.12)
+        if io.something_between_pads():
+            raise LeafFailed(f"the {o} is still between the pads")
+
+
+class Retract(_Leaf):
+    NAME = "retract"
+    HELP = "rise clear of the table, then a jerk-limited joint move to the retract pose"
+
+    def run(self):
+        from instruct2act.worlds.robot import RETRACT
+
+        io = self.io
+        cur = io.tool_pose()
+        if cur[2, 3] < G.SAFE_Z - 0.01:
+            cur[2, 3] = G.SAFE_Z
+            if self.reachable([cur]):
+                yield from self.line_to(cur, speed=0.15)
+        q = np.array(RETRACT, float)
+        cont = io.kin.continuous
+        q[cont] = io.q[cont] + (q[cont] - io.q[cont] + np.pi) % (2 * np.pi) - np.pi
+        yield from self.track(JointMove(q, limits=io.limits, dt=io.dt))

@@ -1,0 +1,133 @@
+"""How to hold things: grasp and pre-grasp poses, support heights, tool rotations.
+
+Pure geometry (numpy only, no physics) on an object's pose, which may be the truth (the
+scripted oracle) or an estimate from the wrist camera (the primitives). Each object's
+grasp style is data on its catalogue entry (:class:`~.objects.Grasp`); nothing here
+branches on an object's name. Objects are taken from the table top: grasp heights are
+above z = 0 (the table), so a few millimetres of error in an estimated height do not
+move the pads.
+
+A grasp whose closing direction is an axis of the object (the mug's handle side, across
+the spoon's handle, the sponge's width) or a side grasp on faces needs the object's yaw;
+:func:`needs_yaw` says which, and an estimate without a yaw cannot use them.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .objects import CATALOGUE
+
+PAD_OFFSET = 0.0103        # the pads' centre lies this far beyond the tool frame along the tool axis
+PAD_HALF = 0.01875         # half the pad length along the tool axis
+TABLE_CLEARANCE = 0.004    # keep the pad tips this far above the table
+SAFE_Z = 0.26              # tool height at which an empty gripper clears everything on the table
+PREGRASP_BACK = 0.10       # m: the pre-grasp pose stands this far back along the approach
+
+
+def rotz(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+
+
+def axis_angle(axis: np.ndarray, a: float) -> np.ndarray:
+    axis = axis / np.linalg.norm(axis)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + math.sin(a) * K + (1 - math.cos(a)) * K @ K
+
+
+def pose(R: np.ndarray, p) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, p
+    return T
+
+
+def top_down(closing: np.ndarray) -> np.ndarray:
+    """Tool rotation pointing straight down with the pads closing along horizontal ``closing``."""
+    x = np.array([closing[0], closing[1], 0.0])
+    x /= np.linalg.norm(x)
+    z = np.array([0.0, 0.0, -1.0])
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+def side_on(approach: np.ndarray) -> np.ndarray:
+    """Tool rotation pointing horizontally along ``approach``, pads closing horizontally, camera up."""
+    z = np.array([approach[0], approach[1], 0.0])
+    z /= np.linalg.norm(z)
+    x = np.cross([0.0, 0.0, 1.0], z)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+def yaw_nearest(R: np.ndarray, R_now: np.ndarray) -> np.ndarray:
+    """A parallel gripper is symmetric: of ``R`` and ``R`` turned 180 degrees about the tool
+    axis, the one closer to the wrist's current rotation ``R_now``."""
+    flip = R @ np.diag([-1.0, -1.0, 1.0])
+    return R if np.trace(R_now.T @ R) >= np.trace(R_now.T @ flip) else flip
+
+
+def needs_yaw(name: str) -> bool:
+    return CATALOGUE[name].grasp.needs_yaw
+
+
+def object_pose(position: np.ndarray, yaw: float = 0.0, name: str | None = None) -> np.ndarray:
+    """An upright object's frame (bottom centre) from an estimated *centre* ``position``."""
+    p = np.asarray(position, float).copy()
+    if name is not None:
+        p[2] -= 0.5 * CATALOGUE[name].height
+    return pose(rotz(yaw), p)
+
+
+def grasp_candidates(name: str, T_obj: np.ndarray, R_now: np.ndarray) -> list[np.ndarray]:
+    """Tool poses that grasp ``name`` standing at ``T_obj``, best first (the caller keeps the
+    first one the arm can reach). ``R_now``: the wrist's rotation, for the symmetric choice."""
+    m = CATALOGUE[name]
+    g = m.grasp
+    pos, R = T_obj[:3, 3], T_obj[:3, :3]
+    floor = PAD_HALF + TABLE_CLEARANCE
+    radial = pos[:2] / np.linalg.norm(pos[:2])
+    tangent = np.array([-radial[1], radial[0]])
+    if g.style == "side":
+        # at mid-height, from whichever horizontal direction the arm reaches best, snapped to a
+        # face normal so both pads land flat on a face, not on an edge
+        axis = pos + R[:, 2] * g.height
+        yaw = math.atan2(R[1, 0], R[0, 0])
+        step = 2 * math.pi / g.faces
+        out = []
+        for a in (tangent, -tangent, radial, (radial + tangent) / 1.414, (radial - tangent) / 1.414):
+            ang = math.atan2(a[1], a[0])
+            ang = yaw + step * round((ang - yaw) / step)
+            Rt = side_on(np.array([math.cos(ang), math.sin(ang)]))
+            out.append(pose(Rt, axis - Rt[:, 2] * PAD_OFFSET))
+        return out
+    closing = {"tangent": tangent, "object_x": R[:2, 0], "object_y": R[:2, 1]}[g.closing]
+    if g.point is not None:
+        p = T_obj @ np.array([*g.point, 1.0])
+        xy, h = p[:2], max(p[2], floor)
+    else:
+        xy = pos[:2]
+        h = g.height if g.absolute else max(g.height if g.height is not None else 0.6 * m.height, floor)
+    return [pose(yaw_nearest(top_down(closing), R_now), [xy[0], xy[1], h + PAD_OFFSET])]
+
+
+def pregrasp(T_grasp: np.ndarray, back: float = PREGRASP_BACK) -> np.ndarray:
+    """Where the approach to ``T_grasp`` starts: above it for a top grasp, behind it for a side one."""
+    out = T_grasp.copy()
+    if T_grasp[2, 2] < -0.5:           # tool pointing down: come down from above
+        out[2, 3] += back
+    else:                               # horizontal: come in along the tool axis
+        out[:3, 3] -= T_grasp[:3, 2] * back
+    return out
+
+
+def support_height(dest: str, T_dest: np.ndarray) -> tuple[np.ndarray, float]:
+    """(xy, z) of the surface an object is put on in or on ``dest`` standing at ``T_dest``."""
+    m = CATALOGUE[dest]
+    # the floor of an inside that starts above the bottom (tray, box, bowl), else the top (plate)
+    z = m.inner.z0 if m.inner is not None and m.inner.z0 > 0 else m.height
+    return T_dest[:2, 3].copy(), float(T_dest[2, 3] + z)
+
+
+def tool_for(T_obj_goal: np.ndarray, T_tool_obj: np.ndarray) -> np.ndarray:
+    """The tool pose that puts a held object (``T_tool_obj`` in the tool frame) at ``T_obj_goal``."""
+    return T_obj_goal @ np.linalg.inv(T_tool_obj)
