@@ -20,6 +20,7 @@ from typing import Callable, Sequence
 # name -> (module:function, one-line help). Nested dicts are command groups.
 COMMANDS: dict[str, object] = {
     "parse": ("instruct2act.parser.cli:parse_main", "turn an instruction into a plan (JSON with --json)"),
+    "primitives": ("instruct2act.executive.primitives_cmd:main", "list the registered primitives, their arguments and the distribution providing each"),
     "world": {
         "demo": ("instruct2act.worlds.cli:demo_main",
                  "run a task in the PyBullet world with the scripted oracle controller"),

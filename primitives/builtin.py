@@ -1,4 +1,4 @@
-"""The built-in leaves: locate, reach, grasp, lift, move, place, release, retract.
+"""The built-in leaves: locate, reach, grasp, lift, move, place, give, release, retract.
 
 They follow the paper's robot action network: ``locate`` finds source and goal with the
 wrist camera *before* the grasp (once something is held the view is partly blocked),
@@ -22,6 +22,7 @@ import numpy as np
 from py_trees.common import Status
 
 from instruct2act.worlds import grasping as G
+from instruct2act.worlds.objects import CATALOGUE
 
 from .base import Arg, Held, Primitive
 from .control import CartesianTracker, DatrnReference, JointMove, TrajectoryReference
@@ -30,6 +31,7 @@ CAMERA_PERIOD = 0.1        # s between re-localisations while reaching (a 10 Hz 
 CARRY_CLEARANCE = 0.10     # m the held object's bottom stays above its destination while carried
 PLACE_CLEARANCE = 0.012    # m above the support where place lets the object down
 LIFT = 0.12                # m
+HAND_OVER_S = 1.0          # s the object is presented still before release lets the person take it
 
 
 class LeafFailed(Exception):
@@ -301,7 +303,9 @@ class Move(_Leaf):
         xy, z = self.destination(o, d)
         T_obj = self.held_object_pose(held)
         goal = T_obj.copy()
-        goal[:3, 3] = [xy[0], xy[1], z + CARRY_CLEARANCE]
+        # to a person: the object's centre of mass into their hand; elsewhere: above the support
+        z_goal = z - CATALOGUE[o].com[2] if d == "person" else z + CARRY_CLEARANCE
+        goal[:3, 3] = [xy[0], xy[1], z_goal]
         T_tool = G.tool_for(goal, held.T_tool_obj)
         if not self.reachable([T_tool]):
             raise LeafFailed(f"above the {d} is out of reach at {np.linalg.norm(xy):.2f} m with the {o} held this way")
@@ -337,6 +341,29 @@ class Place(Move):
         if not self.reachable([T_tool]):
             raise LeafFailed(f"the {l} is out of reach at {np.linalg.norm(xy):.2f} m with the {o} held this way")
         yield from self.datrn_to("place", T_tool, speed=0.08)
+
+
+class Give(_Leaf):
+    NAME = "give"
+    ARGS = (_obj(help="the held object"), Arg("p", "person", "the person (always person)"))
+    PRE = ("held(o)",)
+    HELP = f"hold o out still at the hand-over pose for {HAND_OVER_S:.1f} s, for the person to take it on release"
+
+    def run(self):
+        io, (o, p) = self.io, self.values
+        if p != "person":
+            raise LeafFailed(f"things are given to the person, not to '{p}'")
+        self.need_held(o)
+        T_obj = self.held_object_pose(self.held)
+        if np.linalg.norm(T_obj[:3, 3] + T_obj[:3, :3] @ CATALOGUE[o].com - io.hand_over_point) > 0.05:
+            raise LeafFailed(f"the {o} is not at the hand-over pose (a move({o}, person) step comes first)")
+        # present it still: zero joint velocity, the gripper closed, for the person to see and take
+        t_end = io.t + HAND_OVER_S
+        while io.t < t_end:
+            io.hold()
+            yield
+        if not io.something_between_pads():
+            raise LeafFailed(f"the {o} fell out of the gripper at the hand-over pose")
 
 
 class Release(_Leaf):
