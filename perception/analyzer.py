@@ -56,6 +56,7 @@ class Located:
     T_base_cam: np.ndarray = field(repr=False)
     partial: bool = False      # its pixels meet the image border or the robot's gripper: partly seen
     found: bool = True
+    yaw: float | None = None   # rad: the long axis of an elongated footprint, its wider end at +x (see footprint_yaw)
 
 
 @dataclass(frozen=True)
@@ -183,7 +184,8 @@ class EnvironmentAnalyzer:
         else:
             centre = np.array([surface[0] + a * rh[0], surface[1] + a * rh[1], surface[2] + b])
             partial |= bool(own.any())
-        return Located(det.name, centre, surface, det.confidence, det.box, d, T, partial=partial)
+        yaw = footprint_yaw(pts[cluster][:, :2]) if cluster is not None and not partial else None
+        return Located(det.name, centre, surface, det.confidence, det.box, d, T, partial=partial, yaw=yaw)
 
     def features(self, det: Detection, frame) -> tuple[np.ndarray, np.ndarray] | None:
         """Uncorrected centre estimate and horizontal viewing direction (for fitting the correction)."""
@@ -305,6 +307,33 @@ def _object_pixels(depth: np.ndarray, valid: np.ndarray, step: float = 0.015) ->
     region = (labels == k).astype(np.uint8)
     # give back the region's own edge pixels, which the cut removed
     return cv2.dilate(region, np.ones((3, 3), np.uint8)).astype(bool) & valid
+
+
+def footprint_yaw(xy: np.ndarray, min_points: int = 30, min_elongation: float = 1.3) -> float | None:
+    """The yaw of an elongated footprint from its points' horizontal coordinates, or None.
+
+    The principal axis of the points (PCA) gives the long axis up to a half turn; the end
+    whose points spread wider across the axis is taken as +x (a spoon's head, the catalogue's
+    convention). None when there are too few points or the footprint is not elongated
+    (``min_elongation``: the ratio of the spreads along and across), where a yaw would be noise.
+    """
+    if len(xy) < min_points:
+        return None
+    c = xy - xy.mean(0)
+    w, v = np.linalg.eigh(np.cov(c.T))
+    if w[0] <= 0 or np.sqrt(w[1] / w[0]) < min_elongation:
+        return None
+    axis = v[:, 1]
+    along, across = c @ axis, c @ np.array([-axis[1], axis[0]])
+    # compare the two ends (the outer 40 % of each half), robustly: 10-90 % width across
+    lo, hi = np.percentile(along, 2), np.percentile(along, 98)
+    front, back = across[along > 0.6 * hi], across[along < 0.6 * lo]
+
+    def width(a):
+        return float(np.subtract(*np.percentile(a, [90, 10]))) if a.size >= 5 else 0.0
+    if width(back) > width(front):
+        axis = -axis
+    return float(np.arctan2(axis[1], axis[0]))
 
 
 def _mid_extent(xy: np.ndarray, rh: np.ndarray, q: float = 3.0) -> np.ndarray:

@@ -78,6 +78,15 @@ def line_reference(p0: np.ndarray, p1: np.ndarray, speed: float, dt: float, min_
     return TrajectoryReference(t, p0 + s[:, None] * (p1 - p0)), duration
 
 
+def _eased_clock(n: int, dt: float, ramp: float) -> np.ndarray:
+    """Times for ``n`` samples of a path recorded every ``dt`` s, slowed at both ends so the path
+    starts and stops at rest (speed eased in and out over ``ramp`` s) instead of at full speed."""
+    tau = np.arange(n) * dt                     # the path's own clock
+    speed = np.clip(np.minimum(tau, tau[-1] - tau) / ramp, 0.0, 1.0)
+    speed = np.maximum(_minjerk(speed), 0.3)    # at the ends, a third of the path's speed at least
+    return np.concatenate([[0.0], np.cumsum(np.diff(tau) / speed[1:])])
+
+
 class _Leaf(Primitive):
     """A leaf whose work is the generator :meth:`run` (one ``yield`` per control period)."""
 
@@ -183,6 +192,12 @@ class _Leaf(Primitive):
                 return False
         return True
 
+    def estimated_pose(self, o: str, loc) -> np.ndarray:
+        """``o``'s frame from the camera's estimate; a grasp that needs its yaw needs the estimate's."""
+        if G.needs_yaw(o) and loc.yaw is None:
+            raise LeafFailed(f"grasping the {o} needs its long axis, which the camera did not make out")
+        return G.object_pose(loc.position, loc.yaw or 0.0, o)
+
     def held_object_pose(self, held: Held) -> np.ndarray:
         """Where the held object is believed to be now: the tool pose times the grasp."""
         return self.io.tool_pose() @ held.T_tool_obj
@@ -206,11 +221,28 @@ class Locate(_Leaf):
                                                   hint=None if prev is None else prev.position):
             if result is None:
                 yield
-            elif result.found:
-                self.remember(result)
-                return
-            else:
+            elif not result.found:
                 raise LeafFailed(result.reason)
+        if G.needs_yaw(o) and result.yaw is None:
+            # the grasp needs the long axis: look again from above it, where its footprint shows whole
+            yield from self.look_from_above(result.position[:2])
+            again = self.io.analyzer.locate(o, hint=result.position)
+            if again.found and np.linalg.norm(again.position - result.position) < 0.1:
+                result = again
+        self.remember(result)
+
+    def look_from_above(self, xy):
+        from instruct2act.perception.analyzer import observation_pose
+        from instruct2act.worlds.errors import UnreachableError
+
+        try:
+            q = observation_pose(self.io.kin, tuple(xy), q0=self.io.q)
+        except UnreachableError:
+            return
+        yield from self.track(JointMove(q, limits=self.io.limits, dt=self.io.dt))
+        for _ in range(int(0.25 / self.io.dt)):     # let the arm settle before the frame
+            self.io.hold()
+            yield
 
 
 class Reach(_Leaf):
@@ -222,8 +254,6 @@ class Reach(_Leaf):
     def run(self):
         io, (o,) = self.io, self.values
         loc = self.need_located(o)
-        if G.needs_yaw(o):
-            raise LeafFailed(f"grasping the {o} needs its yaw, which the camera's estimate does not give yet")
         Tg = self._grasp(o, loc)
         io.open_gripper()
         state = {"loc": loc}
@@ -242,7 +272,7 @@ class Reach(_Leaf):
         self.bb.set(f"/objects/{o}", state["loc"], overwrite=True)
 
     def _grasp(self, o: str, loc, check: bool = True) -> np.ndarray:
-        T_obj = G.object_pose(loc.position, 0.0, o)
+        T_obj = self.estimated_pose(o, loc)
         for Tg in G.grasp_candidates(o, T_obj, self.io.tool_pose()[:3, :3]):
             if not check or self.reachable([G.pregrasp(Tg), Tg]):
                 return Tg
@@ -259,7 +289,7 @@ class Grasp(_Leaf):
     def run(self):
         io, (o,) = self.io, self.values
         loc = self.need_located(o)
-        T_obj = G.object_pose(loc.position, 0.0, o)
+        T_obj = self.estimated_pose(o, loc)
         Tg = G.grasp_candidates(o, T_obj, io.tool_pose()[:3, :3])
         Tg = next((T for T in Tg if self.reachable([T])), None)
         if Tg is None:
@@ -364,6 +394,48 @@ class Give(_Leaf):
             yield
         if not io.something_between_pads():
             raise LeafFailed(f"the {o} fell out of the gripper at the hand-over pose")
+
+
+class Wipe(_Leaf):
+    NAME = "wipe"
+    ARGS = (Arg("s", "table", "the surface (always table)"),)
+    POST = ("wiped(s)",)
+    HELP = "wipe the table's wipe area with the held tool: the periodic DATRN 'wipe' pattern, pressed flat"
+
+    TIMEOUT = 60.0
+    PERIOD = 9.0               # s a cycle of the pattern takes (the demonstration's 4.5 s, at half speed)
+    # the sponge's bottom this far above the table top: with position control only (no force
+    # sensing), pressing a rigid sponge flat into the rigid table twists it in the grasp
+    SKIM = 0.0015
+
+    def run(self):
+        io, (s,) = self.io, self.values
+        if s != "table":
+            raise LeafFailed(f"only the table can be wiped, not the {s}")
+        held = self.held
+        if held is None or not io.something_between_pads():
+            raise LeafFailed("there is no tool in the gripper (a grasp of the sponge comes first)")
+        c, size = io.wipe_area
+        # the tool's centre sweeps the area's length and crosses its width edge to edge
+        _, y = io.demo_model("wipe").rollout(centre=[c[0], c[1], 0.0], extent=[max(size[0] / 2 - 0.01, 0.01),
+                                                                          size[1] / 2 + 0.005, 0.0],
+                                             n_cycles=1.0, period=self.PERIOD, dt=io.dt)
+        R_obj = self.held_object_pose(held)[:3, :3]
+
+        def tool_at(x, y_, z):
+            return G.tool_for(G.pose(R_obj, [x, y_, z]), held.T_tool_obj)
+        up = io.tool_pose()
+        up[2, 3] += 0.03
+        yield from self.line_to(up, speed=0.08)
+        yield from self.line_to(tool_at(y[0, 0], y[0, 1], 0.03), speed=0.12)
+        yield from self.line_to(tool_at(y[0, 0], y[0, 1], self.SKIM), speed=0.04)
+        path = np.array([tool_at(p[0], p[1], self.SKIM)[:3, 3] for p in y])
+        t = _eased_clock(len(path), io.dt, ramp=1.5)
+        yield from self.track(CartesianTracker(io.kin, TrajectoryReference(t, path), rotation=io.tool_pose()[:3, :3],
+                                               limits=io.limits, dt=io.dt))
+        yield from self.line_to(tool_at(y[-1, 0], y[-1, 1], 0.03), speed=0.08)
+        if not io.something_between_pads():
+            raise LeafFailed(f"the {held.name} slipped out of the gripper while wiping")
 
 
 class Release(_Leaf):

@@ -62,7 +62,9 @@ class Grasp:
 
     @property
     def needs_yaw(self) -> bool:
-        return self.closing != "tangent" or self.style == "side"
+        # a side grasp snaps to a face when the yaw is known and still holds a 12-faced bottle
+        # on its edges when it is not (the oracle with a random yaw: 3/3 pick-and-place)
+        return self.closing != "tangent"
 
 
 @dataclass(frozen=True)
