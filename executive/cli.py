@@ -32,6 +32,8 @@ COMMANDS: dict[str, object] = {
     "bench": {
         "world": ("instruct2act.worlds.bench:main", "real-time factor and camera frame time of the world"),
         "datrn": ("instruct2act.primitives.bench_datrn:main", "DATRN vs DMP, DMP+GA and movement_primitives on LASA"),
+        "leaves": ("instruct2act.primitives.bench_leaves:main",
+                   "every plan template done by the built-in leaves in the physics world, 5 seeds each"),
         "parser": ("instruct2act.parser.bench:main", "the parser comparison table on the test split and the dev set"),
         "parser-generalisation": ("instruct2act.parser.generalisation:main",
                                   "compare parser designs on phrasings their training never saw (not the test split)"),

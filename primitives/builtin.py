@@ -1,4 +1,4 @@
-"""The built-in leaves: locate, reach, grasp, lift, move, place, give, release, retract.
+"""The built-in leaves: locate, reach, grasp, lift, move, tilt, place, give, wipe, stir, release, retract.
 
 They follow the paper's robot action network: ``locate`` finds source and goal with the
 wrist camera *before* the grasp (once something is held the view is partly blocked),
@@ -16,6 +16,7 @@ ticks the tree is the only place the physics is stepped.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -28,6 +29,7 @@ from .base import Arg, Held, Primitive
 from .control import CartesianTracker, DatrnReference, JointMove, TrajectoryReference
 
 CAMERA_PERIOD = 0.1        # s between re-localisations while reaching (a 10 Hz wrist frame)
+RELOCALISE_GATE = 0.03     # m: a re-localised estimate farther than this from the last is ignored
 CARRY_CLEARANCE = 0.10     # m the held object's bottom stays above its destination while carried
 PLACE_CLEARANCE = 0.012    # m above the support where place lets the object down
 LIFT = 0.12                # m
@@ -114,19 +116,33 @@ class _Leaf(Primitive):
         yield
 
     # -- motions (generators) ------------------------------------------------------
-    def track(self, tracker):
+    def track(self, tracker, settle_tol: float = 0.01, stall_s: float = 0.5):
+        """Run ``tracker`` until it is done. A Cartesian motion whose reference is over and whose
+        error, already under ``settle_tol`` m, has stopped shrinking for ``stall_s`` is done too:
+        near a joint limit the last millimetres can take the PD loop seconds."""
         io = self.io
+        best, since = np.inf, io.t
         while True:
             cmd = tracker.step(io.q, io.dq, io.t)
             if tracker.done:
                 io.hold()
                 return
+            err = getattr(tracker, "error", None)
+            if err is not None and tracker.reference.finished(io.t - tracker._t0):
+                if err < best - 2e-4:
+                    best, since = err, io.t
+                elif err < settle_tol and io.t - since > stall_s:
+                    io.hold()
+                    return
             io.command_velocities(cmd)
             yield
 
-    def line_to(self, T_goal: np.ndarray, speed: float = 0.1):
+    def line_to(self, T_goal: np.ndarray, speed: float = 0.1, turn_speed: float = 0.8):
+        """A straight line to ``T_goal`` at about ``speed`` m/s, turning at most ``turn_speed`` rad/s."""
         T0 = self.io.tool_pose()
-        ref, duration = line_reference(T0[:3, 3], T_goal[:3, 3], speed, self.io.dt)
+        ang = float(np.linalg.norm(_log_rot(T0[:3, :3].T @ T_goal[:3, :3])))
+        ref, duration = line_reference(T0[:3, 3], T_goal[:3, 3], speed, self.io.dt,
+                                       min_s=max(0.3, 1.875 * ang / turn_speed))
         yield from self.track(CartesianTracker(self.io.kin, ref, rotation=_turning(T0[:3, :3], T_goal[:3, :3], duration),
                                                limits=self.io.limits, dt=self.io.dt))
 
@@ -259,11 +275,16 @@ class Reach(_Leaf):
         state = {"loc": loc}
 
         def retarget():
-            new = io.analyzer.relocalise(o, state["loc"])
+            # small corrections only: close up, a long object shows only part of itself, whose
+            # middle can lie centimetres from its centre
+            new = io.analyzer.relocalise(o, state["loc"], gate=RELOCALISE_GATE)
             # a partly seen object (under the gripper, at the border) is not centred on its
             # visible part: keep the whole view's estimate rather than follow it
             if new is state["loc"] or new.partial:
                 return None
+            # the position follows the camera; the yaw stays the one locate made out from above
+            # (an oblique view shortens the footprint and may swap its ends)
+            new = dataclasses.replace(new, yaw=state["loc"].yaw)
             state["loc"] = new
             self.remember(new)
             return G.pregrasp(self._grasp(o, new, check=False))[:3, 3]
@@ -295,7 +316,7 @@ class Grasp(_Leaf):
         if Tg is None:
             raise LeafFailed(f"the {o} is out of reach at {np.linalg.norm(loc.position[:2]):.2f} m")
         yield from self.line_to(Tg, speed=0.08)
-        io.close_gripper()
+        io.close_gripper(force=CATALOGUE[o].grasp.force)
         yield from self.wait_gripper()
         if not io.something_between_pads():
             io.open_gripper()
@@ -333,8 +354,8 @@ class Move(_Leaf):
         xy, z = self.destination(o, d)
         T_obj = self.held_object_pose(held)
         goal = T_obj.copy()
-        # to a person: the object's centre of mass into their hand; elsewhere: above the support
-        z_goal = z - CATALOGUE[o].com[2] if d == "person" else z + CARRY_CLEARANCE
+        # to a person: the object's centre of mass into their hand; elsewhere: clear above d's top
+        z_goal = z - CATALOGUE[o].com[2] if d == "person" else max(z, self.top(d)) + CARRY_CLEARANCE
         goal[:3, 3] = [xy[0], xy[1], z_goal]
         T_tool = G.tool_for(goal, held.T_tool_obj)
         if not self.reachable([T_tool]):
@@ -342,6 +363,12 @@ class Move(_Leaf):
         yield from self.datrn_to("transport", T_tool)
         if not io.something_between_pads():
             raise LeafFailed(f"the {o} slipped out of the gripper on the way")
+
+    def top(self, d: str) -> float:
+        """Height of ``d``'s top above the table (0 for the table)."""
+        if d in ("table", "person"):
+            return 0.0
+        return float(G.object_pose(self.need_located(d).position, 0.0, d)[2, 3] + CATALOGUE[d].height)
 
     def destination(self, o: str, d: str) -> tuple[np.ndarray, float]:
         if d == "person":
@@ -438,6 +465,127 @@ class Wipe(_Leaf):
             raise LeafFailed(f"the {held.name} slipped out of the gripper while wiping")
 
 
+class Tilt(_Leaf):
+    NAME = "tilt"
+    ARGS = (_obj(help="the held vessel"), Arg("c", "container", "the container poured into"))
+    PRE = ("held(o)",)
+    POST = ("poured(o, c)", "held(o)")
+    HELP = "tilt the held o with its mouth over c's rim until it has run out, then back upright"
+
+    TIMEOUT = 60.0
+    # the tilt profile (deg, s to reach it): quickly to where nothing runs yet, slowly past the
+    # angle where the water starts to run, a hold while it runs out, then back upright
+    PROFILE = ((60.0, 1.5), (85.0, 2.0), (135.0, 3.5), (135.0, 2.5), (60.0, 2.0), (0.0, 1.5))
+
+    def run(self):
+        io, (o, c) = self.io, self.values
+        held = self.need_held(o)
+        vessel = CATALOGUE[o]
+        if "mouth" not in vessel.extra:
+            raise LeafFailed(f"the {o} has no mouth to pour from")
+        T_c = G.object_pose(self.need_located(c).position, 0.0, c)
+        G_c = T_c[:3, 3]
+        rim = G_c + np.array([0, 0, CATALOGUE[c].height])
+        mouth = np.array(vessel.extra["mouth"])
+        radial = np.array([G_c[0], G_c[1], 0.0]) / np.linalg.norm(G_c[:2])
+        tangent = np.cross([0, 0, 1.0], radial)
+        if abs(io.tool_pose()[2, 2]) > 0.5:
+            raise LeafFailed(f"pouring needs the {o} held from the side")
+
+        def vessel_at(h, sign, theta_deg):
+            # the tool turned to point along the horizontal h, the vessel upright as held, then
+            # tipped about h: about the tool's own axis, so the pads do not pivot on the vessel.
+            # Its mouth just above the rim, set back against the way the water leaves it; while
+            # it still points up its body hangs below the mouth, so the mouth rides higher
+            R_b = G.axis_angle(h, -sign * math.radians(theta_deg)) @ G.side_on(h) @ held.T_tool_obj[:3, :3]
+            out = R_b[:2, 2] / max(np.linalg.norm(R_b[:2, 2]), 1e-9)
+            e = math.radians(max(0.0, 90.0 - theta_deg))
+            dz = 0.028 + 0.075 * math.tan(min(e, math.radians(80))) + 0.032 * (1 / math.cos(e) - 1)
+            M = rim + np.array([-0.016 * out[0], -0.016 * out[1], dz])
+            return G.pose(R_b, M - R_b @ mouth)
+
+        def tool_at(h, sign, theta):
+            return G.tool_for(vessel_at(h, sign, theta), held.T_tool_obj)
+        checks = [60.0, 85.0, 110.0, 135.0]
+        plan = next(((h, sg) for h in (tangent, -tangent, radial) for sg in (1.0, -1.0)
+                     if self.reachable([tool_at(h, sg, th) for th in checks])), None)
+        if plan is None:
+            raise LeafFailed(f"no pouring pose over the {c} is reachable with the {o} held this way")
+        h, sg = plan
+        start = io.tool_pose()
+        # slowly: a quick turn sloshes the water, which walks the vessel in the pads
+        yield from self.line_to(tool_at(h, sg, self.PROFILE[0][0]), speed=0.06, turn_speed=0.3)
+        # the profile, sampled every control period: tool positions and rotations
+        thetas, th = [], self.PROFILE[0][0]
+        for target, secs in self.PROFILE[1:]:
+            n = max(1, int(round(secs / io.dt)))
+            thetas += list(th + (target - th) * _minjerk(np.arange(1, n + 1) / n))
+            th = target
+        poses = [tool_at(h, sg, x) for x in thetas[:-int(round(self.PROFILE[-1][1] / io.dt))]]
+        # the last leg: upright again, back to where the tilt began (above the container)
+        n_last = int(round(self.PROFILE[-1][1] / io.dt))
+        T_a, s_last = poses[-1], _minjerk(np.arange(1, n_last + 1) / n_last)
+        turn = _turning(T_a[:3, :3], start[:3, :3], 1.0)
+        for f in s_last:
+            T = G.pose(turn(f) if callable(turn) else turn, T_a[:3, 3] + f * (start[:3, 3] - T_a[:3, 3]))
+            poses.append(T)
+        t = np.arange(len(poses)) * io.dt
+        path = np.array([T[:3, 3] for T in poses])
+        rots = np.array([T[:3, :3] for T in poses])
+
+        def rotation(tr):
+            return rots[min(int(tr / io.dt), len(rots) - 1)]
+        yield from self.track(CartesianTracker(io.kin, TrajectoryReference(t, path), rotation=rotation,
+                                               limits=io.limits, dt=io.dt))
+        if not io.something_between_pads():
+            raise LeafFailed(f"the {o} slipped out of the gripper while pouring")
+
+
+class Stir(_Leaf):
+    NAME = "stir"
+    ARGS = (Arg("c", "container", "the container whose contents are stirred"),)
+    POST = ("stirred(c)",)
+    HELP = "stir c with the held tool: tilted into it, the periodic DATRN 'stir' circle, 2.3 turns"
+
+    TIMEOUT = 60.0
+    TILT = math.radians(50.0)  # the tool leans this far from vertical, its tip towards the robot
+    TURNS = 2.3
+    PERIOD = 1.9               # s a turn (the demonstration's 1.6 s, a little slower)
+
+    def run(self):
+        io, (c,) = self.io, self.values
+        held = self.held
+        if held is None or not io.something_between_pads():
+            raise LeafFailed("there is no tool in the gripper (a grasp of the spoon comes first)")
+        tool = CATALOGUE[held.name]
+        if tool.tip is None:
+            raise LeafFailed(f"the {held.name} has no end to stir with")
+        inner = CATALOGUE[c].inner
+        if inner is None:
+            raise LeafFailed(f"the {c} is not a container")
+        T_c = G.object_pose(self.need_located(c).position, 0.0, c)
+        centre = T_c[:3, 3]
+        r = min(0.03, 0.45 * inner.half[0])
+        z_tip = centre[2] + inner.z0 + 0.022
+        psi = math.atan2(centre[1], centre[0]) + math.pi   # the wrist stays between the base and the tip
+        R_obj = G.rotz(psi) @ G.axis_angle(np.array([0, 1.0, 0]), self.TILT)
+        tip_local = np.array(tool.tip)
+
+        def tool_at(tip):
+            return G.tool_for(G.pose(R_obj, tip - R_obj @ tip_local), held.T_tool_obj)
+        _, circle = io.demo_model("stir").rollout(centre=[centre[0], centre[1], z_tip], extent=r,
+                                                  n_cycles=self.TURNS, period=self.PERIOD, dt=io.dt)
+        start = circle[0]
+        if not self.reachable([tool_at(start + [0, 0, 0.10]), tool_at(start)]):
+            raise LeafFailed(f"the {c} is out of reach at {np.linalg.norm(centre[:2]):.2f} m for stirring")
+        yield from self.line_to(tool_at(start + [0, 0, 0.10]), speed=0.12)
+        yield from self.line_to(tool_at(start), speed=0.05)
+        path = np.array([tool_at(p)[:3, 3] for p in circle])
+        R_tool = tool_at(start)[:3, :3]
+        yield from self.track(CartesianTracker(io.kin, TrajectoryReference(_eased_clock(len(path), io.dt, 0.8), path),
+                                               rotation=R_tool, limits=io.limits, dt=io.dt))
+
+
 class Release(_Leaf):
     NAME = "release"
     ARGS = (_obj(help="the held object"),)
@@ -452,10 +600,7 @@ class Release(_Leaf):
         yield from self.wait_gripper()
         self.held = None
         back = io.tool_pose()
-        if approach[2] < -0.5:                 # top-down: straight up
-            back[2, 3] += 0.10
-        else:                                  # side-on: back out, then up
-            back[:3, 3] -= approach * 0.10
+        back[:3, 3] -= approach * 0.10          # out the way the fingers came in (straight up from a top grasp)
         yield from self.line_to(back, speed=0.12)
         if io.something_between_pads():
             raise LeafFailed(f"the {o} is still between the pads")

@@ -50,7 +50,8 @@ class Grasp:
     needs no yaw, for round things) or ``"object_x"`` / ``"object_y"`` (an axis of the object's
     own frame: needs its yaw). ``point``: for long things, the grasp point in the object
     frame instead of its centre line. ``absolute``: ``height`` is above the table, not the
-    object (a low sponge is taken just above the table whatever its estimate).
+    object (a low sponge is taken just above the table whatever its estimate). ``force``: the
+    grip, firmer where the load shifts in the hand (a pouring bottle creeps in a 60 N grip).
     """
 
     style: str = "top"
@@ -59,6 +60,7 @@ class Grasp:
     faces: int = 0
     point: tuple[float, float, float] | None = None
     absolute: bool = False
+    force: float = 60.0       # N per finger (the 2F-85 gives 20-235)
 
     @property
     def needs_yaw(self) -> bool:
@@ -140,7 +142,7 @@ def _bottle() -> ObjectModel:
                        height=top, com=(0, 0, 0.07),
                        inner=Inner("cylinder", (b["r_in"], b["r_in"]), b["bottom"], top),
                        extra={"mouth": (0.0, 0.0, top), "neck_radius": b["neck_r_in"], "radius": r_out},
-                       grasp=Grasp("side", height=0.10, faces=12))
+                       grasp=Grasp("side", height=0.10, faces=12, force=150.0))   # firm: the water shifts as it pours
 
 
 def _glass() -> ObjectModel:
