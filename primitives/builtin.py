@@ -31,7 +31,8 @@ from .control import CartesianTracker, DatrnReference, JointMove, TrajectoryRefe
 CAMERA_PERIOD = 0.1        # s between re-localisations while reaching (a 10 Hz wrist frame)
 RELOCALISE_GATE = 0.03     # m: a re-localised estimate farther than this from the last is ignored
 CARRY_CLEARANCE = 0.10     # m the held object's bottom stays above its destination while carried
-PLACE_CLEARANCE = 0.012    # m above the support where place lets the object down
+PLACE_CLEARANCE = 0.012    # m above an (estimated) support where place lets the object down
+TABLE_PLACE_CLEARANCE = 0.005   # m above the table top (z = 0, known): a tall bottle is not dropped
 LIFT = 0.12                # m
 HAND_OVER_S = 1.0          # s the object is presented still before release lets the person take it
 
@@ -393,7 +394,8 @@ class Place(Move):
         held = self.need_held(o)
         xy, z = self.destination(o, l)
         goal = self.held_object_pose(held)
-        goal[:3, 3] = [xy[0], xy[1], z + PLACE_CLEARANCE]
+        # the table's height is known; an object's support only estimated: more room above it
+        goal[:3, 3] = [xy[0], xy[1], z + (TABLE_PLACE_CLEARANCE if l == "table" else PLACE_CLEARANCE)]
         T_tool = G.tool_for(goal, held.T_tool_obj)
         if not self.reachable([T_tool]):
             raise LeafFailed(f"the {l} is out of reach at {np.linalg.norm(xy):.2f} m with the {o} held this way")
