@@ -1,0 +1,245 @@
+"""`instruct2act run MISSION.yaml` and `instruct2act tree MISSION.yaml`.
+
+One runner owns the clock: each pass it ticks the tree once and steps the physics by one
+control period (``World.dt``); no leaf blocks or steps the world. After the tree ends, the
+mission's ``expect`` (default: the checks that follow from the plan's templates) is judged
+by the *world's* checks: success only when every one holds. Every run writes
+``summary.json`` and ``episode.jsonl`` into ``--log DIR``, also when it fails, halts or is
+interrupted (Ctrl-C: the arm holds, exit 130).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from datetime import datetime, timezone
+from pathlib import Path
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+def _answers(pairs: list[str]) -> dict[str, str]:
+    from .mission import SLOTS, MissionError
+
+    out = {}
+    for p in pairs:
+        slot, eq, value = p.partition("=")
+        if not eq or slot not in SLOTS or not value:
+            raise MissionError(f"--answer {p!r}: expected SLOT=VALUE with SLOT one of {', '.join(SLOTS)}")
+        out[slot] = value.strip().lower()
+    return out
+
+
+def build(mission, answers, registry, seed: int | None = None, gui: bool = False, backend: str = "yolo"):
+    """The world, the robot interface and the compiled tree of ``mission`` (nothing ticked yet)."""
+    from instruct2act.primitives.interface import RobotIO
+    from instruct2act.worlds.world import World
+
+    from .compile import compile_plan, compile_tree
+
+    world = World(mission.scene, seed=mission.seed if seed is None else seed, gui=gui,
+                  overrides=mission.overrides or None)
+    io = RobotIO(world, backend=backend)
+    objects = list(world.objects)
+    if mission.tree is not None:
+        root = compile_tree(mission.tree, registry, answers, objects)
+    else:
+        root = compile_plan(mission.plan, registry, answers, objects)
+    return world, io, root
+
+
+class Episode:
+    """``episode.jsonl``: one line per tick, the statuses of the nodes that ran and the tick's events."""
+
+    def __init__(self, path: Path):
+        self.f = path.open("w")
+        self.last: dict[str, str] = {}
+
+    def tick(self, k: int, t: float, root) -> list[str]:
+        statuses, events = {}, []
+        for node in root.iterate():
+            s = node.status.value
+            if s != "INVALID":
+                statuses[node.name] = s
+            if self.last.get(node.name) != s and s != "INVALID":
+                msg = f"{node.name}: {s}" + (f" ({node.feedback_message})" if s == "FAILURE" and node.feedback_message else "")
+                events.append(msg)
+            self.last[node.name] = s
+        self.f.write(json.dumps({"tick": k, "t": round(t, 4), "status": statuses, "events": events}) + "\n")
+        return events
+
+    def close(self):
+        self.f.close()
+
+
+def _live(root, sim_s: float, wall_s: float) -> str:
+    import py_trees
+
+    tree = py_trees.display.unicode_tree(root, show_status=True)
+    return f"\x1b[H\x1b[J{tree}\n  simulated {sim_s:6.1f} s   wall {wall_s:6.1f} s\n"
+
+
+def run_main(argv: list[str], prog: str) -> int:
+    ap = argparse.ArgumentParser(prog=prog, description=(
+        "Run a mission: parse its instruction (if it has one), compile the plan or tree into a "
+        "py_trees tree of the registered primitives, tick it against the PyBullet world (one tick, "
+        "one physics step), then judge the mission's checks with the world's own. Exit 0 success, "
+        "1 failed or halted (reason printed), 2 bad input, 130 interrupted."))
+    ap.add_argument("mission", help="the mission file (YAML; see missions/)")
+    ap.add_argument("--seed", type=int, default=None, help="world seed (default: the mission's)")
+    ap.add_argument("--answer", action="append", default=[], metavar="SLOT=VALUE",
+                    help="answer an ask-user node ahead of time: object=can, target=box, confirm=yes (repeatable)")
+    ap.add_argument("--log", type=Path, default=None, help="folder for summary.json and episode.jsonl "
+                                                           "(default: a fresh folder under runs/)")
+    ap.add_argument("--no-live", action="store_true", help="print status changes line by line instead of the live tree")
+    ap.add_argument("--gui", action="store_true", help="open the PyBullet window (needs a display)")
+    ap.add_argument("--detector", choices=("yolo", "oracle"), default="yolo",
+                    help="the shipped YOLO detector (default) or the ground-truth segmentation oracle (ablations)")
+    ap.add_argument("--timeout", type=float, default=600.0, help="simulated seconds before the run halts (default 600)")
+    args = ap.parse_args(argv)
+
+    from instruct2act.primitives.registry import discover
+
+    from .compile import Answers, default_checks
+    from .mission import check_answer, load
+
+    registry = discover()
+    mission = load(args.mission, registry)
+    given = {**mission.answers, **_answers(args.answer)}
+    log = args.log or Path("runs") / f"{mission.name}-{datetime.now(timezone.utc):%Y%m%d-%H%M%S}"
+    log.mkdir(parents=True, exist_ok=True)
+    summary = {"mission": mission.name, "success": False, "halted": None, "plan": mission.plan or [],
+               "checks": {}, "parse_s": 0.0, "sim_s": 0.0, "wall_s": 0.0}
+    w0 = time.perf_counter()
+    episode = Episode(log / "episode.jsonl")
+    world = None
+    code = EXIT_FAILED
+    try:
+        if mission.instruction is not None:
+            from instruct2act.parser.inference import Parser
+
+            t0 = time.perf_counter()
+            res = Parser().parse(mission.instruction)
+            summary["parse_s"] = round(time.perf_counter() - t0, 3)
+            summary["plan"] = res.plan
+            if res.unsupported or not res.plan:
+                summary["halted"] = f"the instruction is not supported: {res.reason or 'nothing in it the robot can do'}"
+                return _finish(summary, log, w0, EXIT_FAILED)
+            mission.plan = res.plan
+            if res.uncertain:
+                confirm = Answers(given).get("confirm", f"I understood: {', '.join(res.plan)}. Go ahead?", ["yes", "no"])
+                if confirm != "yes":
+                    summary["halted"] = ("the person did not confirm the uncertain plan" if confirm == "no" else
+                                         "the plan is uncertain and nobody confirmed it (--answer confirm=yes)")
+                    return _finish(summary, log, w0, EXIT_FAILED)
+        world, io, root = build(mission, Answers(given), registry, args.seed, args.gui, args.detector)
+        for slot, value in given.items():
+            check_answer(slot, value, f"--answer {slot}", set(world.objects))
+        for node in root.iterate():
+            node.setup(io=io)
+        live = not args.no_live and sys.stdout.isatty()
+        t_sim0, k, last_draw = world.t, 0, 0.0
+        from py_trees.common import Status
+        try:
+            while True:
+                root.tick_once()
+                events = episode.tick(k, world.t - t_sim0, root)
+                if live and time.perf_counter() - last_draw > 0.2:
+                    sys.stdout.write(_live(root, world.t - t_sim0, time.perf_counter() - w0))
+                    sys.stdout.flush()
+                    last_draw = time.perf_counter()
+                elif not live:
+                    for e in events:
+                        if not e.startswith(("template", "plan", "mission", "sequence", "selector", "retry", "locate, reach")):
+                            print(f"[{world.t - t_sim0:7.2f} s] {e}", flush=True)
+                if root.status != Status.RUNNING:
+                    break
+                if world.t - t_sim0 > args.timeout:
+                    root.stop(Status.INVALID)
+                    summary["halted"] = f"the mission did not finish within {args.timeout:g} simulated seconds"
+                    break
+                world.step(1)
+                k += 1
+        except KeyboardInterrupt:
+            io.hold()
+            summary["halted"] = "interrupted"
+            code = EXIT_INTERRUPTED
+        summary["sim_s"] = round(world.t - t_sim0, 2)
+        if code != EXIT_INTERRUPTED:
+            from .compile import failure_reason
+            if root.status == Status.FAILURE and summary["halted"] is None:
+                summary["halted"] = failure_reason(root) or "a step failed"
+            world.step(int(0.5 / world.dt))         # let things settle before the checks
+            from instruct2act.worlds.scripted import evaluate
+            plan = summary["plan"] or (mission.tree.steps() if mission.tree else [])
+            checks = mission.expect or default_checks(_resolved(plan, root))
+            values = evaluate(world, tuple(checks))
+            summary["checks"] = values
+            summary["success"] = summary["halted"] is None and all(values[c] is True for c in checks)
+            code = EXIT_OK if summary["success"] else EXIT_FAILED
+        return _finish(summary, log, w0, code)
+    finally:
+        episode.close()
+        if world is not None:
+            world.close()
+
+
+def _resolved(plan: list[str], root) -> list[str]:
+    """The plan with ``?`` replaced by what the ask-user nodes were told (for the default checks)."""
+    import py_trees
+    store = py_trees.blackboard.Blackboard.storage
+    out = []
+    for s in plan:
+        if "?" in s:
+            name, _, rest = s.partition("(")
+            args = [a.strip() for a in rest.rstrip(")").split(",")] if rest.strip(")") else []
+            for k in sorted(x for x in store if x.startswith("/answers/")):
+                slot = k.rsplit("/", 1)[-1]
+                i = 0 if slot == "object" else 1
+                if len(args) > i and args[i] == "?":
+                    args[i] = store[k]
+            s = f"{name}({', '.join(args)})"
+        out.append(s)
+    return out
+
+
+def _finish(summary: dict, log: Path, w0: float, code: int) -> int:
+    summary["wall_s"] = round(time.perf_counter() - w0, 2)
+    (log / "summary.json").write_text(json.dumps(summary, indent=1))
+    verdict = "success" if summary["success"] else ("halted: " + summary["halted"] if summary["halted"] else "FAILED")
+    for name, value in summary["checks"].items():
+        print(f"  {name:34s} {value}")
+    print(f"{summary['mission']}: {verdict}  [sim {summary['sim_s']:.1f} s, wall {summary['wall_s']:.1f} s]  log: {log}")
+    return code
+
+
+def tree_main(argv: list[str], prog: str) -> int:
+    ap = argparse.ArgumentParser(prog=prog, description="Print a mission's compiled tree (py_trees' unicode "
+                                 "tree, leaves in plan-string form) without running it. An instruction "
+                                 "mission is parsed first.")
+    ap.add_argument("mission")
+    ap.add_argument("--answer", action="append", default=[], metavar="SLOT=VALUE")
+    args = ap.parse_args(argv)
+    import py_trees
+
+    from instruct2act.primitives.registry import discover
+    from instruct2act.worlds.scene import load_scene
+
+    from .compile import Answers, compile_plan, compile_tree
+    from .mission import load
+
+    registry = discover()
+    m = load(args.mission, registry)
+    objects = list(load_scene(m.scene, m.overrides or None).objects)
+    answers = Answers({**m.answers, **_answers(args.answer)}, interactive=False)
+    if m.instruction is not None:
+        from instruct2act.parser.inference import Parser
+        res = Parser().parse(m.instruction)
+        print(f"{m.instruction!r} -> {', '.join(res.plan) or 'unsupported'}" + (" (uncertain)" if res.uncertain else ""))
+        if not res.plan:
+            return EXIT_FAILED
+        m.plan = res.plan
+    root = compile_tree(m.tree, registry, answers, objects) if m.tree else compile_plan(m.plan, registry, answers, objects)
+    print(py_trees.display.unicode_tree(root))
+    return EXIT_OK
