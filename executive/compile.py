@@ -18,6 +18,7 @@ Every leaf carries its own timeout in simulated time; ``timeout:`` nodes add one
 """
 from __future__ import annotations
 
+import io
 import select
 import sys
 
@@ -61,7 +62,10 @@ class Answers:
             return None
         self.stdout.write(f"{question} [{', '.join(choices)}] ")
         self.stdout.flush()
-        ready = select.select([self.stdin], [], [], self.timeout_s)[0] if hasattr(self.stdin, "fileno") else [1]
+        try:
+            ready = select.select([self.stdin], [], [], self.timeout_s)[0]
+        except (OSError, ValueError, io.UnsupportedOperation):   # not a real file (a test's text stream)
+            ready = [self.stdin]
         if not ready:
             self.stdout.write("(no answer)\n")
             return None

@@ -171,10 +171,9 @@ def run_main(argv: list[str], prog: str) -> int:
             if root.status == Status.FAILURE and summary["halted"] is None:
                 summary["halted"] = failure_reason(root) or "a step failed"
             world.step(int(0.5 / world.dt))         # let things settle before the checks
-            from instruct2act.worlds.scripted import evaluate
             plan = summary["plan"] or (mission.tree.steps() if mission.tree else [])
             checks = mission.expect or default_checks(_resolved(plan, root))
-            values = evaluate(world, tuple(checks))
+            values = _evaluate(world, checks)
             summary["checks"] = values
             summary["success"] = summary["halted"] is None and all(values[c] is True for c in checks)
             code = EXIT_OK if summary["success"] else EXIT_FAILED
@@ -183,6 +182,20 @@ def run_main(argv: list[str], prog: str) -> int:
         episode.close()
         if world is not None:
             world.close()
+
+
+def _evaluate(world, checks: list[str]) -> dict:
+    """Each check's value by the world; a check on an object the world lacks is false, not an error."""
+    from instruct2act.worlds.errors import WorldError
+    from instruct2act.worlds.scripted import evaluate
+
+    out = {}
+    for c in checks:
+        try:
+            out.update(evaluate(world, (c,)))
+        except WorldError:
+            out[c] = False
+    return out
 
 
 def _resolved(plan: list[str], root) -> list[str]:
