@@ -40,8 +40,6 @@ BENCH_SEED = 1000  # training renders use seeds 0 (train) and 1 (val)
 
 
 def build_parser(prog: str) -> argparse.ArgumentParser:
-    from instruct2act.executive.cli import add_common_json
-
     p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
     p.add_argument("--weights", default=str(DEFAULT_WEIGHTS), help="detector weights (local file)")
     p.add_argument("--scenes", type=int, default=60, help="held-out scenes")
@@ -49,7 +47,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=BENCH_SEED)
     p.add_argument("--conf", type=float, default=0.5, help="confidence locate needs")
     p.add_argument("--png", default=None, help="grid of example detections (default: beside --json, else data dir)")
-    add_common_json(p)
+    p.add_argument("--json", metavar="OUT", help="also write the figures as JSON to OUT")
     return p
 
 

@@ -23,6 +23,7 @@ import numpy as np
 from py_trees.common import Status
 
 from instruct2act.worlds import grasping as G
+from instruct2act.worlds.errors import UnreachableError
 from instruct2act.worlds.objects import CATALOGUE
 
 from .base import Arg, Held, Primitive
@@ -205,7 +206,7 @@ class _Leaf(Primitive):
         for T in poses:
             try:
                 q = self.io.kin.ik(T[:3, 3], T[:3, :3], q0=q, tol=5e-4, rot_tol=5e-3, restarts=8)
-            except ValueError:
+            except UnreachableError:
                 return False
         return True
 

@@ -111,3 +111,21 @@ def test_a_leaf_is_a_py_trees_behaviour_that_terminates_safely():
     assert leaf.name == "lift(can)"
     with pytest.raises(PrimitiveError, match="setup\\(\\) needs io"):
         leaf.setup()
+
+
+def test_the_object_names_agree_across_parser_scene_and_catalogue():
+    from instruct2act.parser.grammar import OBJECTS
+    from instruct2act.worlds.objects import CATALOGUE
+    from instruct2act.worlds.scene import OBJECT_NAMES, load_scene
+
+    assert set(OBJECTS) == set(OBJECT_NAMES) == set(CATALOGUE) == set(load_scene("tabletop").objects)
+    assert len(OBJECTS) == 12
+
+
+def test_only_the_executive_imports_every_folder():
+    root = Path(__file__).resolve().parents[1]
+    for folder in ("parser", "worlds", "perception", "primitives"):
+        for path in (root / folder).glob("*.py"):
+            text = path.read_text()
+            assert "from instruct2act.executive" not in text and "import instruct2act.executive" not in text, \
+                f"{folder}/{path.name} imports the executive"

@@ -23,6 +23,7 @@ from .grasping import grasp_candidates, pregrasp
 from .grasping import pose as _pose
 from .grasping import rotz as _rotz
 from .grasping import side_on, support_height, top_down  # noqa: F401 (re-exported)
+from .errors import UnreachableError
 from .objects import CATALOGUE
 from .robot import RETRACT
 from .world import World
@@ -168,7 +169,7 @@ class Oracle:
         for T in poses:
             try:
                 q = self.ik(T, q)
-            except ValueError:
+            except UnreachableError:
                 return None
             qs.append(q)
         return qs
@@ -240,7 +241,7 @@ class Oracle:
             back[:3, 3] -= approach * distance
             try:
                 self.line(back, speed=0.12)
-            except ValueError:                      # at the edge of reach: the open pads clear it upwards
+            except UnreachableError:                # at the edge of reach: the open pads clear it upwards
                 pass
             back = self.tool()
             back[2, 3] += 0.12
@@ -256,11 +257,11 @@ class Oracle:
             try:
                 self.line(cur, speed=0.2)
                 break
-            except ValueError:
+            except UnreachableError:
                 continue
         try:
             self.line(self.robot.kin.fk(RETRACT, "tool"), speed=TRANSIT_SPEED)
-        except ValueError:
+        except UnreachableError:
             pass                                    # no straight way: the joint move alone
         self.move_q(self._wrapped(RETRACT))
 
@@ -479,7 +480,7 @@ def run_task(world: World, task: str) -> tuple[bool, dict[str, object], str | No
     try:
         t.run(o)
         world.step(int(t.after_s / world.dt))
-    except (TaskFailed, ValueError) as exc:
+    except (TaskFailed, UnreachableError) as exc:   # bad input (a WorldError) is the caller's, exit 2
         reason = str(exc)
     values = evaluate(world, t.checks)
     ok = reason is None and all(values[c] for c in t.checks)
