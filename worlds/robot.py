@@ -67,7 +67,12 @@ class Gripper:
         self._drive(self.max_opening, self.OPEN_FORCE, self._check("speed", speed, self.speed_range, "m/s"))
 
     def close(self, force: float = 60.0, speed: float = 0.05) -> None:
-        """Close at ``speed`` m/s, squeezing with at most ``force`` N per finger (datasheet 20-235 N)."""
+        """Close at ``speed`` m/s, squeezing with at most ``force`` N per finger (datasheet 20-235 N).
+
+        Known limit (2026-12-17): on a held bottle the pads' measured normal force is 9.5-19 N
+        whatever ``force`` is (20, 60, 150 or 235 N, position or velocity motors alike), so a
+        firmer grip does not hold a load that turns in the pads; the finger drive needs mending.
+        """
         self._drive(0.0, self._check("force", force, self.force_range, "N"),
                     self._check("speed", speed, self.speed_range, "m/s"))
 

@@ -107,14 +107,14 @@ def test_path_geometry():
 
 @pytest.mark.parametrize("obj", ["can", "apple"])
 def test_push_in_physics(obj):
-    """locate(o), locate(tray), push(o, tray) ticked once per physics step; the oracle detector
-    (segmentation instead of YOLO) on the real wrist camera and localisation."""
+    """locate(o), locate(tray), push(o, tray) ticked once per physics step, seeing through the
+    shipped YOLO detector on the wrist camera."""
     from instruct2act.primitives.interface import RobotIO
     from instruct2act.worlds.world import World
 
     over = {"only": [obj, "tray"], "objects": {obj: {"x": 0.40, "y": 0.10}, "tray": {"x": 0.60, "y": -0.28}}}
     with World("tabletop", seed=0, overrides=over) as w:
-        io = RobotIO(w, backend="oracle")
+        io = RobotIO(w)
         reg = registry.discover(refresh=True)
         seq = py_trees.composites.Sequence("push", memory=True, children=[
             reg.build(s) for s in (f"locate({obj})", "locate(tray)", f"push({obj}, tray)")])
