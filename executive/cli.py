@@ -21,6 +21,7 @@ from typing import Callable, Sequence
 COMMANDS: dict[str, object] = {
     "run": ("instruct2act.executive.run:run_main", "run a mission file: parse, compile the tree, tick it in the world, judge the checks"),
     "tree": ("instruct2act.executive.run:tree_main", "print a mission's compiled behaviour tree without running it"),
+    "replay": ("instruct2act.executive.run:replay_main", "step through a recorded run's tree, tick by tick, from its log"),
     "parse": ("instruct2act.parser.cli:parse_main", "turn an instruction into a plan (JSON with --json)"),
     "primitives": ("instruct2act.executive.primitives_cmd:main", "list the registered primitives, their arguments and the distribution providing each"),
     "world": {

@@ -256,3 +256,57 @@ def tree_main(argv: list[str], prog: str) -> int:
     root = compile_tree(m.tree, registry, answers, objects) if m.tree else compile_plan(m.plan, registry, answers, objects)
     print(py_trees.display.unicode_tree(root))
     return EXIT_OK
+
+
+def replay_main(argv: list[str], prog: str) -> int:
+    ap = argparse.ArgumentParser(prog=prog, description=(
+        "Step through a recorded run from its episode.jsonl: every status change of every node, "
+        "with its simulated time; --tick N shows the whole tree's statuses at tick N, --failure "
+        "those at the first failure. On a terminal, Enter steps to the next change, f jumps to "
+        "the failure, q quits; otherwise everything is printed."))
+    ap.add_argument("run_dir", type=Path, help="a run's log folder (holds summary.json and episode.jsonl)")
+    ap.add_argument("--tick", type=int, default=None, help="print the statuses at this tick and stop")
+    ap.add_argument("--failure", action="store_true", help="print the statuses at the first failure and stop")
+    args = ap.parse_args(argv)
+    from .mission import MissionError
+
+    ep, summ = args.run_dir / "episode.jsonl", args.run_dir / "summary.json"
+    if not ep.is_file() or not summ.is_file():
+        raise MissionError(f"{args.run_dir}: not a run log (needs summary.json and episode.jsonl)")
+    try:
+        summary = json.loads(summ.read_text())
+        ticks = [json.loads(line) for line in ep.read_text().splitlines() if line.strip()]
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise MissionError(f"{args.run_dir}: broken log ({exc})") from None
+    if not ticks:
+        raise MissionError(f"{ep}: the log holds no ticks")
+
+    def show(row):
+        print(f"tick {row['tick']}  t = {row['t']:.2f} s")
+        for name, status in row["status"].items():
+            print(f"  {status:8s} {name}")
+    first_fail = next((r for r in ticks if any(": FAILURE" in e for e in r["events"])), None)
+    if args.tick is not None or args.failure:
+        row = first_fail if args.failure else next((r for r in ticks if r["tick"] == args.tick), None)
+        if row is None:
+            raise MissionError(f"{ep}: " + ("no failure in this run" if args.failure else
+                                            f"no tick {args.tick} (0..{ticks[-1]['tick']})"))
+        show(row)
+        return EXIT_OK
+    interactive = sys.stdin.isatty() and sys.stdout.isatty()
+    print(f"{summary.get('mission')}: plan {', '.join(summary.get('plan') or [])}")
+    for row in ticks:
+        if not row["events"]:
+            continue
+        for e in row["events"]:
+            print(f"[{row['t']:7.2f} s] {e}")
+        if interactive:
+            key = input("(Enter: next, f: failure, q: quit) ").strip().lower()
+            if key == "q":
+                return EXIT_OK
+            if key == "f" and first_fail is not None:
+                show(first_fail)
+                return EXIT_OK
+    verdict = "success" if summary.get("success") else f"halted: {summary.get('halted')}" if summary.get("halted") else "FAILED"
+    print(f"{summary.get('mission')}: {verdict}  [sim {summary.get('sim_s')} s, wall {summary.get('wall_s')} s]")
+    return EXIT_OK

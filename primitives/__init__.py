@@ -1,7 +1,10 @@
-"""Primitives: one behaviour-tree leaf each, moving the arm with DATRN tracked by a PD loop.
+"""Primitives: the behaviour-tree leaves, and the motion layer they move the arm with.
 
-The motion layer the leaves build on:
-
+- ``base``: the leaf contract (``Primitive``, a py_trees behaviour with declared arguments,
+  pre/postconditions and help); ``interface``: ``RobotIO``, all a leaf may use (no poses).
+- ``builtin``: locate, reach, grasp, lift, move, tilt, place, give, wipe, stir, release,
+  retract; ``registry``: discovery of every primitive through the ``instruct2act.primitives``
+  entry points; ``loop``: a plain tick loop; ``bench_leaves``: ``instruct2act bench leaves``.
 - ``datrn``: DATRN, the paper's trajectory learner (its equation and ``u(t)`` are in that
   module's docstring), and ``PeriodicDATRN`` for wiping and stirring.
 - ``dmp``, ``dmp_ga``: the DMP baseline and the paper's GA-tuned DMP.

@@ -207,6 +207,19 @@ def test_a_plan_mission_succeeds_and_logs_every_tick(tmp_path):
     assert any("grasp(can): SUCCESS" in e for line in lines for e in json.loads(line)["events"])
 
 
+def test_replay_of_a_recorded_run(tmp_path, capsys):
+    log = tmp_path / "run"
+    assert cli.main(["run", str(MISSIONS / "missing_object.yaml"), "--no-live", "--log", str(log)]) == 1
+    capsys.readouterr()
+    assert cli.main(["replay", str(log)]) == 0
+    out = capsys.readouterr().out
+    assert "ask object for reach(?): FAILURE (no answer for the object of reach(?))" in out and "halted" in out
+    assert cli.main(["replay", str(log), "--failure"]) == 0
+    assert "FAILURE  ask object for reach(?)" in capsys.readouterr().out
+    assert cli.main(["replay", str(tmp_path / "nothing")]) == 2
+    assert "not a run log" in capsys.readouterr().err
+
+
 def test_an_instruction_mission_succeeds(tmp_path):
     code, s, _ = _run(tmp_path, MISSIONS / "pick_give.yaml")
     assert code == 0 and s["success"], s
