@@ -453,7 +453,7 @@ class Wipe(_Leaf):
         R_obj = self.held_object_pose(held)[:3, :3]
 
         def tool_at(x, y_, z):
-            return G.tool_for(G.pose(R_obj, [x, y_, z]), held.T_tool_obj)
+            return G.tool_for(G.homogeneous(R_obj, [x, y_, z]), held.T_tool_obj)
         up = io.tool_pose()
         up[2, 3] += 0.03
         yield from self.line_to(up, speed=0.08)
@@ -505,7 +505,7 @@ class Tilt(_Leaf):
             e = math.radians(max(0.0, 90.0 - theta_deg))
             dz = 0.028 + 0.075 * math.tan(min(e, math.radians(80))) + 0.032 * (1 / math.cos(e) - 1)
             M = rim + np.array([-0.016 * out[0], -0.016 * out[1], dz])
-            return G.pose(R_b, M - R_b @ mouth)
+            return G.homogeneous(R_b, M - R_b @ mouth)
 
         def tool_at(h, sign, theta):
             return G.tool_for(vessel_at(h, sign, theta), held.T_tool_obj)
@@ -530,7 +530,7 @@ class Tilt(_Leaf):
         T_a, s_last = poses[-1], _minjerk(np.arange(1, n_last + 1) / n_last)
         turn = _turning(T_a[:3, :3], start[:3, :3], 1.0)
         for f in s_last:
-            T = G.pose(turn(f) if callable(turn) else turn, T_a[:3, 3] + f * (start[:3, 3] - T_a[:3, 3]))
+            T = G.homogeneous(turn(f) if callable(turn) else turn, T_a[:3, 3] + f * (start[:3, 3] - T_a[:3, 3]))
             poses.append(T)
         t = np.arange(len(poses)) * io.dt
         path = np.array([T[:3, 3] for T in poses])
@@ -575,7 +575,7 @@ class Stir(_Leaf):
         tip_local = np.array(tool.tip)
 
         def tool_at(tip):
-            return G.tool_for(G.pose(R_obj, tip - R_obj @ tip_local), held.T_tool_obj)
+            return G.tool_for(G.homogeneous(R_obj, tip - R_obj @ tip_local), held.T_tool_obj)
         _, circle = io.demo_model("stir").rollout(centre=[centre[0], centre[1], z_tip], extent=r,
                                                   n_cycles=self.TURNS, period=self.PERIOD, dt=io.dt)
         start = circle[0]

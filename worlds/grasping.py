@@ -37,7 +37,8 @@ def axis_angle(axis: np.ndarray, a: float) -> np.ndarray:
     return np.eye(3) + math.sin(a) * K + (1 - math.cos(a)) * K @ K
 
 
-def pose(R: np.ndarray, p) -> np.ndarray:
+def homogeneous(R: np.ndarray, p) -> np.ndarray:
+    """The 4x4 matrix of rotation ``R`` and translation ``p``."""
     T = np.eye(4)
     T[:3, :3], T[:3, 3] = R, p
     return T
@@ -75,7 +76,7 @@ def object_pose(position: np.ndarray, yaw: float = 0.0, name: str | None = None)
     p = np.asarray(position, float).copy()
     if name is not None:
         p[2] -= 0.5 * CATALOGUE[name].height
-    return pose(rotz(yaw), p)
+    return homogeneous(rotz(yaw), p)
 
 
 def grasp_candidates(name: str, T_obj: np.ndarray, R_now: np.ndarray) -> list[np.ndarray]:
@@ -98,7 +99,7 @@ def grasp_candidates(name: str, T_obj: np.ndarray, R_now: np.ndarray) -> list[np
             ang = math.atan2(a[1], a[0])
             ang = yaw + step * round((ang - yaw) / step)
             Rt = side_on(np.array([math.cos(ang), math.sin(ang)]))
-            out.append(pose(Rt, axis - Rt[:, 2] * PAD_OFFSET))
+            out.append(homogeneous(Rt, axis - Rt[:, 2] * PAD_OFFSET))
         return out
     closing = {"tangent": tangent, "object_x": R[:2, 0], "object_y": R[:2, 1]}[g.closing]
     if g.point is not None:
@@ -107,7 +108,7 @@ def grasp_candidates(name: str, T_obj: np.ndarray, R_now: np.ndarray) -> list[np
     else:
         xy = pos[:2]
         h = g.height if g.absolute else max(g.height if g.height is not None else 0.6 * m.height, floor)
-    return [pose(yaw_nearest(top_down(closing), R_now), [xy[0], xy[1], h + PAD_OFFSET])]
+    return [homogeneous(yaw_nearest(top_down(closing), R_now), [xy[0], xy[1], h + PAD_OFFSET])]
 
 
 def pregrasp(T_grasp: np.ndarray, back: float = PREGRASP_BACK) -> np.ndarray:

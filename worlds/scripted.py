@@ -20,7 +20,7 @@ import numpy as np
 from .grasping import PAD_HALF, PAD_OFFSET, SAFE_Z, TABLE_CLEARANCE  # noqa: F401 (re-exported)
 from .grasping import axis_angle as _axis_angle
 from .grasping import grasp_candidates, pregrasp
-from .grasping import pose as _pose
+from .grasping import homogeneous as _pose
 from .grasping import rotz as _rotz
 from .grasping import side_on, support_height, top_down  # noqa: F401 (re-exported)
 from .errors import UnreachableError
