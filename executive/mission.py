@@ -152,9 +152,11 @@ def load(path: str | Path, registry=None) -> Mission:
     answers = raw.get("answers") or {}
     if not isinstance(answers, dict):
         raise MissionError(f"{at('answers')}: answers is a mapping of slot: value (slots {', '.join(SLOTS)})")
+    # YAML reads a bare yes / no as a boolean
+    answers = {str(k): ("yes" if v is True else "no" if v is False else str(v)) for k, v in answers.items()}
     for k, v in answers.items():
-        check_answer(str(k), str(v), at("answers", k), present)
-    m.answers = {str(k): str(v) for k, v in answers.items()}
+        check_answer(k, v, at("answers", k), present)
+    m.answers = answers
     if "expect" in raw:
         exp = raw["expect"]
         if not isinstance(exp, list) or not all(isinstance(e, str) for e in exp):
