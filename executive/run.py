@@ -73,6 +73,41 @@ class Episode:
         self.f.close()
 
 
+class Recorder:
+    """``--record FILE.mp4``: the fixed third-person camera at 15 frames per simulated second,
+    with the running leaf and the simulated time written on each frame (opencv's writer)."""
+
+    FPS = 15
+
+    def __init__(self, world, path: Path, size: tuple[int, int] = (480, 360)):
+        import cv2
+
+        from instruct2act.worlds.camera import ThirdPersonCamera
+
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self.cam = ThirdPersonCamera(world.client, *size)
+        self.every = max(1, int(round(1.0 / (self.FPS * world.dt))))
+        self.out = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), self.FPS, size)
+        if not self.out.isOpened():
+            from .mission import MissionError
+            raise MissionError(f"--record {path}: opencv cannot write this video file")
+
+    def tick(self, k: int, t: float, root) -> None:
+        if k % self.every:
+            return
+        import cv2
+        from py_trees.common import Status
+
+        img = cv2.cvtColor(self.cam.capture(), cv2.COLOR_RGB2BGR)
+        running = [n.name for n in root.iterate() if n.status == Status.RUNNING and not n.children]
+        cv2.putText(img, f"{t:6.1f} s  {running[0] if running else ''}", (8, 22), cv2.FONT_HERSHEY_SIMPLEX,
+                    0.55, (20, 20, 20), 2, cv2.LINE_AA)
+        self.out.write(img)
+
+    def close(self) -> None:
+        self.out.release()
+
+
 def _live(root, sim_s: float, wall_s: float) -> str:
     import py_trees
 
@@ -97,6 +132,9 @@ def run_main(argv: list[str], prog: str) -> int:
     ap.add_argument("--detector", choices=("yolo", "oracle"), default="yolo",
                     help="the shipped YOLO detector (default) or the ground-truth segmentation oracle (ablations)")
     ap.add_argument("--timeout", type=float, default=600.0, help="simulated seconds before the run halts (default 600)")
+    ap.add_argument("--record", type=Path, default=None, metavar="FILE.mp4",
+                    help="a third-person video of the run: a fixed camera, 15 frames per simulated second, "
+                         "the step in progress written on each frame")
     args = ap.parse_args(argv)
 
     from instruct2act.primitives.registry import discover
@@ -113,7 +151,7 @@ def run_main(argv: list[str], prog: str) -> int:
                "checks": {}, "parse_s": 0.0, "sim_s": 0.0, "wall_s": 0.0}
     w0 = time.perf_counter()
     episode = Episode(log / "episode.jsonl")
-    world = None
+    world = video = None
     code = EXIT_FAILED
     try:
         if mission.instruction is not None:
@@ -139,12 +177,15 @@ def run_main(argv: list[str], prog: str) -> int:
         for node in root.iterate():
             node.setup(io=io)
         live = not args.no_live and sys.stdout.isatty()
+        video = Recorder(world, args.record) if args.record else None
         t_sim0, k, last_draw = world.t, 0, 0.0
         from py_trees.common import Status
         try:
             while True:
                 root.tick_once()
                 events = episode.tick(k, world.t - t_sim0, root)
+                if video is not None:
+                    video.tick(k, world.t - t_sim0, root)
                 if live and time.perf_counter() - last_draw > 0.2:
                     sys.stdout.write(_live(root, world.t - t_sim0, time.perf_counter() - w0))
                     sys.stdout.flush()
@@ -180,6 +221,8 @@ def run_main(argv: list[str], prog: str) -> int:
         return _finish(summary, log, w0, code)
     finally:
         episode.close()
+        if video is not None:
+            video.close()
         if world is not None:
             world.close()
 

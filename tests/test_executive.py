@@ -240,6 +240,17 @@ def test_an_object_removed_from_the_scene_halts_with_not_found(tmp_path):
     assert code == 1 and s["halted"].startswith("locate(can): can not found in the wrist camera view after scanning")
 
 
+def test_record_writes_a_video_of_the_run(tmp_path):
+    import cv2
+
+    video = tmp_path / "run.mp4"
+    code, s, _ = _run(tmp_path, MISSIONS / "missing_object.yaml", "--answer", "object=can", "--record", str(video))
+    assert code == 0 and s["success"]
+    cap = cv2.VideoCapture(str(video))
+    n = int(cap.get(cv2.CAP_PROP_FRAME_COUNT))
+    assert abs(n - 15 * s["sim_s"]) < 3 and cap.get(cv2.CAP_PROP_FRAME_WIDTH) == 480
+
+
 def test_ctrl_c_halts_and_writes_the_logs(tmp_path, monkeypatch):
     from instruct2act.worlds.world import World
 
