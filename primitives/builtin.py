@@ -118,13 +118,16 @@ class _Leaf(Primitive):
         yield
 
     # -- motions (generators) ------------------------------------------------------
-    def track(self, tracker, settle_tol: float = 0.01, stall_s: float = 0.5):
+    def track(self, tracker, settle_tol: float = 0.01, stall_s: float = 0.5, before_step=None):
         """Run ``tracker`` until it is done. A Cartesian motion whose reference is over and whose
         error, already under ``settle_tol`` m, has stopped shrinking for ``stall_s`` is done too:
-        near a joint limit the last millimetres can take the PD loop seconds."""
+        near a joint limit the last millimetres (or the last hundredth of a radian) can take the
+        PD loop seconds. ``before_step()`` runs each period first (a re-localisation)."""
         io = self.io
         best, since = np.inf, io.t
         while True:
+            if before_step is not None:
+                before_step()
             cmd = tracker.step(io.q, io.dq, io.t)
             if tracker.done:
                 io.hold()
@@ -158,19 +161,15 @@ class _Leaf(Primitive):
         ref = DatrnReference(io.demo_model(demo), T0[:3, 3], T_goal[:3, 3], duration=duration, dt=io.dt)
         tracker = CartesianTracker(io.kin, ref, rotation=_turning(T0[:3, :3], T_goal[:3, :3], duration),
                                    limits=io.limits, dt=io.dt)
-        next_look = io.t + CAMERA_PERIOD
-        while True:
-            if retarget is not None and io.t >= next_look and io.t - self._t0 < duration:
-                next_look = io.t + CAMERA_PERIOD
+        next_look = [io.t + CAMERA_PERIOD]
+
+        def look():
+            if retarget is not None and io.t >= next_look[0] and io.t - self._t0 < duration:
+                next_look[0] = io.t + CAMERA_PERIOD
                 goal = retarget()
                 if goal is not None:
                     tracker.set_target(goal)
-            cmd = tracker.step(io.q, io.dq, io.t)
-            if tracker.done:
-                io.hold()
-                return
-            io.command_velocities(cmd)
-            yield
+        yield from self.track(tracker, before_step=look)
 
     def wait_gripper(self, limit: float = 1.2):
         """Let the fingers run until they stop (or ``limit`` s)."""
@@ -351,20 +350,24 @@ class Move(_Leaf):
     HELP = "carry the held o to above d (DATRN 'transport')"
 
     def run(self):
-        io, (o, d) = self.io, self.values
+        o, d = self.values
+        # to a person: the object's centre of mass into their hand; elsewhere: clear above d's top
+        yield from self.carry(o, d, lambda z: z - CATALOGUE[o].com[2] if d == "person"
+                              else max(z, self.top(d)) + CARRY_CLEARANCE, "transport")
+        if not self.io.something_between_pads():
+            raise LeafFailed(f"the {o} slipped out of the gripper on the way")
+
+    def carry(self, o: str, d: str, bottom_at, demo: str, speed: float = 0.12):
+        """Fly the DATRN of ``demo`` until the held ``o`` stands, as held, over ``d`` with its bottom
+        at ``bottom_at(z)``, ``z`` the height of ``d``'s surface (the person's hand for ``person``)."""
         held = self.need_held(o)
         xy, z = self.destination(o, d)
-        T_obj = self.held_object_pose(held)
-        goal = T_obj.copy()
-        # to a person: the object's centre of mass into their hand; elsewhere: clear above d's top
-        z_goal = z - CATALOGUE[o].com[2] if d == "person" else max(z, self.top(d)) + CARRY_CLEARANCE
-        goal[:3, 3] = [xy[0], xy[1], z_goal]
+        goal = self.held_object_pose(held)
+        goal[:3, 3] = [xy[0], xy[1], bottom_at(z)]
         T_tool = G.tool_for(goal, held.T_tool_obj)
         if not self.reachable([T_tool]):
-            raise LeafFailed(f"above the {d} is out of reach at {np.linalg.norm(xy):.2f} m with the {o} held this way")
-        yield from self.datrn_to("transport", T_tool)
-        if not io.something_between_pads():
-            raise LeafFailed(f"the {o} slipped out of the gripper on the way")
+            raise LeafFailed(f"the {d} is out of reach at {np.linalg.norm(xy):.2f} m with the {o} held this way")
+        yield from self.datrn_to(demo, T_tool, speed=speed)
 
     def top(self, d: str) -> float:
         """Height of ``d``'s top above the table (0 for the table)."""
@@ -391,16 +394,10 @@ class Place(Move):
     HELP = "lower the held o onto l until it rests there (DATRN 'place'); release lets go"
 
     def run(self):
-        io, (o, l) = self.io, self.values
-        held = self.need_held(o)
-        xy, z = self.destination(o, l)
-        goal = self.held_object_pose(held)
+        o, l = self.values
         # the table's height is known; an object's support only estimated: more room above it
-        goal[:3, 3] = [xy[0], xy[1], z + (TABLE_PLACE_CLEARANCE if l == "table" else PLACE_CLEARANCE)]
-        T_tool = G.tool_for(goal, held.T_tool_obj)
-        if not self.reachable([T_tool]):
-            raise LeafFailed(f"the {l} is out of reach at {np.linalg.norm(xy):.2f} m with the {o} held this way")
-        yield from self.datrn_to("place", T_tool, speed=0.08)
+        clearance = TABLE_PLACE_CLEARANCE if l == "table" else PLACE_CLEARANCE
+        yield from self.carry(o, l, lambda z: z + clearance, "place", speed=0.08)
 
 
 class Give(_Leaf):
