@@ -239,15 +239,15 @@ def table(report: dict, title: str = "LASA") -> str:
     lines = [f"{title}: aligned position MSE per shape (mm^2) | path error (mm)", head]
     for r in report["shapes"]:
         lines.append(r["name"].ljust(18) + "".join(f"{r[m + '_mse']:{w}.2e}" for m in methods))
-        lines.append("".ljust(18) + "".join(f"{r[m + '_path_err']:{w}.4f}" for m in methods))
+        lines.append("".ljust(18) + "".join(f"{r[m + '_path_err']:{w}.4g}" for m in methods))   # .4g: a diverged rollout stays one column
     lines += ["", "method".ljust(w + 2) + "aligned mse median / mean".rjust(26) + "path err med".rjust(14)
               + "end err med".rjust(13) + "fit median".rjust(13)
               + "shifted-goal end err, % (median / max)".rjust(40)]
     for m, s in report["methods"].items():
         lines.append(m.ljust(w + 2) + f"{s['mse_median']:15.2e} / {s['mse_mean']:.2e}"
-                     + f"{s['path_err_median']:11.4f} mm{s['endpoint_err_median']:10.4f} mm"
+                     + f"{s['path_err_median']:11.4g} mm{s['endpoint_err_median']:10.4g} mm"
                      + f"{s['fit_s_median'] * 1e3:10.2f} ms"
-                     + f"{100 * s['shifted_goal_endpoint_err_median']:26.3f} / {100 * s['shifted_goal_endpoint_err_max']:.3f}")
+                     + f"{100 * s['shifted_goal_endpoint_err_median']:26.4g} / {100 * s['shifted_goal_endpoint_err_max']:.4g}")
     n = len(report["shapes"])
     for k, v in report.items():
         if k.startswith("datrn_beats_") and not k.endswith("_path"):
