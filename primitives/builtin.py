@@ -151,6 +151,12 @@ class _Leaf(Primitive):
         yield from self.track(CartesianTracker(self.io.kin, ref, rotation=_turning(T0[:3, :3], T_goal[:3, :3], duration),
                                                limits=self.io.limits, dt=self.io.dt))
 
+    def follow(self, t: np.ndarray, path: np.ndarray, rotation):
+        """Track a precomputed tool path (positions at times ``t``) with ``rotation`` (a matrix or a
+        function of the path's time)."""
+        yield from self.track(CartesianTracker(self.io.kin, TrajectoryReference(t, path), rotation=rotation,
+                                               limits=self.io.limits, dt=self.io.dt))
+
     def datrn_to(self, demo: str, T_goal: np.ndarray, speed: float = 0.12, retarget=None):
         """Fly the DATRN of ``demo`` from here to ``T_goal``; ``retarget()`` (called at camera rate)
         may return a new goal position, which the DATRN takes on the way."""
@@ -191,6 +197,12 @@ class _Leaf(Primitive):
         if loc is None:
             raise LeafFailed(f"the {o} has not been located (a locate({o}) step comes first)")
         return loc
+
+    def need_tool(self, usual: str) -> Held:
+        """Whatever tool is held (the plan grasped it just before), or the reason there is none."""
+        if self.held is None or not self.io.something_between_pads():
+            raise LeafFailed(f"there is no tool in the gripper (a grasp of the {usual} comes first)")
+        return self.held
 
     def need_held(self, o: str) -> Held:
         held = self.held
@@ -427,7 +439,7 @@ class Wipe(_Leaf):
     NAME = "wipe"
     ARGS = (Arg("s", "table", "the surface (always table)"),)
     POST = ("wiped(s)",)
-    HELP = "wipe the table's wipe area with the held tool: the periodic DATRN 'wipe' pattern, pressed flat"
+    HELP = "wipe the table's wipe area with the held tool: the periodic DATRN 'wipe' pattern, skimming the table"
 
     TIMEOUT = 60.0
     PERIOD = 9.0               # s a cycle of the pattern takes (the demonstration's 4.5 s, at half speed)
@@ -439,9 +451,7 @@ class Wipe(_Leaf):
         io, (s,) = self.io, self.values
         if s != "table":
             raise LeafFailed(f"only the table can be wiped, not the {s}")
-        held = self.held
-        if held is None or not io.something_between_pads():
-            raise LeafFailed("there is no tool in the gripper (a grasp of the sponge comes first)")
+        held = self.need_tool("sponge")
         c, size = io.wipe_area
         # the tool's centre sweeps the area's length and crosses its width edge to edge
         _, y = io.demo_model("wipe").rollout(centre=[c[0], c[1], 0.0], extent=[max(size[0] / 2 - 0.01, 0.01),
@@ -457,9 +467,7 @@ class Wipe(_Leaf):
         yield from self.line_to(tool_at(y[0, 0], y[0, 1], 0.03), speed=0.12)
         yield from self.line_to(tool_at(y[0, 0], y[0, 1], self.SKIM), speed=0.04)
         path = np.array([tool_at(p[0], p[1], self.SKIM)[:3, 3] for p in y])
-        t = _eased_clock(len(path), io.dt, ramp=1.5)
-        yield from self.track(CartesianTracker(io.kin, TrajectoryReference(t, path), rotation=io.tool_pose()[:3, :3],
-                                               limits=io.limits, dt=io.dt))
+        yield from self.follow(_eased_clock(len(path), io.dt, ramp=1.5), path, io.tool_pose()[:3, :3])
         yield from self.line_to(tool_at(y[-1, 0], y[-1, 1], 0.03), speed=0.08)
         if not io.something_between_pads():
             raise LeafFailed(f"the {held.name} slipped out of the gripper while wiping")
@@ -533,10 +541,7 @@ class Tilt(_Leaf):
         path = np.array([T[:3, 3] for T in poses])
         rots = np.array([T[:3, :3] for T in poses])
 
-        def rotation(tr):
-            return rots[min(int(tr / io.dt), len(rots) - 1)]
-        yield from self.track(CartesianTracker(io.kin, TrajectoryReference(t, path), rotation=rotation,
-                                               limits=io.limits, dt=io.dt))
+        yield from self.follow(t, path, lambda tr: rots[min(int(tr / io.dt), len(rots) - 1)])
         if not io.something_between_pads():
             raise LeafFailed(f"the {o} slipped out of the gripper while pouring")
 
@@ -554,9 +559,7 @@ class Stir(_Leaf):
 
     def run(self):
         io, (c,) = self.io, self.values
-        held = self.held
-        if held is None or not io.something_between_pads():
-            raise LeafFailed("there is no tool in the gripper (a grasp of the spoon comes first)")
+        held = self.need_tool("spoon")
         tool = CATALOGUE[held.name]
         if tool.tip is None:
             raise LeafFailed(f"the {held.name} has no end to stir with")
@@ -581,9 +584,7 @@ class Stir(_Leaf):
         yield from self.line_to(tool_at(start + [0, 0, 0.10]), speed=0.12)
         yield from self.line_to(tool_at(start), speed=0.05)
         path = np.array([tool_at(p)[:3, 3] for p in circle])
-        R_tool = tool_at(start)[:3, :3]
-        yield from self.track(CartesianTracker(io.kin, TrajectoryReference(_eased_clock(len(path), io.dt, 0.8), path),
-                                               rotation=R_tool, limits=io.limits, dt=io.dt))
+        yield from self.follow(_eased_clock(len(path), io.dt, 0.8), path, tool_at(start)[:3, :3])
 
 
 class Release(_Leaf):
