@@ -41,6 +41,8 @@ class Gripper:
         self.force_range = tuple(float(f) for f in g["grip_force"])
         self.speed_range = tuple(float(s) for s in g["closing_speed"])
         self.target_opening = self.max_opening
+        self._squeeze_force: float | None = None    # set while closing (see close / squeeze)
+        self._squeezing = False
         # The 2F-85's linkage keeps both fingers at the same distance from the tool axis. Two
         # independently force-driven fingers would leave the pair free to drift sideways while
         # squeezing, so a gear constraint between the two finger joints (robot-internal; it never
@@ -64,20 +66,36 @@ class Gripper:
 
     def open(self, speed: float = 0.1) -> None:
         """Open fully at ``speed`` m/s."""
+        self._squeeze_force = None
         self._drive(self.max_opening, self.OPEN_FORCE, self._check("speed", speed, self.speed_range, "m/s"))
 
     def close(self, force: float = 60.0, speed: float = 0.05) -> None:
-        """Close at ``speed`` m/s, squeezing with at most ``force`` N per finger (datasheet 20-235 N).
+        """Close at ``speed`` m/s, squeezing with ``force`` N per finger (datasheet 20-235 N).
 
-        Known limit (2026-12-17): on a held bottle the pads' measured normal force is 9.5-19 N
-        whatever ``force`` is (20, 60, 150 or 235 N, position or velocity motors alike), so a
-        firmer grip does not hold a load that turns in the pads; the finger drive needs mending.
+        A PyBullet position motor stalled on an object pushes only as hard as its velocity
+        target asks (about 390 N per m/s of ``maxVelocity``: 10 N at 0.05 m/s), not up to its
+        force limit. So the fingers close at ``speed`` and, once both pads touch one body,
+        :meth:`squeeze` lifts the velocity cap: then ``force`` is what the pads press with.
         """
-        self._drive(0.0, self._check("force", force, self.force_range, "N"),
-                    self._check("speed", speed, self.speed_range, "m/s"))
+        self._squeeze_force = self._check("force", force, self.force_range, "N")
+        self._squeezing = False
+        self._drive(0.0, self._squeeze_force, self._check("speed", speed, self.speed_range, "m/s"))
+
+    SQUEEZE_VELOCITY = 2.0     # m/s cap once the pads are on the object: never the binding limit
+
+    def squeeze(self) -> None:
+        """Called by the world each bookkeeping tick: a closing gripper whose pads both touch one
+        body presses with its commanded force from then on."""
+        if self._squeeze_force is None or self._squeezing or self.target_opening > 0.0:
+            return
+        left, right = self._pad_forces()
+        if left.keys() & right.keys():
+            self._squeezing = True
+            self._drive(0.0, self._squeeze_force, 2 * self.SQUEEZE_VELOCITY)
 
     def set_opening(self, width: float, speed: float = 0.1) -> None:
         """Move the pads to ``width`` m apart."""
+        self._squeeze_force = None
         self._drive(self._check("width", width, (0.0, self.max_opening), "m"), self.OPEN_FORCE,
                     self._check("speed", speed, self.speed_range, "m/s"))
 

@@ -124,6 +124,7 @@ class World:
             self.t += self.dt
             self._steps += 1
             if self._steps % BOOKKEEPING_EVERY == 0:
+                self.robot.gripper.squeeze()
                 self._bookkeeping()
 
     # -------------------------------------------------------------------- ground truth
