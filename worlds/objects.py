@@ -143,7 +143,6 @@ def _bottle() -> ObjectModel:
                        inner=Inner("cylinder", (b["r_in"], b["r_in"]), b["bottom"], top),
                        extra={"mouth": (0.0, 0.0, top), "neck_radius": b["neck_r_in"], "radius": r_out},
                        grasp=Grasp("side", height=0.10, faces=12, force=150.0))   # firm: the water shifts as it pours
-# (the simulated fingers press 10-20 N whatever force is commanded: see the gripper's TODO in robot.py)
 
 
 def _glass() -> ObjectModel:
