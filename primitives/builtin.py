@@ -329,7 +329,7 @@ class Grasp(_Leaf):
         if Tg is None:
             raise LeafFailed(f"the {o} is out of reach at {np.linalg.norm(loc.position[:2]):.2f} m")
         yield from self.line_to(Tg, speed=0.08)
-        io.close_gripper(force=CATALOGUE[o].grasp.force)
+        io.close_gripper(force=CATALOGUE[o].grasp.force, firm=CATALOGUE[o].grasp.firm)
         yield from self.wait_gripper()
         if not io.something_between_pads():
             io.open_gripper()

@@ -70,8 +70,9 @@ class RobotIO:
     def open_gripper(self, speed: float = 0.1) -> None:
         self._robot.gripper.open(speed=speed)
 
-    def close_gripper(self, force: float = 60.0, speed: float = 0.1) -> None:
-        self._robot.gripper.close(force=force, speed=speed)
+    def close_gripper(self, force: float = 60.0, speed: float = 0.1, firm: bool = False) -> None:
+        """Close; ``firm``: press with ``force`` itself once on the object (see ``Gripper.close``)."""
+        self._robot.gripper.close(force=force, speed=speed, firm=firm)
 
     @property
     def opening(self) -> float:

@@ -51,7 +51,8 @@ class Grasp:
     own frame: needs its yaw). ``point``: for long things, the grasp point in the object
     frame instead of its centre line. ``absolute``: ``height`` is above the table, not the
     object (a low sponge is taken just above the table whatever its estimate). ``force``: the
-    grip, firmer where the load shifts in the hand (a pouring bottle creeps in a 60 N grip).
+    grip, and ``firm`` whether the pads really press with it (``Gripper.close``): a pouring
+    bottle turns in the soft default grip.
     """
 
     style: str = "top"
@@ -61,6 +62,7 @@ class Grasp:
     point: tuple[float, float, float] | None = None
     absolute: bool = False
     force: float = 60.0       # N per finger (the 2F-85 gives 20-235)
+    firm: bool = False        # press with ``force`` itself, not the finger drive's soft default
 
     @property
     def needs_yaw(self) -> bool:
@@ -142,7 +144,7 @@ def _bottle() -> ObjectModel:
                        height=top, com=(0, 0, 0.07),
                        inner=Inner("cylinder", (b["r_in"], b["r_in"]), b["bottom"], top),
                        extra={"mouth": (0.0, 0.0, top), "neck_radius": b["neck_r_in"], "radius": r_out},
-                       grasp=Grasp("side", height=0.10, faces=12, force=150.0))   # firm: the water shifts as it pours
+                       grasp=Grasp("side", height=0.10, faces=12, force=150.0, firm=True))   # the water shifts as it pours
 
 
 def _glass() -> ObjectModel:

@@ -69,17 +69,19 @@ class Gripper:
         self._squeeze_force = None
         self._drive(self.max_opening, self.OPEN_FORCE, self._check("speed", speed, self.speed_range, "m/s"))
 
-    def close(self, force: float = 60.0, speed: float = 0.05) -> None:
-        """Close at ``speed`` m/s, squeezing with ``force`` N per finger (datasheet 20-235 N).
+    def close(self, force: float = 60.0, speed: float = 0.05, firm: bool = False) -> None:
+        """Close at ``speed`` m/s, squeezing with at most ``force`` N per finger (datasheet 20-235 N).
 
-        A PyBullet position motor stalled on an object pushes only as hard as its velocity
-        target asks (about 390 N per m/s of ``maxVelocity``: 10 N at 0.05 m/s), not up to its
-        force limit. So the fingers close at ``speed`` and, once both pads touch one body,
-        :meth:`squeeze` lifts the velocity cap: then ``force`` is what the pads press with.
+        A PyBullet position motor stalled on an object pushes only as hard as its velocity cap
+        asks (about 390 N per m/s: 10 N at the default 0.05 m/s), not up to its force limit.
+        That soft grip is what every task of the scripted oracle was tuned with, so it stays
+        the default. ``firm``: once both pads touch one body, :meth:`squeeze` lifts the cap
+        and the pads press with ``force`` itself (for loads that would turn in a soft grip).
         """
-        self._squeeze_force = self._check("force", force, self.force_range, "N")
+        force = self._check("force", force, self.force_range, "N")
+        self._squeeze_force = force if firm else None
         self._squeezing = False
-        self._drive(0.0, self._squeeze_force, self._check("speed", speed, self.speed_range, "m/s"))
+        self._drive(0.0, force, self._check("speed", speed, self.speed_range, "m/s"))
 
     SQUEEZE_VELOCITY = 2.0     # m/s cap once the pads are on the object: never the binding limit
 
