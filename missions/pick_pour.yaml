@@ -1,6 +1,6 @@
 # The paper's pick-and-pour: the bottle's water into the glass, the bottle put back.
-# Today this run fails the world's checks on most seeds (bench leaves: pour 1/5): the bottle
-# turns in the pads while the water runs, and the leaves cannot see it (README, "leaves").
+# On this seed the leaves pour all the water but the bottle falls over when put back, so the
+# world's upright check fails (exit 1); bench leaves: pour 4/5 seeds.
 name: pour-water
 world: {scene: tabletop, seed: 1}
 instruction: "could you pour some water into the glass?"
