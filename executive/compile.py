@@ -267,10 +267,6 @@ def compile_tree(node: Node, registry, answers: Answers, world_objects) -> py_tr
     return py_trees.composites.Selector("mission or halt", memory=True, children=[body, Halt(body, 0)])
 
 
-def leaf_name(node) -> str:
-    return node.name
-
-
 def default_checks(plan: list[str]) -> list[str]:
     """The success checks that follow from a plan's templates (a mission's default ``expect``)."""
     out = []
