@@ -108,11 +108,113 @@ class Recorder:
         self.out.release()
 
 
-def _live(root, sim_s: float, wall_s: float) -> str:
-    import py_trees
+def run_mission(mission, given: dict[str, str], registry, log: Path, *, seed: int | None = None,
+                gui: bool = False, detector: str = "yolo", timeout: float = 600.0, record: Path | None = None,
+                view: str = "lines", parser=None, interactive: bool | None = None) -> tuple[int, dict]:
+    """Run one mission to its end; returns ``(exit code, summary)`` and writes both logs into ``log``.
 
-    tree = py_trees.display.unicode_tree(root, show_status=True)
-    return f"\x1b[H\x1b[J{tree}\n  simulated {sim_s:6.1f} s   wall {wall_s:6.1f} s\n"
+    ``view``: ``live`` (the tree redrawn in place), ``lines`` (status changes line by line) or
+    ``quiet``. ``parser``: a loaded ``Parser`` to reuse (benchmarks), else one is loaded if the
+    mission has an instruction. The runner owns the clock: py_trees' ``BehaviourTree`` ticks
+    the root, and its post-tick handler logs the tick, draws, and steps the physics once.
+    """
+    from py_trees.common import Status
+    from py_trees.trees import BehaviourTree
+
+    from .compile import Answers, default_checks, failure_reason
+    from .live import LineView, LiveView
+    from .mission import check_answer
+
+    log.mkdir(parents=True, exist_ok=True)
+    summary = {"mission": mission.name, "success": False, "halted": None, "plan": mission.plan or [],
+               "checks": {}, "parse_s": 0.0, "sim_s": 0.0, "wall_s": 0.0}
+    w0 = time.perf_counter()
+    episode = Episode(log / "episode.jsonl")
+    world = video = live = None
+    code = EXIT_FAILED
+    answers = Answers(given, interactive=interactive)
+    try:
+        if mission.instruction is not None:
+            if parser is None:
+                from instruct2act.parser.inference import Parser
+                parser = Parser()
+            t0 = time.perf_counter()
+            res = parser.parse(mission.instruction)
+            summary["parse_s"] = round(time.perf_counter() - t0, 4)
+            summary["plan"] = res.plan
+            if res.unsupported or not res.plan:
+                summary["halted"] = f"the instruction is not supported: {res.reason or 'nothing in it the robot can do'}"
+                return _finish(summary, log, w0, EXIT_FAILED, view != "quiet")
+            mission.plan = res.plan
+            if res.uncertain:
+                confirm = answers.get("confirm", f"I understood: {', '.join(res.plan)}. Go ahead?", ["yes", "no"])
+                if confirm != "yes":
+                    summary["halted"] = ("the person did not confirm the uncertain plan" if confirm == "no" else
+                                         "the plan is uncertain and nobody confirmed it (--answer confirm=yes)")
+                    return _finish(summary, log, w0, EXIT_FAILED, view != "quiet")
+        world, io, root = build(mission, answers, registry, seed, gui, detector)
+        for slot, value in given.items():
+            check_answer(slot, value, f"--answer {slot}", set(world.objects))
+        tree = BehaviourTree(root)
+        tree.setup(io=io)
+        video = Recorder(world, record) if record else None
+        lines = LineView() if view == "lines" else None
+        live = LiveView() if view == "live" else None
+        t_sim0 = world.t
+        clock = {"k": 0}
+
+        def after_tick(t: BehaviourTree) -> None:
+            k, sim = clock["k"], world.t - t_sim0
+            events = episode.tick(k, sim, t.root)
+            if video is not None:
+                video.tick(k, sim, t.root)
+            if live is not None:
+                live.update(t.root, sim, time.perf_counter() - w0)
+            elif lines is not None:
+                lines.events(events, sim)
+            if t.root.status == Status.RUNNING:
+                world.step(1)
+                clock["k"] = k + 1
+
+        tree.add_post_tick_handler(after_tick)
+        try:
+            while True:
+                tree.tick()
+                if root.status != Status.RUNNING:
+                    break
+                if world.t - t_sim0 > timeout:
+                    io.hold()
+                    root.stop(Status.INVALID)
+                    summary["halted"] = f"the mission did not finish within {timeout:g} simulated seconds"
+                    break
+        except KeyboardInterrupt:
+            io.hold()
+            summary["halted"] = "interrupted"
+            code = EXIT_INTERRUPTED
+        finally:
+            if live is not None:
+                live.close(root, world.t - t_sim0, time.perf_counter() - w0)
+        summary["sim_s"] = round(world.t - t_sim0, 2)
+        if code != EXIT_INTERRUPTED:
+            if root.status == Status.FAILURE and summary["halted"] is None:
+                summary["halted"] = failure_reason(root) or "a step failed"
+            world.step(int(0.5 / world.dt))         # let things settle before the checks
+            plan = summary["plan"] or (mission.tree.steps() if mission.tree else [])
+            checks = mission.expect or default_checks(_resolved(plan, root))
+            values = _evaluate(world, checks)
+            summary["checks"] = values
+            summary["success"] = summary["halted"] is None and all(values[c] is True for c in checks)
+            code = EXIT_OK if summary["success"] else EXIT_FAILED
+        return _finish(summary, log, w0, code, view != "quiet")
+    except KeyboardInterrupt:           # during parsing or building: nothing moved yet
+        summary["halted"] = "interrupted"
+        return _finish(summary, log, w0, EXIT_INTERRUPTED, view != "quiet")
+    finally:
+        episode.close()
+        if video is not None:
+            video.close()
+        if world is not None:
+            world.close()
 
 
 def run_main(argv: list[str], prog: str) -> int:
@@ -127,7 +229,8 @@ def run_main(argv: list[str], prog: str) -> int:
                     help="answer an ask-user node ahead of time: object=can, target=box, confirm=yes (repeatable)")
     ap.add_argument("--log", type=Path, default=None, help="folder for summary.json and episode.jsonl "
                                                            "(default: a fresh folder under runs/)")
-    ap.add_argument("--no-live", action="store_true", help="print status changes line by line instead of the live tree")
+    ap.add_argument("--no-live", action="store_true", help="print status changes line by line instead of the "
+                                                            "live tree (also when stdout is not a terminal)")
     ap.add_argument("--gui", action="store_true", help="open the PyBullet window (needs a display)")
     ap.add_argument("--detector", choices=("yolo", "oracle"), default="yolo",
                     help="the shipped YOLO detector (default) or the ground-truth segmentation oracle (ablations)")
@@ -139,92 +242,20 @@ def run_main(argv: list[str], prog: str) -> int:
 
     from instruct2act.primitives.registry import discover
 
-    from .compile import Answers, default_checks
-    from .mission import check_answer, load
+    from .mission import MissionError, load
 
+    if args.gui:
+        import os
+        if not os.environ.get("DISPLAY") and sys.platform.startswith("linux"):
+            raise MissionError("--gui needs a display (DISPLAY is not set); run headless without it")
     registry = discover()
     mission = load(args.mission, registry)
     given = {**mission.answers, **_answers(args.answer)}
     log = args.log or Path("runs") / f"{mission.name}-{datetime.now(timezone.utc):%Y%m%d-%H%M%S}"
-    log.mkdir(parents=True, exist_ok=True)
-    summary = {"mission": mission.name, "success": False, "halted": None, "plan": mission.plan or [],
-               "checks": {}, "parse_s": 0.0, "sim_s": 0.0, "wall_s": 0.0}
-    w0 = time.perf_counter()
-    episode = Episode(log / "episode.jsonl")
-    world = video = None
-    code = EXIT_FAILED
-    try:
-        if mission.instruction is not None:
-            from instruct2act.parser.inference import Parser
-
-            t0 = time.perf_counter()
-            res = Parser().parse(mission.instruction)
-            summary["parse_s"] = round(time.perf_counter() - t0, 3)
-            summary["plan"] = res.plan
-            if res.unsupported or not res.plan:
-                summary["halted"] = f"the instruction is not supported: {res.reason or 'nothing in it the robot can do'}"
-                return _finish(summary, log, w0, EXIT_FAILED)
-            mission.plan = res.plan
-            if res.uncertain:
-                confirm = Answers(given).get("confirm", f"I understood: {', '.join(res.plan)}. Go ahead?", ["yes", "no"])
-                if confirm != "yes":
-                    summary["halted"] = ("the person did not confirm the uncertain plan" if confirm == "no" else
-                                         "the plan is uncertain and nobody confirmed it (--answer confirm=yes)")
-                    return _finish(summary, log, w0, EXIT_FAILED)
-        world, io, root = build(mission, Answers(given), registry, args.seed, args.gui, args.detector)
-        for slot, value in given.items():
-            check_answer(slot, value, f"--answer {slot}", set(world.objects))
-        for node in root.iterate():
-            node.setup(io=io)
-        live = not args.no_live and sys.stdout.isatty()
-        video = Recorder(world, args.record) if args.record else None
-        t_sim0, k, last_draw = world.t, 0, 0.0
-        from py_trees.common import Status
-        try:
-            while True:
-                root.tick_once()
-                events = episode.tick(k, world.t - t_sim0, root)
-                if video is not None:
-                    video.tick(k, world.t - t_sim0, root)
-                if live and time.perf_counter() - last_draw > 0.2:
-                    sys.stdout.write(_live(root, world.t - t_sim0, time.perf_counter() - w0))
-                    sys.stdout.flush()
-                    last_draw = time.perf_counter()
-                elif not live:
-                    for e in events:
-                        if not e.startswith(("template", "plan", "mission", "sequence", "selector", "retry", "locate, reach")):
-                            print(f"[{world.t - t_sim0:7.2f} s] {e}", flush=True)
-                if root.status != Status.RUNNING:
-                    break
-                if world.t - t_sim0 > args.timeout:
-                    root.stop(Status.INVALID)
-                    summary["halted"] = f"the mission did not finish within {args.timeout:g} simulated seconds"
-                    break
-                world.step(1)
-                k += 1
-        except KeyboardInterrupt:
-            io.hold()
-            summary["halted"] = "interrupted"
-            code = EXIT_INTERRUPTED
-        summary["sim_s"] = round(world.t - t_sim0, 2)
-        if code != EXIT_INTERRUPTED:
-            from .compile import failure_reason
-            if root.status == Status.FAILURE and summary["halted"] is None:
-                summary["halted"] = failure_reason(root) or "a step failed"
-            world.step(int(0.5 / world.dt))         # let things settle before the checks
-            plan = summary["plan"] or (mission.tree.steps() if mission.tree else [])
-            checks = mission.expect or default_checks(_resolved(plan, root))
-            values = _evaluate(world, checks)
-            summary["checks"] = values
-            summary["success"] = summary["halted"] is None and all(values[c] is True for c in checks)
-            code = EXIT_OK if summary["success"] else EXIT_FAILED
-        return _finish(summary, log, w0, code)
-    finally:
-        episode.close()
-        if video is not None:
-            video.close()
-        if world is not None:
-            world.close()
+    view = "live" if not args.no_live and sys.stdout.isatty() else "lines"
+    code, _ = run_mission(mission, given, registry, log, seed=args.seed, gui=args.gui, detector=args.detector,
+                          timeout=args.timeout, record=args.record, view=view)
+    return code
 
 
 def _evaluate(world, checks: list[str]) -> dict:
@@ -260,14 +291,16 @@ def _resolved(plan: list[str], root) -> list[str]:
     return out
 
 
-def _finish(summary: dict, log: Path, w0: float, code: int) -> int:
+def _finish(summary: dict, log: Path, w0: float, code: int, show: bool = True) -> tuple[int, dict]:
     summary["wall_s"] = round(time.perf_counter() - w0, 2)
     (log / "summary.json").write_text(json.dumps(summary, indent=1))
+    if not show:
+        return code, summary
     verdict = "success" if summary["success"] else ("halted: " + summary["halted"] if summary["halted"] else "FAILED")
     for name, value in summary["checks"].items():
         print(f"  {name:34s} {value}")
     print(f"{summary['mission']}: {verdict}  [sim {summary['sim_s']:.1f} s, wall {summary['wall_s']:.1f} s]  log: {log}")
-    return code
+    return code, summary
 
 
 def tree_main(argv: list[str], prog: str) -> int:

@@ -11,7 +11,13 @@ views the arm really takes:
 - ``above``: the camera 0.22-0.42 m above a point of the table or an object,
   tilted up to 35 degrees (the start of an approach);
 - ``close``: 0.10-0.22 m from one object with the gripper at a random opening,
-  so the fingers partly hide the view (the end of an approach).
+  so the fingers partly hide the view (the end of an approach);
+- ``home``: the arm near its home or retract pose, where the camera sees the
+  white background, the table's edge and the finger tips (a negative view: the
+  detector must report nothing there).
+
+A share of the scenes hold no object at all (the bare table with its dirt and
+distractor blocks), so empty views teach the detector what is not an object.
 
 Light and colour are jittered per view (object tints in the renderer, gain,
 gamma and noise on the image). Boxes are read off the segmentation mask.
@@ -38,6 +44,8 @@ WIDE_Y = (-0.48, 0.48)
 MIN_PIXELS = 40            # smaller visible parts of an object get no label
 VIEW_KINDS = ("observe", "above", "close")
 VIEW_WEIGHTS = (0.3, 0.4, 0.3)
+EMPTY_SCENES = 0.08        # share of scenes with no object at all: the bare table and distractors
+HOME_VIEWS = 0.08          # share of views taken near the home pose: white background, finger tips
 
 
 @dataclass
@@ -156,12 +164,15 @@ class SceneRandomiser:
             self.colours[n] = [(s[1], s[7]) for s in p.getVisualShapeData(b, physicsClientId=c)]
         self.distractors: list[int] = []
 
-    def arrange(self) -> dict[str, np.ndarray]:
-        """A new arrangement; returns the present objects' centres (base frame)."""
+    def arrange(self, empty: bool = False) -> dict[str, np.ndarray]:
+        """A new arrangement; returns the present objects' centres (base frame).
+
+        ``empty``: no object on the table, only the dirt and distractor blocks.
+        """
         p, rng, c = self.p, self.rng, self.w.client
         names = list(self.w.objects)
         k = int(rng.integers(2, len(names) + 1))
-        present = set(rng.choice(names, size=k, replace=False).tolist())
+        present = set() if empty else set(rng.choice(names, size=k, replace=False).tolist())
         layout = None
         if rng.random() < 0.4:  # the scene's own ranges, as a mission draws them
             from instruct2act.worlds.errors import SceneError
@@ -281,6 +292,11 @@ def sample_view(world, rng: np.random.Generator, centres: dict[str, np.ndarray],
 
     kin = world.robot.kin
     names = list(centres)
+    if kind == "home":
+        from instruct2act.worlds.robot import RETRACT
+
+        base = HOME if rng.random() < 0.7 else RETRACT
+        return np.asarray(base, float) + rng.normal(0, 0.12, len(base))
     if kind == "close" and names:
         target = centres[names[int(rng.integers(len(names)))]].copy()
         dist, tilt = rng.uniform(0.10, 0.22), rng.uniform(0.0, math.radians(30))
@@ -361,10 +377,12 @@ def label_frame(frame, name_of, names: tuple[str, ...], min_pixels: int = MIN_PI
 
 
 def iter_views(n_scenes: int, views: int, seed: int, world=None, lit: bool = True,
-               kinds: tuple[str, ...] = VIEW_KINDS) -> Iterator[tuple[int, View]]:
+               kinds: tuple[str, ...] = VIEW_KINDS, negatives: bool = False) -> Iterator[tuple[int, View]]:
     """``(scene index, View)`` for ``n_scenes`` random scenes of ``views`` views each (seeded).
 
     ``lit=False`` renders with the world camera's own light (as at run time).
+    ``negatives``: also empty scenes (``EMPTY_SCENES``) and home views
+    (``HOME_VIEWS``), whose empty views are all kept (the training data).
     """
     rng = np.random.default_rng(seed)
     names = class_names()
@@ -374,12 +392,15 @@ def iter_views(n_scenes: int, views: int, seed: int, world=None, lit: bool = Tru
         rnd = SceneRandomiser(world, rng)
         world_names = {b: n for n, b in world.objects.items()}
         for s in range(n_scenes):
-            centres = rnd.arrange()
+            empty = negatives and rng.random() < EMPTY_SCENES
+            centres = rnd.arrange(empty=empty)
             got, tries = 0, 0
             while got < views and tries < 4 * views:
                 tries += 1
                 w = np.array([VIEW_WEIGHTS[VIEW_KINDS.index(k)] for k in kinds])
                 kind = str(rng.choice(kinds, p=w / w.sum()))
+                if negatives and rng.random() < HOME_VIEWS:
+                    kind = "home"
                 q = sample_view(world, rng, centres, kind)
                 if q is None:
                     continue
@@ -390,11 +411,11 @@ def iter_views(n_scenes: int, views: int, seed: int, world=None, lit: bool = Tru
                     world.robot.reset(q)
                 frame = capture_lit(world.camera, rng) if lit else world.camera.capture()
                 valid = frame.depth[frame.depth > 0]
-                if valid.size < 0.5 * frame.depth.size or np.percentile(valid, 2) < 0.04:
-                    continue  # camera inside or against something
+                if kind != "home" and (valid.size < 0.5 * frame.depth.size or np.percentile(valid, 2) < 0.04):
+                    continue  # camera inside or against something (a home view sees mostly background)
                 boxes = label_frame(frame, world.name_of, names)
-                if not boxes and rng.random() < 0.7:
-                    continue  # keep a few empty views (negatives), not many
+                if not boxes and not (empty or kind == "home") and rng.random() < 0.7:
+                    continue  # keep a few empty views of a scene with objects, not many
                 got += 1
                 rgb = jitter_image(frame.rgb, rng) if lit else frame.rgb
                 yield s, View(rgb, boxes, frame, centres, kind, dict(world_names), world.robot.body)
@@ -414,7 +435,7 @@ def write_view(root: Path, split: str, stem: str, view: View) -> None:
 
 
 def render_dataset(root: str | Path, n_scenes: int, n_val_scenes: int, views: int = 4, seed: int = 0,
-                   progress: bool = True) -> dict:
+                   progress: bool = True, negatives: bool = True) -> dict:
     """Render train and val splits in YOLO format under ``root``; returns (and writes) ``info.json``.
 
     Train scenes come from ``seed``, val scenes from ``seed + 1``: different
@@ -434,7 +455,7 @@ def render_dataset(root: str | Path, n_scenes: int, n_val_scenes: int, views: in
     for split, n, s in (("train", n_scenes, seed), ("val", n_val_scenes, seed + 1)):
         k = 0
         bar = tqdm(total=n * views, desc=f"render {split}", unit="img", disable=not progress)
-        for scene, view in iter_views(n, views, s):
+        for scene, view in iter_views(n, views, s, negatives=negatives):
             write_view(root, split, f"s{scene:04d}_{k:05d}", view)
             k += 1
             bar.update(1)
@@ -443,7 +464,7 @@ def render_dataset(root: str | Path, n_scenes: int, n_val_scenes: int, views: in
     (root / "data.yaml").write_text(
         f"path: {root.resolve()}\ntrain: images/train\nval: images/val\nnames:\n"
         + "".join(f"  {i}: {n}\n" for i, n in enumerate(names)))
-    info = {"names": list(names), "seed": seed, "views": views, "train_scenes": n_scenes,
+    info = {"names": list(names), "seed": seed, "views": views, "negatives": negatives, "train_scenes": n_scenes,
             "val_scenes": n_val_scenes, "train_images": counts["train"], "val_images": counts["val"]}
     (root / "info.json").write_text(json.dumps(info, indent=1))
     return info

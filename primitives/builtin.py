@@ -600,11 +600,31 @@ class Release(_Leaf):
         io.open_gripper()
         yield from self.wait_gripper()
         self.held = None
+        yield from self.unstick()
         back = io.tool_pose()
         back[:3, 3] -= approach * 0.10          # out the way the fingers came in (straight up from a top grasp)
         yield from self.line_to(back, speed=0.12)
         if io.something_between_pads():
             raise LeafFailed(f"the {o} is still between the pads")
+
+
+    PAD_TOUCH = 0.5     # N: a pad that still feels this much after opening would drag the object along
+
+    def unstick(self):
+        """A pad still pressing on the object after opening (a light object, an empty bottle,
+        caught on one finger's edge) drags it along when backing off: slide away from that
+        pad and a little down, up to 2 cm and 1.2 cm, until neither pad feels it."""
+        io = self.io
+        left, right = io.pad_forces()
+        if max(left, right) < self.PAD_TOUCH:
+            return
+        T = io.tool_pose()
+        away = -T[:3, 0] if left >= right else T[:3, 0]      # the left pad sits on the tool's +x
+        for _ in range(4):
+            T[:3, 3] += away * 0.005 + np.array([0.0, 0.0, -0.003])
+            yield from self.line_to(T.copy(), speed=0.03)
+            if max(io.pad_forces()) < self.PAD_TOUCH:
+                return
 
 
 class Retract(_Leaf):

@@ -6,6 +6,7 @@ missions at the end run in PyBullet with the shipped YOLO detector and the real 
 import io
 import json
 import os
+import sys
 from pathlib import Path
 
 import py_trees
@@ -266,3 +267,74 @@ def test_ctrl_c_halts_and_writes_the_logs(tmp_path, monkeypatch):
     code, s, log = _run(tmp_path, MISSIONS / "plan.yaml")
     assert code == 130 and s["halted"] == "interrupted" and not s["success"]
     assert (log / "episode.jsonl").stat().st_size > 0
+
+
+def test_the_live_view_redraws_in_place_with_status_colours_and_folds_finished_templates():
+    from instruct2act.executive.live import LiveView, tree_lines
+
+    reg = _fake()
+    root = compile_plan(PICK_PLACE + PICK_PLACE, reg, Answers({}, interactive=False), ["can", "tray"])
+    for node in root.iterate():
+        node.setup(io=_Clock())
+    out = io.StringIO()
+    view = LiveView(stream=out, fps=1e9)
+    frames = []
+    for _ in range(200):
+        root.tick_once()
+        view.update(root, 1.0, 2.0)
+        frames.append(out.getvalue())
+        out.seek(0)
+        out.truncate()
+        if root.status != Status.RUNNING:
+            break
+    assert root.status == Status.SUCCESS
+    assert frames[0].count("\x1b[2J") == 1 and all("\x1b[2J" not in f for f in frames[1:])
+    assert all(f.rstrip().endswith("\x1b[J") or f.endswith("\x1b[J") for f in frames)
+    mid = next(f for f in frames if "step: retract()" in f)        # the first template's retract, running
+    assert "\x1b[33m" in mid and "\x1b[32m" in mid                     # running yellow, finished green
+    plain = tree_lines(root, colour=False)
+    assert plain[0].endswith("[✓]") and len(plain) == 1 + 2          # the finished templates folded to a line
+    assert all(" …" in x for x in plain[1:])
+    short = tree_lines(root, colour=False, max_lines=2)
+    assert len(short) == 2
+
+
+def test_the_live_view_clips_to_the_terminal_without_cutting_colour_codes():
+    from instruct2act.executive.live import _clip
+
+    s = "\x1b[31mabcdef\x1b[0m"
+    assert _clip(s, 3) == "\x1b[31mabc\x1b[0m"
+
+
+def test_run_on_a_terminal_draws_the_live_tree(tmp_path):
+    import os
+    import pty
+    import subprocess
+
+    master, slave = pty.openpty()
+    proc = subprocess.Popen([sys.executable, "-m", "instruct2act.executive.cli", "run",
+                             str(MISSIONS / "missing_object.yaml"), "--log", str(tmp_path / "log")],
+                            stdin=subprocess.DEVNULL, stdout=slave, stderr=slave, close_fds=True)
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            data = os.read(master, 65536)
+        except OSError:
+            break
+        if not data:
+            break
+        chunks.append(data)
+    proc.wait(timeout=120)
+    os.close(master)
+    text = b"".join(chunks).decode("utf-8", "replace")
+    assert proc.returncode == 1
+    assert "\x1b[H" in text and "simulated" in text and "\x1b[31m" in text      # redrawn, the failure in red
+    assert "no answer for the object of reach(?)" in text
+
+
+def test_gui_without_a_display_is_a_one_line_error(tmp_path, monkeypatch, capsys):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    assert cli.main(["run", str(MISSIONS / "plan.yaml"), "--gui", "--log", str(tmp_path / "l")]) == 2
+    err = capsys.readouterr().err
+    assert "--gui needs a display" in err and "Traceback" not in err
