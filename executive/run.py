@@ -31,7 +31,8 @@ def _answers(pairs: list[str]) -> dict[str, str]:
     return out
 
 
-def build(mission, answers, registry, seed: int | None = None, gui: bool = False, backend: str = "yolo"):
+def build(mission, answers, registry, seed: int | None = None, gui: bool = False, backend: str = "yolo",
+          inference: str = "auto"):
     """The world, the robot interface and the compiled tree of ``mission`` (nothing ticked yet)."""
     from instruct2act.primitives.interface import RobotIO
     from instruct2act.worlds.world import World
@@ -40,7 +41,7 @@ def build(mission, answers, registry, seed: int | None = None, gui: bool = False
 
     world = World(mission.scene, seed=mission.seed if seed is None else seed, gui=gui,
                   overrides=mission.overrides or None)
-    io = RobotIO(world, backend=backend)
+    io = RobotIO(world, backend=backend, inference=inference)
     objects = list(world.objects)
     if mission.tree is not None:
         root = compile_tree(mission.tree, registry, answers, objects)
@@ -109,7 +110,8 @@ class Recorder:
 
 
 def run_mission(mission, given: dict[str, str], registry, log: Path, *, seed: int | None = None,
-                gui: bool = False, detector: str = "yolo", timeout: float = 600.0, record: Path | None = None,
+                gui: bool = False, detector: str = "yolo", inference: str = "auto", timeout: float = 600.0,
+                record: Path | None = None,
                 view: str = "lines", parser=None, interactive: bool | None = None) -> tuple[int, dict]:
     """Run one mission to its end; returns ``(exit code, summary)`` and writes both logs into ``log``.
 
@@ -152,7 +154,7 @@ def run_mission(mission, given: dict[str, str], registry, log: Path, *, seed: in
                     summary["halted"] = ("the person did not confirm the uncertain plan" if confirm == "no" else
                                          "the plan is uncertain and nobody confirmed it (--answer confirm=yes)")
                     return _finish(summary, log, w0, EXIT_FAILED, view != "quiet")
-        world, io, root = build(mission, answers, registry, seed, gui, detector)
+        world, io, root = build(mission, answers, registry, seed, gui, detector, inference)
         for slot, value in given.items():
             check_answer(slot, value, f"--answer {slot}", set(world.objects))
         tree = BehaviourTree(root)
@@ -234,6 +236,9 @@ def run_main(argv: list[str], prog: str) -> int:
     ap.add_argument("--gui", action="store_true", help="open the PyBullet window (needs a display)")
     ap.add_argument("--detector", choices=("yolo", "oracle"), default="yolo",
                     help="the shipped YOLO detector (default) or the ground-truth segmentation oracle (ablations)")
+    ap.add_argument("--backend", choices=("auto", "openvino", "onnx", "torch"), default="auto",
+                    help="the YOLO detector's inference runtime (default auto: the fastest installed, "
+                         "openvino, then onnx, then torch)")
     ap.add_argument("--timeout", type=float, default=600.0, help="simulated seconds before the run halts (default 600)")
     ap.add_argument("--record", type=Path, default=None, metavar="FILE.mp4",
                     help="a third-person video of the run: a fixed camera, 15 frames per simulated second, "
@@ -254,7 +259,7 @@ def run_main(argv: list[str], prog: str) -> int:
     log = args.log or Path("runs") / f"{mission.name}-{datetime.now(timezone.utc):%Y%m%d-%H%M%S}"
     view = "live" if not args.no_live and sys.stdout.isatty() else "lines"
     code, _ = run_mission(mission, given, registry, log, seed=args.seed, gui=args.gui, detector=args.detector,
-                          timeout=args.timeout, record=args.record, view=view)
+                          inference=args.backend, timeout=args.timeout, record=args.record, view=view)
     return code
 
 

@@ -100,12 +100,14 @@ class EnvironmentAnalyzer:
         self._mask_for: tuple[int, np.ndarray] | None = None  # (id of the frame, its robot mask)
 
     @classmethod
-    def for_world(cls, world, backend: str = "yolo", conf: float = 0.5, weights=None) -> "EnvironmentAnalyzer":
-        """The analyzer on ``world``'s wrist camera; ``backend`` "yolo" (default) or "oracle" (ablations)."""
+    def for_world(cls, world, backend: str = "yolo", conf: float = 0.5, weights=None,
+                  inference: str = "auto") -> "EnvironmentAnalyzer":
+        """The analyzer on ``world``'s wrist camera; ``backend`` "yolo" (default) or "oracle" (ablations);
+        ``inference``: the YOLO detector's runtime (auto, openvino, onnx, torch)."""
         from .detector import DEFAULT_WEIGHTS, DetectorError, OracleDetector, YoloDetector
 
         if backend == "yolo":
-            det = YoloDetector(weights or DEFAULT_WEIGHTS)
+            det = YoloDetector(weights or DEFAULT_WEIGHTS, backend=inference)
         elif backend == "oracle":
             det = OracleDetector(world.name_of)
         else:

@@ -1,9 +1,14 @@
 """Object detectors over wrist-camera frames.
 
-Two backends with one interface, ``detect(frame) -> list[Detection]``:
+Two detectors with one interface, ``detect(frame) -> list[Detection]``:
 
 - :class:`YoloDetector`: the project's YOLOv8-n, trained on the world's own
-  renders (``instruct2act train detector``), loaded from a local file only;
+  renders (``instruct2act train detector``), loaded from a local file only. It
+  runs on one of three inference backends, the same weights each time:
+  ``openvino`` or ``onnx`` (ONNX Runtime), exported from the shipped ``.pt`` by
+  ultralytics' own ``export`` once, offline, into a cache keyed by the weights'
+  hash, or ``torch`` (the ``.pt`` itself). ``auto`` takes the first available in
+  ``BACKENDS``, fastest first as ``bench perception`` measured them;
 - :class:`OracleDetector`: boxes read off the simulator's segmentation mask.
   It is an ORACLE (ground truth no real camera has), for tests and for
   ablations that separate detection errors from geometry errors.
@@ -20,6 +25,8 @@ from .geometry import Box
 
 WEIGHTS_DIR = Path(__file__).resolve().parent / "weights"
 DEFAULT_WEIGHTS = WEIGHTS_DIR / "yolov8n_tabletop.pt"
+BACKENDS = ("openvino", "onnx", "torch")     # auto's order: fastest first on the 2-core CPUs measured
+FRAME_SHAPE = (240, 320)                      # the wrist camera's frames (h, w)
 
 
 class DetectorError(ValueError):
@@ -51,25 +58,93 @@ def _rgb(frame) -> np.ndarray:
     return frame.rgb if hasattr(frame, "rgb") else np.asarray(frame)
 
 
+def _runtime(backend: str) -> bool:
+    import importlib.util
+
+    need = {"openvino": ("openvino",), "onnx": ("onnxruntime", "onnx"), "torch": ("torch",)}[backend]
+    return all(importlib.util.find_spec(m) is not None for m in need)
+
+
+def available_backends() -> list[str]:
+    """The backends whose runtime is installed, in ``auto``'s order."""
+    return [b for b in BACKENDS if _runtime(b)]
+
+
+def _letterbox_shape(imgsz: int, frame: tuple[int, int] = FRAME_SHAPE) -> tuple[int, int]:
+    """The network input ultralytics' rectangular letterbox gives a frame (the longer side to
+    ``imgsz``, the other padded to a multiple of 32): an export of this fixed shape sees
+    exactly the pixels the ``.pt`` sees."""
+    h, w = frame
+    r = imgsz / max(h, w)
+    return (int(-(-round(h * r) // 32) * 32), int(-(-round(w * r) // 32) * 32))
+
+
+def exported_model(weights: Path, backend: str, imgsz: int = 320) -> Path:
+    """The ``backend`` export of ``weights``, made once with ultralytics' ``export`` into a cache
+    beside the project's other generated data (keyed by the weights' hash and the input shape)."""
+    import hashlib
+    import shutil
+
+    from .offline import DATA_DIR, _writable, yolo_class
+
+    digest = hashlib.sha256(weights.read_bytes()).hexdigest()[:16]
+    shape = _letterbox_shape(imgsz)
+    cache = _writable(DATA_DIR / "exports") / f"{weights.stem}-{digest}-{shape[0]}x{shape[1]}"
+    target = cache / (f"{weights.stem}_openvino_model" if backend == "openvino" else f"{weights.stem}.onnx")
+    if target.exists():
+        return target
+    cache.mkdir(parents=True, exist_ok=True)
+    src = cache / weights.name
+    shutil.copyfile(weights, src)                 # ultralytics writes its export beside the source
+    kwargs = dict(format=backend, imgsz=list(shape), device="cpu", verbose=False)
+    if backend == "onnx":
+        kwargs.update(simplify=True, dynamic=False)
+    try:
+        import contextlib
+        import io
+
+        with contextlib.redirect_stdout(io.StringIO()):
+            out = Path(yolo_class()(str(src), task="detect").export(**kwargs))
+    except Exception as exc:        # noqa: BLE001 - an exporter's failure is one line for the user
+        raise DetectorError(f"cannot export {weights.name} for {backend}: {exc}".splitlines()[0]) from None
+    finally:
+        src.unlink(missing_ok=True)
+    if out.resolve() != target.resolve():
+        shutil.move(str(out), str(target))
+    return target
+
+
 class YoloDetector:
     """YOLOv8-n from a local weights file; never downloads.
 
     ``detect`` takes a ``worlds.camera.Frame`` or an (H, W, 3) RGB uint8 array
-    and returns the detections above ``conf``, most confident first.
+    and returns the detections above ``conf``, most confident first. ``backend``:
+    ``auto`` (default), ``openvino``, ``onnx`` or ``torch``; the exports have the
+    fixed input shape of a 320 x 240 frame's letterbox, so other frame sizes use ``torch``.
     """
 
     def __init__(self, weights: str | Path = DEFAULT_WEIGHTS, conf: float = 0.25, iou: float = 0.6,
-                 imgsz: int = 320, device: str = "cpu"):
+                 imgsz: int = 320, device: str = "cpu", backend: str = "auto"):
         path = Path(weights).expanduser().resolve()
         if not path.is_file():
             # ultralytics would treat a missing "*.pt" name as a download request: refuse before it can
             raise DetectorError(f"detector weights not found: {path} "
                                 f"(ship them in {WEIGHTS_DIR} or run 'instruct2act train detector')")
+        if backend not in ("auto", *BACKENDS):
+            raise DetectorError(f"unknown detector backend '{backend}' (choose auto, {', '.join(BACKENDS)})")
+        if backend != "auto" and not _runtime(backend):
+            raise DetectorError(f"the {backend} backend's runtime is not installed "
+                                f"(available: {', '.join(available_backends())})")
         from .offline import yolo_class
 
         self.weights = path
-        self.model = yolo_class()(str(path), task="detect")
-        self.names = tuple(self.model.names[i] for i in sorted(self.model.names))
+        self.backend = next(b for b in BACKENDS if _runtime(b)) if backend == "auto" else backend
+        if device != "cpu" and backend == "auto":
+            self.backend = "torch"                # the exports are CPU models
+        model_path = path if self.backend == "torch" else exported_model(path, self.backend, imgsz)
+        self.model = yolo_class()(str(model_path), task="detect")
+        names = self.model.names          # an exported model's names load a predictor on every read
+        self.names = tuple(names[i] for i in sorted(names))
         self.conf, self.iou, self.imgsz, self.device = conf, iou, imgsz, device
 
     def detect(self, frame) -> list[Detection]:
@@ -78,7 +153,11 @@ class YoloDetector:
     def detect_batch(self, frames: Sequence) -> list[list[Detection]]:
         # ultralytics reads numpy images as BGR (OpenCV's order); the camera gives RGB
         imgs = [np.ascontiguousarray(_rgb(f)[..., ::-1]) for f in frames]
-        results = self.model.predict(imgs, imgsz=self.imgsz, conf=self.conf, iou=self.iou,
+        if self.backend != "torch" and any(im.shape[:2] != FRAME_SHAPE for im in imgs):
+            raise DetectorError(f"the {self.backend} export takes {FRAME_SHAPE[1]} x {FRAME_SHAPE[0]} frames, "
+                                f"not {imgs[0].shape[1]} x {imgs[0].shape[0]} (use backend='torch')")
+        imgsz = self.imgsz if self.backend == "torch" else list(_letterbox_shape(self.imgsz))
+        results = self.model.predict(imgs, imgsz=imgsz, conf=self.conf, iou=self.iou,
                                      device=self.device, verbose=False)
         out = []
         for r in results:

@@ -22,14 +22,15 @@ from .control import Limits
 class RobotIO:
     """The narrow interface of the arm, gripper and wrist camera (see the module docstring)."""
 
-    def __init__(self, world, analyzer=None, backend: str = "yolo"):
+    def __init__(self, world, analyzer=None, backend: str = "yolo", inference: str = "auto"):
         from instruct2act.perception.analyzer import EnvironmentAnalyzer
 
         self._robot = world.robot
         self._clock = world                          # read for ``t`` only
         self.kin = world.robot.kin
         self.dt = float(world.dt)
-        self.analyzer = analyzer if analyzer is not None else EnvironmentAnalyzer.for_world(world, backend)
+        self.analyzer = analyzer if analyzer is not None else EnvironmentAnalyzer.for_world(world, backend,
+                                                                                              inference=inference)
         self.hand_over_point = np.array(world.hand_over_zone[0], float)
         # the part of the table a wipe covers: the scene's whole dirt region (every centre it
         # may draw, plus the patch's size), which the task gives, not where the dirt lies today

@@ -109,15 +109,16 @@ def test_stirred_counts_turns_inside_the_container(world):
     assert w.stirred("mug") == 0.0
 
 
-def test_given_when_released_in_the_zone(world):
+def test_an_object_dropped_in_the_zone_without_being_presented_is_not_taken(world):
+    """The person takes only what the gripper held out still for half a second (the give
+    tasks in test_feasibility.py and the give leaf show the taking); a drop falls."""
     w = world
     centre, radius = w.hand_over_zone
     assert not w.given("marker")
-    _put(w, "marker", centre)                       # let go in the zone: the person takes it
+    _put(w, "marker", centre)                       # appears in the zone, never held: a drop
     w.step(240)
-    pos, _ = w.pose("marker")
-    assert w.given("marker") and np.linalg.norm(pos - centre) < radius
-    assert w.check("given(marker)") and not w.given("can")
+    assert not w.given("marker") and "marker" not in w._given     # no grip of the hand on it
+    assert not w.check("given(marker)")
     assert w.name_of(w.hand) == "person"
 
 

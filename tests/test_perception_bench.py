@@ -8,7 +8,8 @@ from instruct2act.executive import cli
 
 def test_bench_smoke_writes_the_interface_keys_and_a_grid(tmp_path, capsys):
     out = tmp_path / "perception.json"
-    assert cli.main(["bench", "perception", "--scenes", "3", "--views", "3", "--json", str(out)]) == 0
+    assert cli.main(["bench", "perception", "--scenes", "3", "--views", "3", "--empty-views", "6",
+                     "--json", str(out)]) == 0
     res = json.loads(out.read_text())
     for key in ("map50", "map50_95", "loc_err_cm_median", "loc_err_cm_p95", "detect_ms_median"):
         assert isinstance(res[key], float) and np.isfinite(res[key]), key
@@ -23,6 +24,18 @@ def test_bench_smoke_writes_the_interface_keys_and_a_grid(tmp_path, capsys):
     assert res["loc_err_cm_median"] < 0.5 and res["loc_err_cm_p95"] < 1.5
     # geometry alone (oracle boxes) is about as good: the detector's boxes cost little
     assert res["oracle_loc_err_cm_median"] < 0.5
+    # every installed backend ran on the same views; the exports see what the .pt sees
+    rows = res["backends"]
+    assert set(rows) == {"torch", "onnx", "openvino"} and res["backend"] == "openvino"
+    for name, row in rows.items():
+        assert 0.0 < row["detect_ms_median"] <= row["detect_ms_p95"], name
+        assert abs(row["map50_at_conf"] - rows["torch"]["map50_at_conf"]) < 0.02, name
+        assert abs(row["located"] - rows["torch"]["located"]) <= 1, name
+        assert abs(row["loc_err_cm_median"] - rows["torch"]["loc_err_cm_median"]) < 0.1, name
+    # nothing confident where nothing is: the home pose's white background, the bare table
+    assert res["empty_views"] == 6 and res["empty_false_positives"] == 0
+    assert all(row["empty_false_positives"] == 0 for row in rows.values())
+    assert res["cpu"] and res["torch_threads"] >= 1
     png = tmp_path / "perception.png"
     assert png.is_file() and png.stat().st_size > 10_000
     assert "map50" in capsys.readouterr().out

@@ -76,3 +76,44 @@ def test_oracle_boxes_are_mask_extents_and_skip_non_objects():
 
 
 RECALL_FLOOR = 0.7  # the shipped weights find 18 of these 21; random weights find none
+
+
+def test_auto_takes_the_fastest_installed_backend_and_each_one_sees_what_the_pt_sees(yolo, views):
+    from instruct2act.perception.detector import available_backends
+
+    assert available_backends() == ["openvino", "onnx", "torch"] and yolo.backend == "openvino"
+    torch_det = YoloDetector(backend="torch")
+    onnx_det = YoloDetector(backend="onnx")
+    for v in views:
+        ref = torch_det.detect(v.frame)
+        for other in (yolo.detect(v.frame), onnx_det.detect(v.frame)):
+            assert [d.name for d in other] == [d.name for d in ref]
+            for a, b in zip(ref, other):
+                assert abs(a.confidence - b.confidence) < 0.02 and _iou(a.box, b.box) > 0.97
+
+
+def test_a_forced_backend_must_exist_and_exports_take_the_camera_frame_only(views):
+    with pytest.raises(DetectorError, match="unknown detector backend 'tensorrt'"):
+        YoloDetector(backend="tensorrt")
+    det = YoloDetector(backend="onnx")
+    with pytest.raises(DetectorError, match="takes 320 x 240 frames"):
+        det.detect(np.zeros((480, 640, 3), np.uint8))
+
+
+def test_an_empty_view_gives_no_confident_detection(yolo):
+    """The home pose's view (white background, finger tips) and the bare table: nothing at or
+    above the analyzer's threshold, on every backend."""
+    from instruct2act.perception.analyzer import EnvironmentAnalyzer
+    from instruct2act.worlds.world import World
+
+    conf = EnvironmentAnalyzer.__init__.__defaults__[0]
+    with World("tabletop", seed=0) as w:
+        home = w.camera.capture()                         # the arm starts at its home pose
+    frames = [home]
+    with ds.RenderWorld() as rw:
+        frames += [v.frame for _, v in ds.iter_views(30, 2, seed=4321, world=rw, negatives=True)
+                   if not v.boxes and not v.centres][:4]
+    assert len(frames) == 5
+    for det in (yolo, YoloDetector(backend="torch")):
+        for f in frames:
+            assert not [d for d in det.detect(f) if d.confidence >= conf], det.backend

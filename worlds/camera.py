@@ -99,17 +99,63 @@ def _render(client: int, width: int, height: int, view: np.ndarray, proj: np.nda
             .reshape(height, width), np.asarray(seg, dtype=np.int32).reshape(height, width))
 
 
+class DepthNoise:
+    """What a stereo RGB-D sensor (the Gen3 vision module's depth module is an Intel RealSense
+    D410) does to a perfect depth image:
+
+    - axial noise growing with the square of the distance, as stereo depth's does:
+      sigma(z) = ``sigma0`` + ``k`` z^2 (1.2 mm + 4 mm/m^2: about 1.6 mm at 0.3 m, 2.6 mm at 0.6 m),
+      drawn per pixel plus a smoother part over 8 x 8 pixel blocks (the matcher's window);
+    - no reading at depth edges (a jump of more than ``edge_jump`` to a neighbour: one
+      camera of the pair sees behind the edge), each such pixel missing with ``edge_drop``;
+    - a few missing pixels anywhere (``dropout``) and none beyond ``max_range``.
+
+    Missing pixels are 0, as the sensor reports them. Seeded: the same world seed gives
+    the same noise frame after frame.
+    """
+
+    def __init__(self, seed: int = 0, sigma0: float = 0.0012, k: float = 0.004, edge_jump: float = 0.02,
+                 edge_drop: float = 0.7, dropout: float = 0.005, max_range: float = 3.0):
+        self.rng = np.random.default_rng(seed)
+        self.sigma0, self.k, self.edge_jump, self.edge_drop = sigma0, k, edge_jump, edge_drop
+        self.dropout, self.max_range = dropout, max_range
+
+    def __call__(self, depth: np.ndarray) -> np.ndarray:
+        d = depth.astype(np.float32).copy()
+        valid = d > 0
+        h, w = d.shape
+        sigma = self.sigma0 + self.k * d ** 2
+        blocks = self.rng.standard_normal(((h + 7) // 8, (w + 7) // 8)).repeat(8, 0).repeat(8, 1)[:h, :w]
+        d = d + sigma * (0.8 * self.rng.standard_normal((h, w)) + 0.6 * blocks).astype(np.float32)
+        z = np.where(valid, depth, 0.0)
+        edge = np.zeros_like(valid)
+        dx = np.abs(np.diff(z, axis=1)) > self.edge_jump
+        dy = np.abs(np.diff(z, axis=0)) > self.edge_jump
+        edge[:, 1:] |= dx
+        edge[:, :-1] |= dx
+        edge[1:, :] |= dy
+        edge[:-1, :] |= dy
+        drop = (edge & (self.rng.random((h, w)) < self.edge_drop)) | (self.rng.random((h, w)) < self.dropout)
+        d[~valid | drop | (depth > self.max_range)] = 0.0
+        return d
+
+
 class WristCamera:
-    """The vision module's colour camera with aligned depth and segmentation."""
+    """The vision module's colour camera with aligned depth and segmentation.
+
+    ``noise``: a :class:`DepthNoise` (or any depth -> depth callable) applied to every
+    frame's depth; None gives the renderer's exact depth (tests of the geometry).
+    """
 
     def __init__(self, client: int, robot, intrinsics: Intrinsics | None = None, near: float = 0.02,
-                 far: float = 3.0, frame: str = "camera"):
+                 far: float = 3.0, frame: str = "camera", noise=None):
         if not 0 < near < far:
             raise WorldError(f"camera clip planes must satisfy 0 < near < far, got near={near}, far={far}")
         self.client, self.robot = client, robot
         self.intrinsics = intrinsics or Intrinsics.gen3()
         self.near, self.far, self.frame = float(near), float(far), frame
         self._proj = self.intrinsics.projection(self.near, self.far)
+        self.noise = noise
 
     @property
     def T_base_cam(self) -> np.ndarray:
@@ -128,6 +174,8 @@ class WristCamera:
         n, f = self.near, self.far
         depth = (f * n / (f - (f - n) * buf)).astype(np.float32)   # the depth buffer is non-linear in z
         depth[(seg < 0) | (buf >= 1.0)] = 0.0                     # nothing hit: background
+        if self.noise is not None:
+            depth = self.noise(depth)
         return Frame(rgb=np.ascontiguousarray(rgba[..., :3]), depth=depth, seg=seg, intrinsics=k, T_base_cam=T,
                      joints=self.joints())
 

@@ -292,6 +292,7 @@ class Oracle:
         centre, _ = self.world.hand_over_zone
         goal = self.upright_goal(o, centre[:2], centre[2] - CATALOGUE[o].com[2])
         self.move_to(self.tool_for(goal, T_obj))
+        self.wait(0.8)                       # present it still: the person takes only what was held out
         self.open()
         for _ in range(int(1.0 / self.world.dt)):
             if self.world.given(o):

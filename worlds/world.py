@@ -29,6 +29,8 @@ WIPE_HEIGHT = 0.006                  # the sponge's bottom within this of the ta
 BOOKKEEPING_EVERY = 4                # the dirt, stirring and person bookkeeping runs at 60 Hz
 TAKE_AFTER = 2                       # bookkeeping ticks (33 ms) an object must stay free in the zone before it is taken
 HAND_GRIP_FORCE = 60.0               # N the person's hold can exert
+PRESENT_S = 0.5                      # s an object must be held out still in the hand zone before the person takes it
+PRESENT_SPEED = 0.005                # m/s: slower than this counts as still
 CHECKS = ("on", "upright", "held", "poured", "wiped", "stirred", "given")
 _ARITY = {"on": 2, "upright": 1, "held": 1, "poured": 2, "wiped": 1, "stirred": 1, "given": 1}
 _EXPR = re.compile(r"^\s*([a-z_]+)\s*\(\s*([^()]*?)\s*\)\s*(?:(>=|<=|>|<|==)\s*([-+0-9.eE]+)\s*)?$")
@@ -49,10 +51,10 @@ class World:
 
     def __init__(self, scene: str | SceneSpec = "tabletop", seed: int = 0, gui: bool = False,
                  overrides: dict | None = None, camera: tuple[int, int] | None = (320, 240),
-                 settle_s: float = 0.25, solver_iterations: int = 15):
+                 settle_s: float = 0.25, solver_iterations: int = 15, depth_noise: bool = True):
         import pybullet as p
 
-        from .camera import Intrinsics, WristCamera
+        from .camera import DepthNoise, Intrinsics, WristCamera
         from .robot import Gen3
 
         self.spec = scene if isinstance(scene, SceneSpec) else load_scene(scene, overrides)
@@ -92,12 +94,16 @@ class World:
         self.hand = build_hand(c, h.centre)
         self._given: dict[str, int] = {}
         self._free_in_zone: dict[str, int] = {}
+        self._still_in_zone: dict[str, float] = {}    # s an object has been held out still in the zone
+        self._last_pos: dict[str, tuple] = {}
         self._containers = [n for n in self.objects if CATALOGUE[n].inner is not None and n != "bottle"]
         self._tools = [n for n in self.objects if CATALOGUE[n].tip is not None]
         self._turns = {n: 0.0 for n in self._containers}
         self._last_angle: dict[tuple[str, str], float] = {}
         self._last_raw: dict[str, tuple] = {}
-        self.camera = WristCamera(c, self.robot, Intrinsics.gen3(*camera)) if camera is not None else None
+        # the wrist depth is a sensor's: noise growing with distance, holes at edges (camera.DepthNoise)
+        noise = DepthNoise(seed=self.seed) if depth_noise else None
+        self.camera = WristCamera(c, self.robot, Intrinsics.gen3(*camera), noise=noise) if camera is not None else None
         self.t = 0.0
         self._steps = 0
         # let the water settle in the bottle before time starts (the robot holds HOME)
@@ -221,18 +227,30 @@ class World:
                 self._last_angle[key] = a
 
     def _person(self, raw: dict) -> None:
-        """The person takes an object that is held out in the zone and let go by the gripper."""
+        """The person takes an object only once it was presented: inside the hand zone and
+        still (under ``PRESENT_SPEED``) for ``PRESENT_S`` while the gripper held it, then let go
+        there. An object dropped anywhere else, or let go before it was presented, is not taken."""
         (cx, cy, cz), radius = self.hand_over_zone[0].tolist(), self.hand_over_zone[1]
         held = None
         for name, ((x, y, z), _) in raw.items():
+            last = self._last_pos.get(name)
+            self._last_pos[name] = (x, y, z)
             if name in self._given or (x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2 > radius ** 2:
                 self._free_in_zone.pop(name, None)
+                self._still_in_zone.pop(name, None)
                 continue
             if held is None:
                 held = self.robot.gripper.holding() or -2
+            speed = math.dist(last, (x, y, z)) / (self.dt * BOOKKEEPING_EVERY) if last is not None else 0.0
             if held == self.objects[name]:
                 self._free_in_zone.pop(name, None)
+                if speed < PRESENT_SPEED:
+                    self._still_in_zone[name] = self._still_in_zone.get(name, 0.0) + self.dt * BOOKKEEPING_EVERY
+                else:
+                    self._still_in_zone.pop(name, None)
                 continue
+            if self._still_in_zone.get(name, 0.0) < PRESENT_S:
+                continue                                     # never presented: the hand does not grab
             self._free_in_zone[name] = self._free_in_zone.get(name, 0) + 1
             if self._free_in_zone[name] >= TAKE_AFTER:
                 self._take(name, self.objects[name])
