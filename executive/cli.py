@@ -42,6 +42,8 @@ COMMANDS: dict[str, object] = {
                                   "compare parser designs on phrasings their training never saw (not the test split)"),
         "perception": ("instruct2act.perception.bench:main",
                        "detector mAP, 3-D localisation error and time per frame on held-out renders"),
+        "tasks": ("instruct2act.executive.bench_tasks:main",
+                  "the paper's experiment: every task and chain, randomised tables, the full pipeline"),
     },
     "demos": {
         "record": ("instruct2act.primitives.demos:record_main", "record a demonstration on the simulated arm from waypoints"),

@@ -19,6 +19,8 @@ seen none of them. Figures:
 - ``empty_views``, ``empty_false_positives``: views with no object in them (the
   arm near its home pose seeing the white background, the bare table), and how
   many detections at or above ``--conf`` the detector reported in them;
+  ``distractor_views``, ``distractor_false_positives``: the same for views whose only
+  things are distractor blocks (coloured boxes and cylinders of no class);
 - the same localisation figures with the segmentation ORACLE instead of the
   detector (``oracle_*``), which isolates the geometry's own error.
 
@@ -119,20 +121,26 @@ def _map50(records, nc: int) -> float:
     return float(ap[:, 0].mean()) if len(ap) else 0.0
 
 
-def _empty_views(n: int, seed: int, world) -> list:
-    """``n`` frames with no object in them: near the home pose (background, finger tips) and
-    of the bare table, from the training data's own view sampler with another seed."""
+def _empty_views(n: int, seed: int, world) -> tuple[list, list]:
+    """Frames with no object of a class in them, from the training data's own view sampler with
+    another seed: ``n`` that show only the background, the table, its dirt and the arm (the
+    home pose's white view, the bare table), and up to ``n`` that also show distractor blocks."""
     from .dataset import iter_views
 
-    out = []
-    for _, view in iter_views(4 * n, 2, seed, world=world, negatives=True):
-        if not view.boxes and (view.kind == "home" or not view.centres):
-            f = view.frame
-            f.rgb = view.rgb
-            out.append(f)
-            if len(out) >= n:
-                break
-    return out
+    bare, blocks = [], []
+    for _, view in iter_views(8 * n, 2, seed, world=world, negatives=True):
+        if view.boxes or not (view.kind == "home" or not view.centres):
+            continue
+        f = view.frame
+        f.rgb = view.rgb
+        if (np.unique(f.seg) >= world.static_bodies).any():
+            if len(blocks) < n:
+                blocks.append(f)
+        elif len(bare) < n:
+            bare.append(f)
+        if len(bare) >= n and len(blocks) >= n:
+            break
+    return bare, blocks
 
 
 def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int = 4, seed: int = BENCH_SEED,
@@ -150,7 +158,7 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
     dets = {b: YoloDetector(weights, backend=b) for b in backends}
     det = dets.get("torch") or YoloDetector(weights, backend="torch")
     names = class_names()
-    per = {b: dict(errs=[], times=[], found=0, records=[], fp=0) for b in backends}
+    per = {b: dict(errs=[], times=[], found=0, records=[], fp=0, fp_blocks=0) for b in backends}
     oerrs, perrs, rerrs, shown = [], [], [], []
     wanted = cut = flagged = false_flags = 0
     with tempfile.TemporaryDirectory(prefix="i2a-bench-") as tmp:
@@ -208,10 +216,11 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
                         per[b]["errs"].append(float(np.linalg.norm(hit.position - truth)))
             if len(shown) < 16 and (k % 3 == 0):
                 shown.append((view.rgb, got[first]))
-        empties = _empty_views(empty_views, seed + 500, world)
-        for f in empties:
-            for b in backends:
-                per[b]["fp"] += sum(d.confidence >= conf for d in dets[b].detect(f))
+        empties, blocks = _empty_views(empty_views, seed + 500, world)
+        for frames, key in ((empties, "fp"), (blocks, "fp_blocks")):
+            for f in frames:
+                for b in backends:
+                    per[b][key] += sum(d.confidence >= conf for d in dets[b].detect(f))
         world.close()
         (root / "data.yaml").write_text(f"path: {root}\ntrain: images/val\nval: images/val\nnames:\n"
                                         + "".join(f"  {i}: {n}\n" for i, n in enumerate(names)))
@@ -229,7 +238,7 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
         table[b] = {"detect_ms_median": float(np.median(t)), "detect_ms_p95": float(np.percentile(t, 95)),
                     "map50_at_conf": _map50(per[b]["records"], len(names)),
                     "located": per[b]["found"], "loc_err_cm_median": bm, "loc_err_cm_p95": bp,
-                    "empty_false_positives": per[b]["fp"]}
+                    "empty_false_positives": per[b]["fp"], "distractor_false_positives": per[b]["fp_blocks"]}
     out = {
         "backend": first,
         "map50": float(metrics.box.map50), "map50_95": float(metrics.box.map),
@@ -238,6 +247,7 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
         "views": k, "objects_in_view": wanted, "located": per[first]["found"],
         "locate_recall": per[first]["found"] / wanted if wanted else float("nan"),
         "empty_views": len(empties), "empty_false_positives": per[first]["fp"],
+        "distractor_views": len(blocks), "distractor_false_positives": per[first]["fp_blocks"],
         "oracle_loc_err_cm_median": omed, "oracle_loc_err_cm_p95": op95,
         "whole_flagged_partial": false_flags,
         "partial_objects": cut, "partial_located": len(perrs),
@@ -321,7 +331,7 @@ def main(argv: list[str], prog: str) -> int:
             continue
         print(f"{key.ljust(width)}  {value:.4g}" if isinstance(value, float) else f"{key.ljust(width)}  {value}")
     cols = ("detect_ms_median", "detect_ms_p95", "map50_at_conf", "located", "loc_err_cm_median",
-            "loc_err_cm_p95", "empty_false_positives")
+            "loc_err_cm_p95", "empty_false_positives", "distractor_false_positives")
     print(f"\nbackends on {out['cpu']} ({out['torch_threads']} torch threads; each backend its runtime's default):")
     print("  " + "backend".ljust(10) + "".join(c.rjust(22) for c in cols))
     for b, row in out["backends"].items():

@@ -44,8 +44,8 @@ WIDE_Y = (-0.48, 0.48)
 MIN_PIXELS = 40            # smaller visible parts of an object get no label
 VIEW_KINDS = ("observe", "above", "close")
 VIEW_WEIGHTS = (0.3, 0.4, 0.3)
-EMPTY_SCENES = 0.08        # share of scenes with no object at all: the bare table and distractors
-HOME_VIEWS = 0.08          # share of views taken near the home pose: white background, finger tips
+EMPTY_SCENES = 0.10        # share of scenes with no object at all: the bare table and distractors
+HOME_VIEWS = 0.15          # share of views taken near the home pose: white background, finger tips
 
 
 @dataclass
@@ -102,6 +102,7 @@ class RenderWorld:
         self.hand = wo.build_hand(self.client, spec.hand_over.centre)
         self.camera = WristCamera(self.client, self.robot, Intrinsics.gen3(*camera))
         self._names = {b: n for n, b in self.objects.items()}
+        self.static_bodies = p.getNumBodies(physicsClientId=self.client)   # distractors come after these
 
     def pose(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """(bottom-centre position, quaternion xyzw) as ``World.pose`` gives them."""

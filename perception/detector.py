@@ -25,7 +25,7 @@ from .geometry import Box
 
 WEIGHTS_DIR = Path(__file__).resolve().parent / "weights"
 DEFAULT_WEIGHTS = WEIGHTS_DIR / "yolov8n_tabletop.pt"
-BACKENDS = ("openvino", "onnx", "torch")     # auto's order: fastest first on the 2-core CPUs measured
+BACKENDS = ("onnx", "openvino", "torch")     # auto's order: fastest first as bench perception measured them
 FRAME_SHAPE = (240, 320)                      # the wrist camera's frames (h, w)
 
 
@@ -103,8 +103,9 @@ def exported_model(weights: Path, backend: str, imgsz: int = 320) -> Path:
         import contextlib
         import io
 
-        with contextlib.redirect_stdout(io.StringIO()):
-            out = Path(yolo_class()(str(src), task="detect").export(**kwargs))
+        YOLO = yolo_class()
+        with contextlib.redirect_stdout(io.StringIO()), _quiet():
+            out = Path(YOLO(str(src), task="detect").export(**kwargs))
     except Exception as exc:        # noqa: BLE001 - an exporter's failure is one line for the user
         raise DetectorError(f"cannot export {weights.name} for {backend}: {exc}".splitlines()[0]) from None
     finally:
@@ -112,6 +113,20 @@ def exported_model(weights: Path, backend: str, imgsz: int = 320) -> Path:
     if out.resolve() != target.resolve():
         shutil.move(str(out), str(target))
     return target
+
+
+class _quiet:
+    """Ultralytics' info lines ("Loading ... for OpenVINO inference") off while a model loads."""
+
+    def __enter__(self):
+        import logging
+
+        self.log = logging.getLogger("ultralytics")
+        self.level = self.log.level
+        self.log.setLevel(logging.WARNING)
+
+    def __exit__(self, *exc):
+        self.log.setLevel(self.level)
 
 
 class YoloDetector:
@@ -142,10 +157,14 @@ class YoloDetector:
         if device != "cpu" and backend == "auto":
             self.backend = "torch"                # the exports are CPU models
         model_path = path if self.backend == "torch" else exported_model(path, self.backend, imgsz)
-        self.model = yolo_class()(str(model_path), task="detect")
-        names = self.model.names          # an exported model's names load a predictor on every read
-        self.names = tuple(names[i] for i in sorted(names))
-        self.conf, self.iou, self.imgsz, self.device = conf, iou, imgsz, device
+        YOLO = yolo_class()                   # imported first: the import resets its logger's level
+        with _quiet():
+            self.model = YOLO(str(model_path), task="detect")
+            names = self.model.names          # an exported model's names load a predictor on every read
+            self.names = tuple(names[i] for i in sorted(names))
+            self.conf, self.iou, self.imgsz, self.device = conf, iou, imgsz, device
+            if self.backend != "torch":       # the predictor loads on the first call: do it here, quietly
+                self.detect(np.zeros((*FRAME_SHAPE, 3), np.uint8))
 
     def detect(self, frame) -> list[Detection]:
         return self.detect_batch([frame])[0]

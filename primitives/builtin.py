@@ -601,14 +601,19 @@ class Release(_Leaf):
         yield from self.wait_gripper()
         self.held = None
         yield from self.unstick()
+        # out the way the fingers came in (straight up from a top grasp): the first 3 cm slowly, so
+        # a pad that still brushes the object (a round one rolls along it) does not fling it
         back = io.tool_pose()
-        back[:3, 3] -= approach * 0.10          # out the way the fingers came in (straight up from a top grasp)
+        back[:3, 3] -= approach * 0.03
+        yield from self.line_to(back.copy(), speed=0.02)
+        back[:3, 3] -= approach * 0.07
         yield from self.line_to(back, speed=0.12)
         if io.something_between_pads():
             raise LeafFailed(f"the {o} is still between the pads")
 
 
     PAD_TOUCH = 0.5     # N: a pad that still feels this much after opening would drag the object along
+    UNSTICK_DOWN_ABOVE = 0.06   # m: the tool frame's height above the table below which it never moves down
 
     def unstick(self):
         """A pad still pressing on the object after opening (a light object, an empty bottle,
@@ -620,8 +625,10 @@ class Release(_Leaf):
             return
         T = io.tool_pose()
         away = -T[:3, 0] if left >= right else T[:3, 0]      # the left pad sits on the tool's +x
+        # down only well above the table: low down the pads may be pressing on the table itself
+        down = np.array([0.0, 0.0, -0.003]) if T[2, 3] > self.UNSTICK_DOWN_ABOVE else np.zeros(3)
         for _ in range(4):
-            T[:3, 3] += away * 0.005 + np.array([0.0, 0.0, -0.003])
+            T[:3, 3] += away * 0.005 + down
             yield from self.line_to(T.copy(), speed=0.03)
             if max(io.pad_forces()) < self.PAD_TOUCH:
                 return

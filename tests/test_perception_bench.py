@@ -26,7 +26,7 @@ def test_bench_smoke_writes_the_interface_keys_and_a_grid(tmp_path, capsys):
     assert res["oracle_loc_err_cm_median"] < 0.5
     # every installed backend ran on the same views; the exports see what the .pt sees
     rows = res["backends"]
-    assert set(rows) == {"torch", "onnx", "openvino"} and res["backend"] == "openvino"
+    assert set(rows) == {"torch", "onnx", "openvino"} and res["backend"] == "onnx"
     for name, row in rows.items():
         assert 0.0 < row["detect_ms_median"] <= row["detect_ms_p95"], name
         assert abs(row["map50_at_conf"] - rows["torch"]["map50_at_conf"]) < 0.02, name
@@ -35,6 +35,7 @@ def test_bench_smoke_writes_the_interface_keys_and_a_grid(tmp_path, capsys):
     # nothing confident where nothing is: the home pose's white background, the bare table
     assert res["empty_views"] == 6 and res["empty_false_positives"] == 0
     assert all(row["empty_false_positives"] == 0 for row in rows.values())
+    assert res["distractor_views"] <= 6 and res["distractor_false_positives"] >= 0
     assert res["cpu"] and res["torch_threads"] >= 1
     png = tmp_path / "perception.png"
     assert png.is_file() and png.stat().st_size > 10_000

@@ -81,12 +81,12 @@ RECALL_FLOOR = 0.7  # the shipped weights find 18 of these 21; random weights fi
 def test_auto_takes_the_fastest_installed_backend_and_each_one_sees_what_the_pt_sees(yolo, views):
     from instruct2act.perception.detector import available_backends
 
-    assert available_backends() == ["openvino", "onnx", "torch"] and yolo.backend == "openvino"
+    assert available_backends() == ["onnx", "openvino", "torch"] and yolo.backend == "onnx"
     torch_det = YoloDetector(backend="torch")
-    onnx_det = YoloDetector(backend="onnx")
+    ov_det = YoloDetector(backend="openvino")
     for v in views:
         ref = torch_det.detect(v.frame)
-        for other in (yolo.detect(v.frame), onnx_det.detect(v.frame)):
+        for other in (yolo.detect(v.frame), ov_det.detect(v.frame)):
             assert [d.name for d in other] == [d.name for d in ref]
             for a, b in zip(ref, other):
                 assert abs(a.confidence - b.confidence) < 0.02 and _iou(a.box, b.box) > 0.97

@@ -20,6 +20,7 @@ import numpy as np
 from .objects import CATALOGUE
 
 PAD_OFFSET = 0.0103        # the pads' centre lies this far beyond the tool frame along the tool axis
+TABLE_SNAP = 0.015        # m: an estimated bottom this close to the table top stands on it
 PAD_HALF = 0.01875         # half the pad length along the tool axis
 TABLE_CLEARANCE = 0.004    # keep the pad tips this far above the table
 SAFE_Z = 0.26              # tool height at which an empty gripper clears everything on the table
@@ -72,10 +73,16 @@ def needs_yaw(name: str) -> bool:
 
 
 def object_pose(position: np.ndarray, yaw: float = 0.0, name: str | None = None) -> np.ndarray:
-    """An upright object's frame (bottom centre) from an estimated *centre* ``position``."""
+    """An upright object's frame (bottom centre) from an estimated *centre* ``position``.
+
+    An estimate whose bottom comes out within ``TABLE_SNAP`` of the table top is taken to stand
+    on it: the table's height is known, the depth sensor's estimate of a height is not exact
+    (a few mm of noise), and a wipe or a place needs the height to the millimetre."""
     p = np.asarray(position, float).copy()
     if name is not None:
         p[2] -= 0.5 * CATALOGUE[name].height
+        if abs(p[2]) < TABLE_SNAP:
+            p[2] = 0.0
     return homogeneous(rotz(yaw), p)
 
 

@@ -85,6 +85,7 @@ class ObjectModel:
     support: tuple[float, float] | None = None        # destinations: half extents of the surface things rest on
     extra: dict = field(default_factory=dict)
     grasp: Grasp = field(default_factory=Grasp)
+    rolling: float = 0.0001          # rolling friction (a round object's resistance to rolling)
 
 
 def _ring(r_in: float, t: float, h: float, z0: float, n: int) -> list[Part]:
@@ -226,10 +227,12 @@ def _can() -> ObjectModel:
 
 
 def _apple() -> ObjectModel:
-    # a sphere on a small flat patch, so it rests instead of rolling away
-    parts = (("sphere", (0.036,), (0, 0, 0.037), 0.0), ("cyl", (0.014, 0.002), (0, 0, 0.001), 0.0))
+    # one sphere whose rolling friction stands for the flattened bottom, so it rests instead of
+    # rolling away (a flat patch as a second, fixed-joint link made it sink through the thin plate)
+    parts = (("sphere", (0.036,), (0, 0, 0.036), 0.0),)
     return ObjectModel("apple", parts, mass=0.18, friction=0.6, colour=(0.55, 0.85, 0.15, 1),
-                       height=0.073, com=(0, 0, 0.037), extra={"radius": 0.036}, grasp=Grasp(height=0.037))
+                       height=0.072, com=(0, 0, 0.036), extra={"radius": 0.036}, grasp=Grasp(height=0.036),
+                       rolling=0.003)
 
 
 CATALOGUE: dict[str, ObjectModel] = {m.name: m for m in (
@@ -310,7 +313,7 @@ def build_object(client: int, name: str, x: float, y: float, yaw: float) -> int:
     for link in range(-1, extra):
         p.changeVisualShape(body, link, rgbaColor=list(m.colour), physicsClientId=client)
         # resting bodies may sleep (a touch wakes them): a still table costs almost nothing to simulate
-        p.changeDynamics(body, link, lateralFriction=m.friction, spinningFriction=0.001, rollingFriction=0.0001,
+        p.changeDynamics(body, link, lateralFriction=m.friction, spinningFriction=0.001, rollingFriction=m.rolling,
                          restitution=0.0, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
                          physicsClientId=client)
     return body
