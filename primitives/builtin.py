@@ -426,10 +426,12 @@ class Give(_Leaf):
         T_obj = self.held_object_pose(self.held)
         if np.linalg.norm(T_obj[:3, 3] + T_obj[:3, :3] @ CATALOGUE[o].com - io.hand_over_point) > 0.05:
             raise LeafFailed(f"the {o} is not at the hand-over pose (a move({o}, person) step comes first)")
-        # present it still: zero joint velocity, the gripper closed, for the person to see and take
+        # present it still, the gripper closed, for the person to see and take: a position hold
+        # of the joints (a zero-velocity command lets the arm sag a few mm/s under the load)
+        q_hold = io.q.copy()
         t_end = io.t + HAND_OVER_S
         while io.t < t_end:
-            io.hold()
+            io.command_positions(q_hold)
             yield
         if not io.something_between_pads():
             raise LeafFailed(f"the {o} fell out of the gripper at the hand-over pose")

@@ -204,7 +204,7 @@ def test_a_plan_mission_succeeds_and_logs_every_tick(tmp_path):
     assert code == 0 and s["success"] and s["halted"] is None
     assert s["checks"] == {"on(can, tray)": True, "upright(can)": True}
     lines = (log / "episode.jsonl").read_text().splitlines()
-    assert len(lines) == int(round(s["sim_s"] * 240)) + 1
+    assert abs(len(lines) - (s["sim_s"] * 240 + 1)) <= 1.5        # one line a tick; sim_s is rounded to 10 ms
     assert any("grasp(can): SUCCESS" in e for line in lines for e in json.loads(line)["events"])
 
 

@@ -232,7 +232,7 @@ def _apple() -> ObjectModel:
     parts = (("sphere", (0.036,), (0, 0, 0.036), 0.0),)
     return ObjectModel("apple", parts, mass=0.18, friction=0.6, colour=(0.55, 0.85, 0.15, 1),
                        height=0.072, com=(0, 0, 0.036), extra={"radius": 0.036}, grasp=Grasp(height=0.036),
-                       rolling=0.003)
+                       rolling=0.02)
 
 
 CATALOGUE: dict[str, ObjectModel] = {m.name: m for m in (
