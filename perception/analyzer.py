@@ -98,6 +98,7 @@ class EnvironmentAnalyzer:
         self.patch = patch
         self.self_filter = self_filter
         self._mask_for: tuple[int, np.ndarray] | None = None  # (id of the frame, its robot mask)
+        self._depth_for: tuple[int, np.ndarray] | None = None  # (id of the frame, its filtered depth)
 
     @classmethod
     def for_world(cls, world, backend: str = "yolo", conf: float = 0.5, weights=None,
@@ -115,6 +116,20 @@ class EnvironmentAnalyzer:
         from .selfmask import SelfFilter
 
         return cls(world.camera.capture, det, conf=conf, self_filter=SelfFilter(world.robot.kin))
+
+    def filtered_depth(self, frame) -> np.ndarray:
+        """The frame's depth after the usual RGB-D clean-up (cached for the frame): a 5 x 5
+        median, which fills the sensor's isolated missing pixels and takes the grain off its
+        noise, where at least half the window has a reading; elsewhere the depth as read."""
+        if self._depth_for is None or self._depth_for[0] != id(frame):
+            import cv2
+
+            d = np.ascontiguousarray(frame.depth, np.float32)
+            med = cv2.medianBlur(d, 5)
+            valid = cv2.blur((d > 0).astype(np.float32), (5, 5)) >= 0.5
+            out = np.where(valid & (med > 0), med, d).astype(np.float32)
+            self._depth_for = (id(frame), out)
+        return self._depth_for[1]
 
     def robot_mask(self, frame) -> np.ndarray | None:
         """The robot's own pixels in ``frame`` (cached for the frame), or None without a self-filter."""
@@ -148,23 +163,24 @@ class EnvironmentAnalyzer:
         surface point (plus the per-class shift along the ray) stands in.
         """
         K, T = frame.intrinsics.K, frame.T_base_cam
-        h, w = frame.depth.shape
+        depth = self.filtered_depth(frame)
+        h, w = depth.shape
         x1, y1 = max(0, int(np.floor(det.box[0]))), max(0, int(np.floor(det.box[1])))
         x2, y2 = min(w, int(np.ceil(det.box[2]))), min(h, int(np.ceil(det.box[3])))
         if x2 - x1 < 1 or y2 - y1 < 1:
             return None
-        dep = frame.depth[y1:y2, x1:x2]
+        dep = depth[y1:y2, x1:x2]
         pts = g.depth_to_points(dep, K, T, origin=(y1, x1))                 # (h, w, 3) base frame
         above = np.nan_to_num(pts[..., 2], nan=-1.0) > TABLE_CLEARANCE      # not the table, valid depth
         robot = self.robot_mask(frame)
         own = robot[y1:y2, x1:x2] if robot is not None else np.zeros(dep.shape, bool)
         above &= ~own                                                       # the gripper is no object
         # the paper's point: robust depth at the box centre, leaving out table pixels if any remain
-        sub = np.zeros(frame.depth.shape, bool)
+        sub = np.zeros(depth.shape, bool)
         sub[y1:y2, x1:x2] = above
-        d = g.robust_depth(frame.depth, det.box, self.patch, mask=sub)
+        d = g.robust_depth(depth, det.box, self.patch, mask=sub)
         if d is None:
-            d = g.robust_depth(frame.depth, det.box, self.patch)  # object flat on the table
+            d = g.robust_depth(depth, det.box, self.patch)  # object flat on the table
         if d is None:
             return None
         u, v = g.box_centre(det.box)

@@ -63,6 +63,8 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     p.add_argument("--backends", default="all", help="comma-separated inference backends to compare "
                    "(torch, onnx, openvino; default: every one installed)")
     p.add_argument("--empty-views", type=int, default=40, help="object-free views for the false-positive count")
+    p.add_argument("--no-depth-noise", action="store_true",
+                   help="localise on the renderer's exact depth instead of the wrist sensor's noisy one")
     p.add_argument("--png", default=None, help="grid of example detections (default: beside --json, else data dir)")
     p.add_argument("--json", metavar="OUT", help="also write the figures as JSON to OUT")
     return p
@@ -145,7 +147,7 @@ def _empty_views(n: int, seed: int, world) -> tuple[list, list]:
 
 def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int = 4, seed: int = BENCH_SEED,
              conf: float = 0.5, png: str | Path | None = None, progress: bool = True,
-             backends: list[str] | None = None, empty_views: int = 40) -> dict:
+             backends: list[str] | None = None, empty_views: int = 40, depth_noise: bool = True) -> dict:
     """Run the benchmark and return its figures (the JSON object)."""
     import cv2
     import torch
@@ -167,6 +169,9 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
             (root / sub).mkdir(parents=True)
         k = 0
         world = RenderWorld()
+        if depth_noise:             # the wrist sensor's depth, as World's camera gives it
+            from instruct2act.worlds.camera import DepthNoise
+            world.camera.noise = DepthNoise(seed=seed)
         sf = SelfFilter(world.robot.kin)
         for _, view in tqdm(iter_views(scenes, views, seed, world=world), total=scenes * views,
                             desc="held-out views", unit="view", disable=not progress):
@@ -254,7 +259,7 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
         "partial_flagged": flagged / len(perrs) if perrs else float("nan"),
         "partial_loc_err_cm_median": pmed, "partial_loc_err_cm_p95": pp95,
         "reobserved": len(rerrs), "reobserved_loc_err_cm_median": rmed, "reobserved_loc_err_cm_p95": rp95,
-        "conf": conf, "seed": seed, "weights": str(Path(weights).name),
+        "conf": conf, "seed": seed, "weights": str(Path(weights).name), "depth_noise": depth_noise,
         "cpu": cpu_name(), "torch_threads": torch.get_num_threads(),
         "backends": table,
     }
@@ -324,7 +329,8 @@ def main(argv: list[str], prog: str) -> int:
         missing = [b for b in chosen if b not in available_backends()]
         if missing:
             raise DetectorError(f"--backends: {', '.join(missing)} not installed (available: {', '.join(available_backends())})")
-    out = evaluate(a.weights, a.scenes, a.views, a.seed, a.conf, png, backends=chosen, empty_views=a.empty_views)
+    out = evaluate(a.weights, a.scenes, a.views, a.seed, a.conf, png, backends=chosen, empty_views=a.empty_views,
+                   depth_noise=not a.no_depth_noise)
     width = max(len(k) for k in out)
     for key, value in out.items():
         if key == "backends":
@@ -333,10 +339,10 @@ def main(argv: list[str], prog: str) -> int:
     cols = ("detect_ms_median", "detect_ms_p95", "map50_at_conf", "located", "loc_err_cm_median",
             "loc_err_cm_p95", "empty_false_positives", "distractor_false_positives")
     print(f"\nbackends on {out['cpu']} ({out['torch_threads']} torch threads; each backend its runtime's default):")
-    print("  " + "backend".ljust(10) + "".join(c.rjust(22) for c in cols))
+    print("  " + "backend".ljust(10) + "".join(c.rjust(len(c) + 2) for c in cols))
     for b, row in out["backends"].items():
-        print("  " + b.ljust(10) + "".join((f"{row[c]:.4g}" if isinstance(row[c], float) else str(row[c])).rjust(22)
-                                         for c in cols))
+        print("  " + b.ljust(10) + "".join((f"{row[c]:.4g}" if isinstance(row[c], float) else str(row[c]))
+                                         .rjust(len(c) + 2) for c in cols))
     if a.json:
         Path(a.json).parent.mkdir(parents=True, exist_ok=True)
         Path(a.json).write_text(json.dumps(out, indent=1) + "\n")

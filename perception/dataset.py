@@ -343,6 +343,8 @@ def capture_lit(camera, rng: np.random.Generator):
     n, f = camera.near, camera.far
     depth = (f * n / (f - (f - n) * buf)).astype(np.float32)
     depth[buf >= 1.0] = 0.0
+    if getattr(camera, "noise", None) is not None:     # the sensor's noise model, where one is set
+        depth = camera.noise(depth)
     return Frame(rgb=rgb, depth=depth, seg=np.asarray(seg, np.int32).reshape(k.height, k.width), intrinsics=k,
                  T_base_cam=T, joints=camera.joints())
 
