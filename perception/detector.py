@@ -83,7 +83,9 @@ def exported_model(weights: Path, backend: str, imgsz: int = 320) -> Path:
     """The ``backend`` export of ``weights``, made once with ultralytics' ``export`` into a cache
     beside the project's other generated data (keyed by the weights' hash and the input shape)."""
     import hashlib
+    import os
     import shutil
+    import tempfile
 
     from .offline import DATA_DIR, _writable, yolo_class
 
@@ -94,7 +96,10 @@ def exported_model(weights: Path, backend: str, imgsz: int = 320) -> Path:
     if target.exists():
         return target
     cache.mkdir(parents=True, exist_ok=True)
-    src = cache / weights.name
+    # exported in a private folder, then renamed into place: processes that start together
+    # (bench tasks --jobs) may all export, and none reads a half-written model
+    work = Path(tempfile.mkdtemp(prefix="export-", dir=cache))
+    src = work / weights.name
     shutil.copyfile(weights, src)                 # ultralytics writes its export beside the source
     kwargs = dict(format=backend, imgsz=list(shape), device="cpu", verbose=False)
     if backend == "onnx":
@@ -106,12 +111,15 @@ def exported_model(weights: Path, backend: str, imgsz: int = 320) -> Path:
         YOLO = yolo_class()
         with contextlib.redirect_stdout(io.StringIO()), _quiet():
             out = Path(YOLO(str(src), task="detect").export(**kwargs))
+        try:
+            os.replace(out, target)
+        except OSError:
+            if not target.exists():
+                raise
     except Exception as exc:        # noqa: BLE001 - an exporter's failure is one line for the user
         raise DetectorError(f"cannot export {weights.name} for {backend}: {exc}".splitlines()[0]) from None
     finally:
-        src.unlink(missing_ok=True)
-    if out.resolve() != target.resolve():
-        shutil.move(str(out), str(target))
+        shutil.rmtree(work, ignore_errors=True)
     return target
 
 
