@@ -189,7 +189,8 @@ class EnvironmentAnalyzer:
         rh = ray[:2] / max(np.linalg.norm(ray[:2]), 1e-9)                 # horizontal viewing direction
         a, b = self.offsets.get(det.name, (0.0, 0.0))
         cluster = _object_pixels(dep, above)
-        partial = not box_inside(det.box, w, h)
+        # a detector's box of an object cut by the border ends a few pixels short of it
+        partial = not box_inside(det.box, w, h, margin=BORDER_MARGIN)
         if cluster is not None and cluster.sum() >= 8:
             p = pts[cluster]
             c_xy = _mid_extent(p[:, :2], rh)
@@ -423,6 +424,9 @@ def observation_poses(robot, targets: Sequence[tuple[float, float]] = OBSERVATIO
 
 
 # -- surface-to-centre correction -------------------------------------------------
+BORDER_MARGIN = 4.0     # px: a detected box this close to the image border counts as cut by it
+
+
 def box_inside(box: g.Box, width: int, height: int, margin: float = 1.0) -> bool:
     """Whether a box is clear of the image border (the object is wholly in view)."""
     return box[0] >= margin and box[1] >= margin and box[2] <= width - margin and box[3] <= height - margin
