@@ -118,11 +118,14 @@ class _Leaf(Primitive):
         yield
 
     # -- motions (generators) ------------------------------------------------------
-    def track(self, tracker, settle_tol: float = 0.01, stall_s: float = 0.5, before_step=None):
+    def track(self, tracker, settle_tol: float = 0.01, stall_s: float = 0.5, before_step=None,
+              give_up_s: float | None = None):
         """Run ``tracker`` until it is done. A Cartesian motion whose reference is over and whose
         error, already under ``settle_tol`` m, has stopped shrinking for ``stall_s`` is done too:
         near a joint limit the last millimetres (or the last hundredth of a radian) can take the
-        PD loop seconds. ``before_step()`` runs each period first (a re-localisation)."""
+        PD loop seconds. ``give_up_s``: a motion blocked (its error not shrinking) that long after
+        its reference ended stops wherever it is (small moves that may meet an obstacle).
+        ``before_step()`` runs each period first (a re-localisation)."""
         io = self.io
         best, since = np.inf, io.t
         while True:
@@ -139,17 +142,21 @@ class _Leaf(Primitive):
                 elif err < settle_tol and io.t - since > stall_s:
                     io.hold()
                     return
+                elif give_up_s is not None and io.t - since > give_up_s:
+                    io.hold()
+                    return
             io.command_velocities(cmd)
             yield
 
-    def line_to(self, T_goal: np.ndarray, speed: float = 0.1, turn_speed: float = 0.8):
+    def line_to(self, T_goal: np.ndarray, speed: float = 0.1, turn_speed: float = 0.8,
+                give_up_s: float | None = None):
         """A straight line to ``T_goal`` at about ``speed`` m/s, turning at most ``turn_speed`` rad/s."""
         T0 = self.io.tool_pose()
         ang = float(np.linalg.norm(_log_rot(T0[:3, :3].T @ T_goal[:3, :3])))
         ref, duration = line_reference(T0[:3, 3], T_goal[:3, 3], speed, self.io.dt,
                                        min_s=max(0.3, 1.875 * ang / turn_speed))
         yield from self.track(CartesianTracker(self.io.kin, ref, rotation=_turning(T0[:3, :3], T_goal[:3, :3], duration),
-                                               limits=self.io.limits, dt=self.io.dt))
+                                               limits=self.io.limits, dt=self.io.dt), give_up_s=give_up_s)
 
     def follow(self, t: np.ndarray, path: np.ndarray, rotation):
         """Track a precomputed tool path (positions at times ``t``) with ``rotation`` (a matrix or a
@@ -607,9 +614,9 @@ class Release(_Leaf):
         # a pad that still brushes the object (a round one rolls along it) does not fling it
         back = io.tool_pose()
         back[:3, 3] -= approach * 0.03
-        yield from self.line_to(back.copy(), speed=0.02)
+        yield from self.line_to(back.copy(), speed=0.02, give_up_s=1.0)
         back[:3, 3] -= approach * 0.07
-        yield from self.line_to(back, speed=0.12)
+        yield from self.line_to(back, speed=0.12, give_up_s=1.0)
         if io.something_between_pads():
             raise LeafFailed(f"the {o} is still between the pads")
 
@@ -629,9 +636,10 @@ class Release(_Leaf):
         away = -T[:3, 0] if left >= right else T[:3, 0]      # the left pad sits on the tool's +x
         # down only well above the table: low down the pads may be pressing on the table itself
         down = np.array([0.0, 0.0, -0.003]) if T[2, 3] > self.UNSTICK_DOWN_ABOVE else np.zeros(3)
-        for _ in range(4):
-            T[:3, 3] += away * 0.005 + down
-            yield from self.line_to(T.copy(), speed=0.03)
+        for k in range(4):
+            # sideways first; down only if that did not free it (the pads may touch a container's rim)
+            T[:3, 3] += away * 0.005 + (down if k >= 2 else 0.0)
+            yield from self.line_to(T.copy(), speed=0.03, give_up_s=0.5)
             if max(io.pad_forces()) < self.PAD_TOUCH:
                 return
 
