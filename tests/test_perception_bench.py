@@ -17,13 +17,15 @@ def test_bench_smoke_writes_the_interface_keys_and_a_grid(tmp_path, capsys):
     assert 0.0 < res["detect_ms_median"] < 1000.0
     assert res["loc_err_cm_median"] <= res["loc_err_cm_p95"]
     assert res["views"] == 9 and res["objects_in_view"] >= res["located"] > 0
-    # floors on the shipped detector itself, set from what it reaches on this smoke set
-    # (2026-12-17: mAP50 0.905, every object in view located, 0.17 / 0.73 cm) with a margin
+    # floors on the shipped detector itself, set from what it reaches on this smoke set, on the
+    # sensor's noisy depth (2026-12-17, stage 6: mAP50 0.945, all 8 objects in view located,
+    # 0.37 / 0.89 cm) with a margin
+    assert res["depth_noise"] is True
     assert res["map50"] >= 0.80
-    assert res["locate_recall"] >= 0.9 and res["located"] >= 10
-    assert res["loc_err_cm_median"] < 0.5 and res["loc_err_cm_p95"] < 1.5
+    assert res["locate_recall"] >= 0.9 and res["located"] >= 6
+    assert res["loc_err_cm_median"] < 0.7 and res["loc_err_cm_p95"] < 1.5
     # geometry alone (oracle boxes) is about as good: the detector's boxes cost little
-    assert res["oracle_loc_err_cm_median"] < 0.5
+    assert res["oracle_loc_err_cm_median"] < 0.7
     # every installed backend ran on the same views; the exports see what the .pt sees
     rows = res["backends"]
     assert set(rows) == {"torch", "onnx", "openvino"} and res["backend"] == "onnx"
