@@ -236,9 +236,9 @@ def run_main(argv: list[str], prog: str) -> int:
     ap.add_argument("--gui", action="store_true", help="open the PyBullet window (needs a display)")
     ap.add_argument("--detector", choices=("yolo", "oracle"), default="yolo",
                     help="the shipped YOLO detector (default) or the ground-truth segmentation oracle (ablations)")
-    ap.add_argument("--backend", choices=("auto", "openvino", "onnx", "torch"), default="auto",
-                    help="the YOLO detector's inference runtime (default auto: the fastest installed, "
-                         "openvino, then onnx, then torch)")
+    ap.add_argument("--backend", choices=("auto", "onnx", "openvino", "torch"), default="auto",
+                    help="the YOLO detector's inference runtime (default auto: the first installed of "
+                         "onnx, openvino, torch, fastest first as bench perception measured them)")
     ap.add_argument("--timeout", type=float, default=600.0, help="simulated seconds before the run halts (default 600)")
     ap.add_argument("--record", type=Path, default=None, metavar="FILE.mp4",
                     help="a third-person video of the run: a fixed camera, 15 frames per simulated second, "
