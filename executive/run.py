@@ -97,11 +97,11 @@ class Recorder:
         if k % self.every:
             return
         import cv2
-        from py_trees.common import Status
+
+        from .live import running_step
 
         img = cv2.cvtColor(self.cam.capture(), cv2.COLOR_RGB2BGR)
-        running = [n.name for n in root.iterate() if n.status == Status.RUNNING and not n.children]
-        cv2.putText(img, f"{t:6.1f} s  {running[0] if running else ''}", (8, 22), cv2.FONT_HERSHEY_SIMPLEX,
+        cv2.putText(img, f"{t:6.1f} s  {running_step(root) or ''}", (8, 22), cv2.FONT_HERSHEY_SIMPLEX,
                     0.55, (20, 20, 20), 2, cv2.LINE_AA)
         self.out.write(img)
 
@@ -127,6 +127,9 @@ def run_mission(mission, given: dict[str, str], registry, log: Path, *, seed: in
     from .live import LineView, LiveView
     from .mission import check_answer
 
+    import py_trees
+
+    py_trees.blackboard.Blackboard.storage.clear()    # a run starts with nothing located or answered
     log.mkdir(parents=True, exist_ok=True)
     summary = {"mission": mission.name, "success": False, "halted": None, "plan": mission.plan or [],
                "checks": {}, "parse_s": 0.0, "sim_s": 0.0, "wall_s": 0.0}
@@ -217,6 +220,7 @@ def run_mission(mission, given: dict[str, str], registry, log: Path, *, seed: in
             video.close()
         if world is not None:
             world.close()
+        py_trees.blackboard.Blackboard.storage.clear()    # nothing of this run leaks into the next
 
 
 def run_main(argv: list[str], prog: str) -> int:

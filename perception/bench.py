@@ -89,7 +89,7 @@ def cpu_name() -> str:
     return platform.processor() or platform.machine()
 
 
-def _map50(records, nc: int) -> float:
+def _map50(records) -> float:
     """Box mAP50 of ``records`` [(predictions (n, 6: box, conf, cls), labels (m, 5: cls, box))]
     with ultralytics' own matcher and AP (the validator's, at the detector's threshold)."""
     import torch
@@ -241,7 +241,7 @@ def evaluate(weights: str | Path = DEFAULT_WEIGHTS, scenes: int = 60, views: int
         bm, bp = _percentiles(per[b]["errs"])
         t = np.asarray(per[b]["times"]) * 1000.0
         table[b] = {"detect_ms_median": float(np.median(t)), "detect_ms_p95": float(np.percentile(t, 95)),
-                    "map50_at_conf": _map50(per[b]["records"], len(names)),
+                    "map50_at_conf": _map50(per[b]["records"]),
                     "located": per[b]["found"], "loc_err_cm_median": bm, "loc_err_cm_p95": bp,
                     "empty_false_positives": per[b]["fp"], "distractor_false_positives": per[b]["fp_blocks"]}
     out = {

@@ -83,8 +83,7 @@ class RobotIO:
     def pad_forces(self) -> tuple[float, float]:
         """Normal force (N) on the left (tool +x) and the right pad, from whatever they touch
         (the pads' force sensing; it does not say what is touched)."""
-        left, right = self._robot.gripper._pad_forces()
-        return float(sum(left.values())), float(sum(right.values()))
+        return self._robot.gripper.pad_forces()
 
     def something_between_pads(self) -> bool:
         """Both pads press on one body (force sensing): something is held, not which."""

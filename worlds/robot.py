@@ -123,6 +123,11 @@ class Gripper:
             out.append(forces)
         return out
 
+    def pad_forces(self) -> tuple[float, float]:
+        """Total normal force (N) on the left and the right finger, from whatever they touch."""
+        left, right = self._pad_forces()
+        return float(sum(left.values())), float(sum(right.values()))
+
     def contact_forces(self, body: int) -> tuple[float, float]:
         """Total normal force (N) of the left and the right finger on ``body``."""
         left, right = self._pad_forces()
