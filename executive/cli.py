@@ -38,7 +38,7 @@ COMMANDS: dict[str, object] = {
         "leaves": ("instruct2act.primitives.bench_leaves:main",
                    "every plan template done by the built-in leaves in the physics world, 5 seeds each"),
         "parser": ("instruct2act.parser.bench:main", "the parser comparison table on the test split and the dev set"),
-        "parser-generalisation": ("instruct2act.parser.generalisation:main",
+        "parser-generalisation": ("instruct2act.parser.research.generalisation:main",
                                   "compare parser designs on phrasings their training never saw (not the test split)"),
         "perception": ("instruct2act.perception.bench:main",
                        "detector mAP, 3-D localisation error and time per frame on held-out renders"),

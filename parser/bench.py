@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from instruct2act.parser.train import DATA, WEIGHTS, load_jsonl
+from instruct2act.parser.train import DATA, WEIGHTS, load_jsonl, read_train_log
 
 # The outside dev set: the workplace's shared copy beside the checkout, else the verbatim
 # copy in tests/data (so any checkout has it).
@@ -183,7 +183,8 @@ def main(argv: list[str], prog: str) -> int:
     import torch
 
     from instruct2act.parser.embedder import Embedder, encode_cached
-    from instruct2act.parser.inference import InputError, default_model
+    from instruct2act.parser.errors import InputError
+    from instruct2act.parser.inference import default_model
     from instruct2act.parser.model import load_checkpoint, model_names, top_layers, weights_file
 
     torch.set_num_threads(args.threads)
@@ -194,8 +195,7 @@ def main(argv: list[str], prog: str) -> int:
     sets = {"test": load_jsonl(args.data / "test.jsonl"), "dev": load_jsonl(dev)}
     if args.limit:
         sets = {k: v[:args.limit] for k, v in sets.items()}
-    log_path = args.weights / "train_log.json"
-    log = json.loads(log_path.read_text()) if log_path.exists() else {}
+    log = read_train_log(args.weights)
     embedders: dict[str, Embedder] = {}
     result = {"test_set": str(args.data / "test.jsonl"), "dev_set": str(dev), "models": {}, "dev": {}}
     preds_all: dict[str, dict[str, list]] = {}

@@ -6,9 +6,7 @@ import json
 import sys
 from pathlib import Path
 
-
-class ParseInputError(ValueError):
-    exit_code = 2
+from instruct2act.parser.errors import InputError
 
 
 def parse_main(argv: list[str], prog: str) -> int:
@@ -29,21 +27,21 @@ def parse_main(argv: list[str], prog: str) -> int:
                     help="CPU threads for the networks (default: 2, or 1 on a one-core machine)")
     args = ap.parse_args(argv)
     if args.threads is not None and args.threads < 1:
-        raise ParseInputError(f"--threads must be at least 1 (got {args.threads})")
+        raise InputError(f"--threads must be at least 1 (got {args.threads})")
     if (args.text is None) == (args.file is None):
-        raise ParseInputError("give exactly one of TEXT or --file F")
+        raise InputError("give exactly one of TEXT or --file F")
     if args.file is not None:
         if not args.file.is_file():
-            raise ParseInputError(f"{args.file}: no such file")
+            raise InputError(f"{args.file}: no such file")
         try:
             texts = [ln.strip() for ln in args.file.read_text(encoding="utf-8").splitlines() if ln.strip()]
         except UnicodeDecodeError as exc:
-            raise ParseInputError(f"{args.file}: not UTF-8 text ({exc.reason})") from exc
+            raise InputError(f"{args.file}: not UTF-8 text ({exc.reason})") from exc
         if not texts:
-            raise ParseInputError(f"{args.file}: no instructions in the file")
+            raise InputError(f"{args.file}: no instructions in the file")
     else:
         if not args.text.strip():
-            raise ParseInputError("the instruction is empty (give an English instruction)")
+            raise InputError("the instruction is empty (give an English instruction)")
         texts = [args.text]
 
     from instruct2act.parser.inference import UNCERTAIN_BELOW, Parser

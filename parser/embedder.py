@@ -17,13 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
+from instruct2act.parser.errors import EmbedderError
+
 DEFAULT = "all-MiniLM-L6-v2"
-
-
-class EmbedderError(RuntimeError):
-    """The embedder cannot be found or loaded (bad input: exit code 2)."""
-
-    exit_code = 2
 
 
 def _offline() -> None:

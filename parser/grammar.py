@@ -14,6 +14,8 @@ import re
 from dataclasses import dataclass, field
 from functools import lru_cache
 
+from instruct2act.parser.errors import PlanError
+
 ACTIONS: tuple[str, ...] = ("reach", "grasp", "lift", "move", "tilt", "place", "release",
                             "give", "wipe", "stir", "retract")
 OBJECTS: tuple[str, ...] = ("bottle", "glass", "mug", "bowl", "spoon", "sponge", "tray",
@@ -61,12 +63,6 @@ MAX_STEPS = 27  # three nine-step templates
 CONSTANTS = frozenset({"table", "person"})
 
 _STEP_RE = re.compile(r"^([a-z]+)\(([^()]*)\)$")
-
-
-class PlanError(ValueError):
-    """A plan string or chain that breaks the grammar (bad input: exit code 2)."""
-
-    exit_code = 2
 
 
 @dataclass(frozen=True)

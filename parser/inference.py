@@ -23,12 +23,10 @@ import unicodedata
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from instruct2act.parser.errors import InputError
+
 WEIGHTS = Path(__file__).resolve().parent / "weights"
 UNCERTAIN_BELOW = 0.5   # a step less likely than this marks the plan uncertain
-
-
-class InputError(ValueError):
-    exit_code = 2
 
 
 @dataclass

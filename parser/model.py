@@ -52,6 +52,7 @@ import torch.nn as nn
 import torch.nn.functional as F
 from torch.nn.utils.rnn import pack_padded_sequence, pad_packed_sequence
 
+from instruct2act.parser.errors import InputError
 from instruct2act.parser.grammar import ACTIONS, MAX_STEPS, TASKS, VALUES
 
 END = len(ACTIONS)          # action class after the last step
@@ -531,13 +532,13 @@ def load_checkpoint(path) -> tuple[nn.Module, dict]:
         loaded = [load_checkpoint(path.parent / f"{m}.pt") for m in spec["members"]]
         embedders = {meta.get("embedder") for _, meta in loaded}
         if len(embedders) != 1:
-            raise ValueError(f"{path}: members were trained with different embedders {sorted(map(str, embedders))}")
+            raise InputError(f"{path}: members were trained with different embedders {sorted(map(str, embedders))}")
         meta = {**spec.get("meta", {}), "embedder": embedders.pop(), "members": spec["members"],
                 "train_s": sum(m.get("train_s") or 0.0 for _, m in loaded)}
         return FramesEnsemble([m for m, _ in loaded], spec["members"]).eval(), meta
     ck = torch.load(path, map_location="cpu", weights_only=True)
     if ck["actions"] != list(ACTIONS) or ck["values"] != list(VALUES):
-        raise ValueError(f"{path}: checkpoint vocabulary differs from this grammar; retrain it")
+        raise InputError(f"{path}: checkpoint vocabulary differs from this grammar; retrain it")
     model = build(ParserConfig(**ck["config"]))
     model.load_state_dict({k: v.float() for k, v in ck["state_dict"].items()})
     return model.eval(), ck["meta"]

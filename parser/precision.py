@@ -11,12 +11,10 @@ from __future__ import annotations
 import functools
 import os
 
+from instruct2act.parser.errors import PrecisionError
+
 CHOICES = ("auto", "bf16", "fp32")
 ENV_OFF = "INSTRUCT2ACT_NO_BF16"
-
-
-class PrecisionError(ValueError):
-    exit_code = 2
 
 
 @functools.lru_cache(maxsize=None)

@@ -8,16 +8,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import time
 from pathlib import Path
 
 import numpy as np
 
+from instruct2act.parser.errors import DataError
 from instruct2act.parser.precision import CHOICES as PRECISIONS
 from instruct2act.parser.precision import bf16_supported
 from instruct2act.parser.precision import resolve as resolve_precision
 from instruct2act.parser.grammar import ACTIONS, DEFAULT_TOOL, MAX_STEPS, TEMPLATES, VALUES, parse_step
+from instruct2act.parser.research.made_up import add_made_up_options, check_shares, made_up_record, made_up_shares
 
 HERE = Path(__file__).resolve().parent
 DATA = HERE / "data"
@@ -41,8 +42,19 @@ FRAME_NETS = ("i2a_frames", "i2a_frames_ft")
 BUCKET = {"i2a_frames_aug", "i2a_frames_ft"}
 
 
-class DataError(ValueError):
-    exit_code = 2
+TRAIN_LOG = "train_log.json"
+
+
+def read_train_log(folder: Path) -> dict:
+    """``folder``/train_log.json: each model's training record and scores by name (``{}`` where
+    there is none). The one reader of the log: training, ``--rescore``, ``--ensemble`` and
+    `bench parser` all go through it."""
+    path = Path(folder) / TRAIN_LOG
+    return json.loads(path.read_text()) if path.exists() else {}
+
+
+def write_train_log(folder: Path, log: dict) -> None:
+    (Path(folder) / TRAIN_LOG).write_text(json.dumps(log, indent=1))
 
 
 def load_jsonl(path: Path) -> list[dict]:
@@ -284,6 +296,8 @@ def main(argv: list[str], prog: str) -> int:
             raise DataError("--ensemble NAME MEMBER MEMBER [...]: a name and at least two trained models")
         return build_ensemble(args)
     if args.rescore is not None:
+        from instruct2act.parser.research.default_rule import rescore
+
         return rescore(args)
     precision = resolve_precision(args.precision)
     if not args.no_progress:
@@ -310,8 +324,7 @@ def main(argv: list[str], prog: str) -> int:
         extra_rows = generate_extra(extra_n, seed=args.seed, **made_up_shares(args))
         extra_emb = encode_cached(embedder, [r["instruction"] for r in extra_rows], tag="extra", top=top)
     args.out.mkdir(parents=True, exist_ok=True)
-    log_path = args.out / "train_log.json"
-    log = json.loads(log_path.read_text()) if log_path.exists() else {}
+    log = read_train_log(args.out)
     for arch in args.arch:
         name = args.name or arch
         lr = args.lr or LR.get(arch, 1e-4)
@@ -349,10 +362,12 @@ def main(argv: list[str], prog: str) -> int:
                 **({"ft_layers": args.ft_layers, "ft_lr": args.ft_lr} if NETWORK.get(arch, arch) == "i2a_frames_ft" else {})}
         save_checkpoint(model, args.out / f"{name}.pt", meta)
         log[name] = {**meta, **scores, "params": model.n_params(), "history": hist}
-        log_path.write_text(json.dumps(log, indent=1))
+        write_train_log(args.out, log)
         print(f"{name}: {meta['epochs_run']} epochs, {secs:.0f} s, best val loss {meta['best_val_loss']:.4f}, "
               f"val exact {scores['val_exact_plan_accuracy']:.3f},"
               f" {model.n_params() / 1e6:.2f} M params -> {args.out / (name + '.pt')}")
+    from instruct2act.parser.research.default_rule import choose_default
+
     choose_default(log, args.out)
     plot_losses({k: v["history"] for k, v in log.items() if v.get("history")}, args.out / "loss_curves.png")
     return 0
@@ -382,54 +397,10 @@ def frame_nll(model, embedded, rows: list[dict]) -> float | None:
     return total / len(rows)
 
 
-# The made-up-material options of `train parser` and `bench parser-generalisation`: (flag,
-# the generator's share it sets (a field of generate.Ctx), metavar, what it does)
-MADE_UP_OPTIONS = [
-    ("--pseudo-verbs", "pseudo", "P", "generated rows: this share of clauses have made-up verbs ('blorf the "
-     "milk in the mug with the spoon'), so the parser learns to read an unseen verb through its sentence"),
-    ("--pseudo-connectives", "pseudo_conn", "Q", "generated rows: this share of the chains said in order are "
-     "joined by made-up connectives ('wipe the table, and skag blorf stir the tea'), so the parser reads "
-     "an unseen joiner as 'then'"),
-    ("--mid-politeness", "mid_polite", "M", "generated rows: this share of a chain's clauses carry politeness "
-     "of their own ('wipe the table, and then when you can, stir the tea'), so a request goes on after "
-     "'when you ...' or 'please'"),
-    ("--pseudo-wrappers", "pseudo_wrap", "W", "generated rows: this share of requests are wrapped in made-up "
-     "chatter ('blorf skag, so put the cup on the tray'), so words around a request that the parser does "
-     "not know neither change it nor make it out of domain"),
-]
-
-
-def _dest(flag: str) -> str:
-    return flag[2:].replace("-", "_")
-
-
-def add_made_up_options(ap: argparse.ArgumentParser) -> None:
-    for flag, _, metavar, text in MADE_UP_OPTIONS:
-        ap.add_argument(flag, type=float, default=0.0, metavar=metavar, help=text + " (default 0)")
-
-
-def made_up_record(args) -> dict[str, float]:
-    """The made-up-material shares by option name (``pseudo_verbs`` ...), for logs and reports."""
-    return {_dest(flag): getattr(args, _dest(flag)) for flag, *_ in MADE_UP_OPTIONS}
-
-
-def made_up_shares(args) -> dict[str, float]:
-    """The made-up-material shares as the generator takes them (``pseudo=...``)."""
-    return {key: getattr(args, _dest(flag)) for flag, key, *_ in MADE_UP_OPTIONS}
-
-
-def check_shares(args) -> list[tuple[str, float]]:
-    """The made-up-material options (``--pseudo-verbs`` ...) as (flag, share), each checked to be 0..1."""
-    shares = [(flag, getattr(args, _dest(flag))) for flag, *_ in MADE_UP_OPTIONS]
-    for flag, share in shares:
-        if not 0 <= share <= 1:
-            raise DataError(f"{flag} is a share, 0 to 1 (got {share})")
-    return shares
-
-
 def exact_scores(model, embedded, rows: list[dict], split: str) -> dict:
     """``{split}_exact_plan_accuracy`` and ``{split}_correct``, a '0'/'1' per row (the plan
-    right or not), which :func:`choose_default` compares models on row by row."""
+    right or not), which :func:`~instruct2act.parser.research.default_rule.choose_default`
+    compares models on row by row."""
     from instruct2act.parser.bench import evaluate
 
     ok = [p == r["plan"] for p, r in zip(evaluate(model, embedded, rows), rows)]
@@ -454,99 +425,12 @@ def selection_score(model, embedder, data: Path, limit: int | None = None) -> di
     return exact_scores(model, emb, rows, "select")
 
 
-def rank_key(entry: dict) -> tuple[float, float]:
-    """How well a logged model generalises: the mean of its validation and selection
-    exact-plan accuracy (fit to the training families and reading phrasings no training row
-    has, weighted alike), then the validation NLL of the gold plans (lower is better)."""
-    fit = entry.get("val_exact_plan_accuracy", 0.0)
-    general = entry.get("select_exact_plan_accuracy", fit)
-    return (fit + general) / 2, -entry.get("val_nll", float("inf"))
-
-
-def fit_key(entry: dict) -> tuple[float, float]:
-    """The validation ranking: exact-plan accuracy, then the validation NLL of the gold plans."""
-    return entry.get("val_exact_plan_accuracy", 0.0), -entry.get("val_nll", float("inf"))
-
-
-SIGNIFICANCE = 0.05  # one-sided sign test on the rows two models disagree on
-
-
-def beaten(leader: dict, other: dict) -> bool:
-    """Whether ``leader`` is right on significantly more of the validation and selection rows
-    than ``other`` (exact one-sided sign test on the rows exactly one of them gets right)."""
-    a = leader.get("val_correct", "") + leader.get("select_correct", "")
-    b = other.get("val_correct", "") + other.get("select_correct", "")
-    if not a or len(a) != len(b):
-        return rank_key(leader) > rank_key(other)  # no row scores to compare: the ranking decides
-    wins = sum(x == "1" and y == "0" for x, y in zip(a, b))
-    n = wins + sum(x == "0" and y == "1" for x, y in zip(a, b))
-    p = sum(math.comb(n, k) for k in range(wins, n + 1)) / 2 ** n if n else 1.0
-    return p < SIGNIFICANCE
-
-
-def choose_default(log: dict, out: Path) -> str:
-    """The default model of `instruct2act parse`; never the test or dev sets decide.
-
-    Validation alone saturates near 100 % (it shares the training families) and cannot see
-    a model trade fit there for generalisation, so the selection split (phrasings of a
-    material no training row uses) counts as much: the leader is the best by
-    :func:`rank_key`. The selection split's 600 rows separate models only so finely, so
-    every model the leader does not beat significantly (:func:`beaten`) is its equal, and
-    among those the best fit to validation (:func:`fit_key`) is the default. Where some
-    logged models have a selection score, only those compete (``--rescore`` scores the others)."""
-    scored = [k for k in log if "select_exact_plan_accuracy" in log[k]] or list(log)
-    leader = max(scored, key=lambda k: rank_key(log[k]))
-    equals = [k for k in scored if k == leader or not beaten(log[leader], log[k])]
-    best = max(equals, key=lambda k: fit_key(log[k]))
-    (out / "DEFAULT").write_text(best + "\n")
-    e = log[best]
-    sel = f", selection {e['select_exact_plan_accuracy']:.3f}" if "select_exact_plan_accuracy" in e else ""
-    nll = f", val NLL {e['val_nll']:.4f}" if "val_nll" in e else ""
-    ties = f"; not significantly below the leader {leader}: {', '.join(equals)}" if len(equals) > 1 else ""
-    print(f"default model: {best} (exact-plan accuracy: validation {e['val_exact_plan_accuracy']:.3f}{sel}{nll}{ties})")
-    return best
-
-
-def rescore(args) -> int:
-    """``--rescore [MODEL ...]``: score trained models on the validation and selection splits, log it."""
-    from instruct2act.parser.embedder import Embedder
-    from instruct2act.parser.model import load_checkpoint, model_names, top_layers, weights_file
-
-    names = args.rescore or model_names(args.out)
-    missing = [n for n in names if not weights_file(n, args.out).exists()]
-    if missing or not names:
-        raise DataError(f"no trained model {', '.join(missing) or 'at all'} in {args.out} (train it first)")
-    log_path = args.out / "train_log.json"
-    log = json.loads(log_path.read_text()) if log_path.exists() else {}
-    rows = load_jsonl(args.data / "val.jsonl")[:args.limit]
-    embedders: dict = {}
-    for name in names:
-        model, meta = load_checkpoint(weights_file(name, args.out))
-        key = meta.get("embedder", "all-MiniLM-L6-v2")
-        if key not in embedders:
-            embedders[key] = Embedder(None if key == "all-MiniLM-L6-v2" else key)
-        embedder = embedders[key]
-        emb = embed_splits(embedder, {"val": rows}, top_layers(model), progress=False)["val"]
-        val = exact_scores(model, emb, rows, "val")
-        nll = frame_nll(model, emb, rows)
-        entry = log.setdefault(name, {k: v for k, v in meta.items() if k != "partial"})
-        entry.update({**val, **({"val_nll": round(nll, 5)} if nll is not None else {}),
-                      **selection_score(model, embedder, args.data, args.limit)})
-        entry.setdefault("params", model.n_params())
-        sel = entry.get("select_exact_plan_accuracy")
-        print(f"{name}: val exact {val['val_exact_plan_accuracy']:.3f}"
-              + (f", selection exact {sel:.3f}" if sel is not None else "")
-              + (f", val NLL {nll:.4f}" if nll is not None else ""), flush=True)
-    log_path.write_text(json.dumps(log, indent=1))
-    choose_default(log, args.out)
-    return 0
-
-
 def build_ensemble(args) -> int:
     """``--ensemble NAME M1 M2 ...``: write NAME.ens.json, score it on validation and selection, log it,
     re-choose the default."""
     from instruct2act.parser.embedder import Embedder
     from instruct2act.parser.model import ENSEMBLE_SUFFIX, load_checkpoint, top_layers, write_ensemble
+    from instruct2act.parser.research.default_rule import choose_default
 
     name, members = args.ensemble[0], args.ensemble[1:]
     missing = [m for m in members if not (args.out / f"{m}.pt").exists()]
@@ -567,10 +451,9 @@ def build_ensemble(args) -> int:
             "val_nll": round(frame_nll(model, emb["val"], rows), 5),
             "members": members, "train_s": meta["train_s"]}
     write_ensemble(path, members, info)
-    log_path = args.out / "train_log.json"
-    log = json.loads(log_path.read_text()) if log_path.exists() else {}
+    log = read_train_log(args.out)
     log[name] = {**info, **scores, "params": model.n_params()}
-    log_path.write_text(json.dumps(log, indent=1))
+    write_train_log(args.out, log)
     print(f"{name}: ensemble of {', '.join(members)}, val exact {scores['val_exact_plan_accuracy']:.3f}, "
           f"val NLL {info['val_nll']:.4f}, "
           f"{model.n_params() / 1e6:.2f} M params -> {path}")

@@ -388,7 +388,10 @@ def joint_move(q0: np.ndarray, q1: np.ndarray, vmax: np.ndarray, dt: float,
 
 # Table points the observation poses look at (x, y in the base frame), in visiting order:
 # the middle of the workspace first, then left and right, then nearer and farther.
-OBSERVATION_TARGETS = ((0.50, 0.0), (0.48, 0.30), (0.48, -0.30), (0.32, 0.32), (0.32, -0.32), (0.68, 0.0))
+# the scan's views, in order; the last three look at the strip nearest the robot, which the
+# others see only in part (tests/test_perception_analyzer.py checks every spot is seen)
+OBSERVATION_TARGETS = ((0.50, 0.0), (0.48, 0.30), (0.48, -0.30), (0.32, 0.32), (0.32, -0.32), (0.68, 0.0),
+                       (0.24, -0.40), (0.24, 0.30), (0.26, 0.0))
 OBSERVATION_DISTANCE = 0.50   # m from the camera to the looked-at point
 OBSERVATION_TILT = 0.6        # rad from the vertical, leaning back toward the robot
 

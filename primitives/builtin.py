@@ -20,11 +20,11 @@ import dataclasses
 import math
 
 import numpy as np
-from py_trees.common import Status
+from py_trees.common import Access, Status
 
 from instruct2act.worlds import grasping as G
 from instruct2act.worlds.errors import UnreachableError
-from instruct2act.worlds.objects import CATALOGUE
+from instruct2act.worlds.objects import CATALOGUE, FOOTPRINT
 
 from .base import Arg, Held, Primitive
 from .control import CartesianTracker, DatrnReference, JointMove, TrajectoryReference
@@ -32,9 +32,16 @@ from .control import CartesianTracker, DatrnReference, JointMove, TrajectoryRefe
 CAMERA_PERIOD = 0.1        # s between re-localisations while reaching (a 10 Hz wrist frame)
 RELOCALISE_GATE = 0.03     # m: a re-localised estimate farther than this from the last is ignored
 CARRY_CLEARANCE = 0.10     # m the held object's bottom stays above its destination while carried
+PLACE_OVER = 0.03          # m: a held object this near above its place goes straight down
 PLACE_CLEARANCE = 0.012    # m above an (estimated) support where place lets the object down
 TABLE_PLACE_CLEARANCE = 0.005   # m above the table top (z = 0, known): a tall bottle is not dropped
 LIFT = 0.12                # m
+# m the bottle's mouth stays above the container's rim when pouring: its neck, nearly level at
+# the start of the flow, passes over the rim, whose position is known to a centimetre
+POUR_ABOVE_RIM = 0.04
+LOST_TRACK, LOST_TRACK_S = 0.05, 2.0   # m off the reference, s: the motion is stuck
+HAND_HALF_WIDTH = 0.07      # m: half the open hand's width across its way in, fingers and a margin
+SIDE_APPROACH_ABOVE = 0.05  # m: a side grasp's approach comes down behind the object from this far above its top
 HAND_OVER_S = 1.0          # s the object is presented still before release lets the person take it
 
 
@@ -127,7 +134,7 @@ class _Leaf(Primitive):
         its reference ended stops wherever it is (small moves that may meet an obstacle).
         ``before_step()`` runs each period first (a re-localisation)."""
         io = self.io
-        best, since = np.inf, io.t
+        best, since, off_since, ref_over = np.inf, io.t, None, None
         while True:
             if before_step is not None:
                 before_step()
@@ -136,7 +143,17 @@ class _Leaf(Primitive):
                 io.hold()
                 return
             err = getattr(tracker, "error", None)
+            if err is not None:
+                # far off the reference for long: a joint limit or an obstacle holds the arm back
+                off_since = (off_since or io.t) if err > LOST_TRACK else None
+                if off_since is not None and io.t - off_since > LOST_TRACK_S:
+                    io.hold()
+                    raise LeafFailed(f"the arm stalled {100 * err:.0f} cm off its path (a joint limit or an obstacle)")
             if err is not None and tracker.reference.finished(io.t - tracker._t0):
+                ref_over = io.t if ref_over is None else ref_over
+                if give_up_s is not None and io.t - ref_over > 3 * give_up_s:
+                    io.hold()               # still creeping against the obstacle: stop anyway
+                    return
                 if err < best - 2e-4:
                     best, since = err, io.t
                 elif err < settle_tol and io.t - since > stall_s:
@@ -228,6 +245,21 @@ class _Leaf(Primitive):
                 return False
         return True
 
+    def path_reachable(self, poses) -> bool:
+        """The arm can follow ``poses`` (closely spaced) from where it is without a jump: each
+        pose solved from the last one's joints, as the PD loop would move them, never from a
+        fresh start (which may find another arm configuration that the path cannot get to)."""
+        q = self.io.q
+        for T in poses:
+            try:
+                q_next = self.io.kin.ik(T[:3, 3], T[:3, :3], q0=q, tol=1e-3, rot_tol=1e-2, restarts=0)
+            except UnreachableError:
+                return False
+            if np.max(np.abs(q_next - q)) > 0.5:
+                return False
+            q = q_next
+        return True
+
     def estimated_pose(self, o: str, loc) -> np.ndarray:
         """``o``'s frame from the camera's estimate; a grasp that needs its yaw needs the estimate's."""
         if G.needs_yaw(o) and loc.yaw is None:
@@ -290,9 +322,23 @@ class Reach(_Leaf):
     def run(self):
         io, (o,) = self.io, self.values
         loc = self.need_located(o)
-        Tg = self._grasp(o, loc)
+        k = self._grasp(o, loc)
         io.open_gripper()
         state = {"loc": loc}
+
+        def pre(loc):
+            # the chosen grasp (the same side of the object) on a newer estimate
+            return G.pregrasp(G.grasp_candidates(o, self.estimated_pose(o, loc), io.tool_pose()[:3, :3])[k])
+
+        def above(T_pre, loc):
+            # a side grasp's pre-grasp stands beside the object, lower than its top: come down to
+            # it vertically from above, or the open fingers sweep into the object on the way
+            if T_pre[2, 2] < -0.5:
+                return T_pre
+            T = T_pre.copy()
+            top = self.estimated_pose(o, loc)[2, 3] + CATALOGUE[o].height
+            T[2, 3] = max(T[2, 3], top + SIDE_APPROACH_ABOVE)
+            return T
 
         def retarget():
             # small corrections only: close up, a long object shows only part of itself, whose
@@ -305,20 +351,58 @@ class Reach(_Leaf):
             # the position follows the camera; the yaw stays the one locate made out from above
             # (an oblique view shortens the footprint and may swap its ends)
             new = dataclasses.replace(new, yaw=state["loc"].yaw)
+            if side:
+                # from beside and above, the horizontal camera sees the object's upper part only:
+                # its height stays the whole view's
+                new = dataclasses.replace(new, position=np.array([*new.position[:2], state["loc"].position[2]]))
             state["loc"] = new
             self.remember(new)
-            return G.pregrasp(self._grasp(o, new, check=False))[:3, 3]
+            return above(pre(new), new)[:3, 3]
 
-        yield from self.datrn_to("approach", G.pregrasp(Tg), retarget=retarget)
+        side = pre(loc)[2, 2] > -0.5
+        T_via = above(pre(loc), loc)
+        if not self.reachable([T_via]):
+            T_via = pre(loc)
+        yield from self.datrn_to("approach", T_via, retarget=retarget)
+        T_pre = pre(state["loc"])
+        T_pre[:3, :3] = T_via[:3, :3]
+        if np.linalg.norm(T_pre[:3, 3] - io.tool_pose()[:3, 3]) > 0.005:
+            yield from self.line_to(T_pre, speed=0.08)
         self.bb.set(f"/objects/{o}", state["loc"], overwrite=True)
 
-    def _grasp(self, o: str, loc, check: bool = True) -> np.ndarray:
+    def setup(self, **kwargs) -> None:
+        super().setup(**kwargs)
+        # whatever else was located is in the way of a side approach
+        for n in CATALOGUE:
+            key = f"/objects/{n}"
+            if n not in self.values and not self.bb.is_registered(key):
+                self.bb.register_key(key=key, access=Access.READ)
+
+    def _grasp(self, o: str, loc) -> int:
+        """The index of the first grasp candidate whose pre-grasp and grasp poses are reachable,
+        preferring one whose way in keeps the open hand clear of the other located objects."""
         T_obj = self.estimated_pose(o, loc)
-        for Tg in G.grasp_candidates(o, T_obj, self.io.tool_pose()[:3, :3]):
-            if not check or self.reachable([G.pregrasp(Tg), Tg]):
-                return Tg
-        dist = float(np.linalg.norm(loc.position[:2]))
-        raise LeafFailed(f"the {o} is out of reach at {dist:.2f} m")
+        cands = G.grasp_candidates(o, T_obj, self.io.tool_pose()[:3, :3])
+        ok = [k for k, Tg in enumerate(cands) if self.reachable([G.pregrasp(Tg), Tg])]
+        if not ok:
+            dist = float(np.linalg.norm(loc.position[:2]))
+            raise LeafFailed(f"the {o} is out of reach at {dist:.2f} m")
+        others = [(x.position[:2], FOOTPRINT[n]) for n in CATALOGUE if n != o
+                  for x in [self.located(n)] if x is not None and getattr(x, "found", True)]
+        return next((k for k in ok if self._clear(cands[k], others)), ok[0])
+
+    @staticmethod
+    def _clear(Tg: np.ndarray, others) -> bool:
+        """A side grasp's way in (down to the pre-grasp, then in to the grasp) passes no other
+        object closer than the open hand's half-width; a top grasp comes from above."""
+        if Tg[2, 2] < -0.5:
+            return True
+        a, b = G.pregrasp(Tg)[:2, 3], Tg[:2, 3]
+        for c, r in others:
+            f = np.clip(np.dot(c - a, b - a) / max(np.dot(b - a, b - a), 1e-9), 0.0, 1.0)
+            if np.linalg.norm(c - (a + f * (b - a))) < r + HAND_HALF_WIDTH:
+                return False
+        return True
 
 
 class Grasp(_Leaf):
@@ -331,8 +415,10 @@ class Grasp(_Leaf):
         io, (o,) = self.io, self.values
         loc = self.need_located(o)
         T_obj = self.estimated_pose(o, loc)
-        Tg = G.grasp_candidates(o, T_obj, io.tool_pose()[:3, :3])
-        Tg = next((T for T in Tg if self.reachable([T])), None)
+        R_now = io.tool_pose()[:3, :3]
+        # the reachable grasp nearest the way reach came in (the side it chose)
+        Tg = [T for T in G.grasp_candidates(o, T_obj, R_now) if self.reachable([T])]
+        Tg = max(Tg, key=lambda T: np.trace(R_now.T @ T[:3, :3]), default=None)
         if Tg is None:
             raise LeafFailed(f"the {o} is out of reach at {np.linalg.norm(loc.position[:2]):.2f} m")
         yield from self.line_to(Tg, speed=0.08)
@@ -414,6 +500,12 @@ class Place(Move):
 
     def run(self):
         o, l = self.values
+        held = self.need_held(o)
+        xy, _ = self.destination(o, l)
+        if np.linalg.norm(self.held_object_pose(held)[:2, 3] - xy) > PLACE_OVER:
+            # not above l yet (no move step came first, as after pouring): carry it over, clear of
+            # what stands between, before coming down; the descent alone would cut the corner
+            yield from self.carry(o, l, lambda z: max(z, self.top(l)) + CARRY_CLEARANCE, "transport")
         # the table's height is known; an object's support only estimated: more room above it
         clearance = TABLE_PLACE_CLEARANCE if l == "table" else PLACE_CLEARANCE
         yield from self.carry(o, l, lambda z: z + clearance, "place", speed=0.08)
@@ -517,19 +609,30 @@ class Tilt(_Leaf):
             R_b = G.axis_angle(h, -sign * math.radians(theta_deg)) @ G.side_on(h) @ held.T_tool_obj[:3, :3]
             out = R_b[:2, 2] / max(np.linalg.norm(R_b[:2, 2]), 1e-9)
             e = math.radians(max(0.0, 90.0 - theta_deg))
-            dz = 0.028 + 0.075 * math.tan(min(e, math.radians(80))) + 0.032 * (1 / math.cos(e) - 1)
+            dz = POUR_ABOVE_RIM + 0.075 * math.tan(min(e, math.radians(80))) + 0.032 * (1 / math.cos(e) - 1)
             M = rim + np.array([-0.016 * out[0], -0.016 * out[1], dz])
             return G.homogeneous(R_b, M - R_b @ mouth)
 
         def tool_at(h, sign, theta):
             return G.tool_for(vessel_at(h, sign, theta), held.T_tool_obj)
-        checks = [60.0, 85.0, 110.0, 135.0]
-        plan = next(((h, sg) for h in (tangent, -tangent, radial) for sg in (1.0, -1.0)
-                     if self.reachable([tool_at(h, sg, th) for th in checks])), None)
+        options = [(h, sg) for h in (tangent, -tangent, radial) for sg in (1.0, -1.0)]
+        start = io.tool_pose()
+
+        def whole_path(h, sg):
+            # the line from here to the first tilt, then the tilt to its deepest and back
+            first = tool_at(h, sg, self.PROFILE[0][0])
+            turn = _turning(start[:3, :3], first[:3, :3], 1.0)
+            line = [G.homogeneous(turn(f) if callable(turn) else turn,
+                                  start[:3, 3] + f * (first[:3, 3] - start[:3, 3])) for f in np.linspace(0.1, 1, 6)]
+            return line + [tool_at(h, sg, th) for th in np.arange(65.0, 136.0, 5.0)]
+        # a pose at each angle is not enough: the arm must get from one to the next on its way
+        plan = next(((h, sg) for h, sg in options if self.path_reachable(whole_path(h, sg))), None)
+        if plan is None:
+            plan = next(((h, sg) for h, sg in options
+                         if self.reachable([tool_at(h, sg, th) for th in (60.0, 85.0, 110.0, 135.0)])), None)
         if plan is None:
             raise LeafFailed(f"no pouring pose over the {c} is reachable with the {o} held this way")
         h, sg = plan
-        start = io.tool_pose()
         # slowly: a quick turn sloshes the water, which walks the vessel in the pads
         yield from self.line_to(tool_at(h, sg, self.PROFILE[0][0]), speed=0.06, turn_speed=0.3)
         # the profile, sampled every control period: tool positions and rotations

@@ -67,3 +67,12 @@ def test_console_command_starts_without_pybullet():
             "assert c == 0 and 'stir(mug)' in buf.getvalue(), buf.getvalue()\n"
             "assert 'pybullet' not in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+
+
+def test_parser_errors_share_one_base():
+    from instruct2act.parser import embedder, errors, grammar, inference, precision, train
+
+    for cls in (grammar.PlanError, train.DataError, inference.InputError, embedder.EmbedderError,
+                precision.PrecisionError):
+        assert issubclass(cls, errors.ParserError) and cls.exit_code == 2
+    assert issubclass(errors.ParserError, ValueError) and issubclass(embedder.EmbedderError, RuntimeError)

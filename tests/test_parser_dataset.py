@@ -8,6 +8,7 @@ import pytest
 from instruct2act.parser.bench import dev_set_path
 from instruct2act.parser.data import generate as gen
 from instruct2act.parser.grammar import validate_plan
+from instruct2act.parser.research import holdouts
 
 DATA = Path(gen.__file__).resolve().parent
 DEV = dev_set_path()
@@ -180,8 +181,8 @@ def test_no_training_material_uses_the_selection_material(splits):
     words = _selection_words()
     rows = splits["train"] + splits["val"] + gen.generate_extra(
         1500, seed=3, pseudo=0.3, pseudo_conn=0.3, mid_polite=0.3, pseudo_wrap=0.3)
-    rows += gen.generate_generalisation(300, 50, seed=1)[0] + gen.generate_verb_holdout(300, 10, seed=1)[0]
-    rows += gen.generate_connective_holdout(300, 10, seed=1)[0]
+    rows += holdouts.generate_generalisation(300, 50, seed=1)[0] + holdouts.generate_verb_holdout(300, 10, seed=1)[0]
+    rows += holdouts.generate_connective_holdout(300, 10, seed=1)[0]
     for r in rows:
         assert not any(f.endswith("_s") for f in _families(r)), r
         assert not set(re.findall(r"[a-z]+", r["instruction"].lower())) & words, r["instruction"]
@@ -203,3 +204,29 @@ def test_made_up_wrappers_keep_the_request_and_are_no_real_words():
     # a share of 0 draws nothing: the rows are those without the option
     assert [r["instruction"] for r in gen.generate_extra(200, seed=7, pseudo_wrap=0.0)] == \
         [r["instruction"] for r in gen.generate_extra(200, seed=7)]
+
+
+
+def test_lexicon_holds_only_text_where_words_are():
+    """YAML reads a bare no, yes or on as a boolean: every word and table name of lexicon.yaml
+    must still be text, and only the fields of families and connectives are not."""
+    import yaml
+
+    fields = {"held_out": bool, "reversed": bool, "order": list}
+
+    def walk(node, where):
+        if isinstance(node, dict):
+            for k, v in node.items():
+                assert isinstance(k, str), (where, k)
+                if k in fields:
+                    assert isinstance(v, fields[k]), (where, k, v)
+                else:
+                    walk(v, f"{where}.{k}")
+        elif isinstance(node, list):
+            for x in node:
+                walk(x, where)
+        else:
+            assert isinstance(node, str), (where, node)
+
+    walk(yaml.safe_load((DATA / "lexicon.yaml").read_text(encoding="utf-8")), "lexicon")
+    assert gen.NOISE[5:7] == ["yes", "no"] and "on" in gen.ON["tray"]

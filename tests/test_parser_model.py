@@ -239,6 +239,7 @@ def test_train_and_bench_smoke(tmp_path, capsys):
 
 def test_train_named_members_and_ensemble_smoke(tmp_path, capsys):
     from instruct2act.parser import train
+    from instruct2act.parser.research import default_rule
     from instruct2act.parser.inference import Parser
 
     for seed in (0, 1):
@@ -260,7 +261,7 @@ def test_train_named_members_and_ensemble_smoke(tmp_path, capsys):
     assert train.main(["--rescore", "f1", "--limit", "24", "--out", str(tmp_path)], "train parser") == 0
     log = json.loads((tmp_path / "train_log.json").read_text())
     assert log["f1"]["seed"] == 1 and 0 <= log["f1"]["select_exact_plan_accuracy"] <= 1
-    assert (tmp_path / "DEFAULT").read_text().strip() == max(log, key=lambda k: train.rank_key(log[k]))
+    assert (tmp_path / "DEFAULT").read_text().strip() == max(log, key=lambda k: default_rule.rank_key(log[k]))
     with pytest.raises(train.DataError, match="no trained model nope"):
         train.main(["--rescore", "nope", "--out", str(tmp_path)], "train parser")
     with pytest.raises(train.DataError, match="no trained model nope"):
@@ -335,7 +336,7 @@ def test_train_fine_tuned_smoke(tmp_path):
 
 
 def test_default_is_chosen_on_validation_and_selection_alike(tmp_path):
-    from instruct2act.parser.train import choose_default
+    from instruct2act.parser.research.default_rule import choose_default
 
     def entry(val_ok, sel_ok, nll):  # 100 validation and 100 selection rows, the first ones right
         return {"val_exact_plan_accuracy": val_ok / 100, "val_correct": "1" * val_ok + "0" * (100 - val_ok),
@@ -367,7 +368,7 @@ def test_default_is_chosen_on_validation_and_selection_alike(tmp_path):
 def test_generalisation_split_never_meets_its_training_rows():
     import re
 
-    from instruct2act.parser.data.generate import generate_generalisation, uses_broad
+    from instruct2act.parser.research.holdouts import generate_generalisation, uses_broad
 
     train, held = generate_generalisation(300, 60, seed=0)
     assert len(train) == 300 and len(held) == 60
@@ -381,7 +382,7 @@ def test_generalisation_split_never_meets_its_training_rows():
 def test_verb_holdout_split_keeps_its_verb_families_out_of_training():
     import re
 
-    from instruct2act.parser.data.generate import VERB_HOLDOUT, generate_verb_holdout, without_verb_holdout
+    from instruct2act.parser.research.holdouts import VERB_HOLDOUT, generate_verb_holdout, without_verb_holdout
 
     names = set(VERB_HOLDOUT.values())
     fams = lambda r: set(re.split(r"[|/+]", r["family"]))  # noqa: E731
@@ -402,8 +403,8 @@ def test_verb_holdout_split_keeps_its_verb_families_out_of_training():
 def test_connective_holdout_split_keeps_its_connectives_out_of_training():
     import re
 
-    from instruct2act.parser.data.generate import (CONNECTIVE_HOLDOUT, generate_connective_holdout,
-                                                   without_connective_holdout)
+    from instruct2act.parser.research.holdouts import (CONNECTIVE_HOLDOUT, generate_connective_holdout,
+                                                       without_connective_holdout)
 
     names = set(CONNECTIVE_HOLDOUT)
     fams = lambda r: set(re.split(r"[|/+]", r["family"]))  # noqa: E731
@@ -424,7 +425,7 @@ def test_connective_holdout_split_keeps_its_connectives_out_of_training():
 
 
 def test_generalisation_bench_smoke(tmp_path, capsys):
-    from instruct2act.parser import generalisation
+    from instruct2act.parser.research import generalisation
 
     out, err = tmp_path / "gen.json", tmp_path / "errors.jsonl"
     assert generalisation.main(["--arch", "i2a_frames", "i2a_frames_ft", "--limit", "48", "--extra", "64",

@@ -222,3 +222,40 @@ def test_scan_looks_again_at_a_partly_seen_object_in_the_world_oracle():
         hit = a.scan(w, "tray", poses=[])  # in view already: only the second look, aimed at it
         assert hit.found and not hit.partial
         assert np.linalg.norm(hit.position - truth) < 0.01
+
+
+def test_the_scan_sees_every_spot_the_bench_draws_an_object_at():
+    """Each object, anywhere in the region `bench tasks` draws it from, is at least half in view
+    of one of the scan's views (a partly seen object is then looked at again, whole)."""
+    from instruct2act.executive.bench_tasks import SPREAD
+    from instruct2act.worlds.camera import Intrinsics
+    from instruct2act.worlds.kinematics import Kinematics
+    from instruct2act.worlds.objects import CATALOGUE, FOOTPRINT
+    from instruct2act.worlds.scene import load_scene
+    from instruct2act.worlds.urdf import URDF_PATH
+
+    kin, K = Kinematics(str(URDF_PATH)), Intrinsics.gen3()
+    views = []
+    for t in an.OBSERVATION_TARGETS:
+        views.append(np.linalg.inv(kin.fk(an.observation_pose(kin, t), "camera")))   # all reachable
+
+    def half_in_view(T_cam, pts):
+        c = (T_cam @ np.c_[pts, np.ones(len(pts))].T)[:3]
+        z = np.where(c[2] > 0.05, c[2], np.nan)
+        u, v = K.fx * c[0] / z + K.cx, K.fy * c[1] / z + K.cy
+        m = an.BORDER_MARGIN
+        return np.mean((u > m) & (v > m) & (u < K.width - m) & (v < K.height - m)) >= 0.5
+
+    scene = load_scene("tabletop")
+    (x0, x1), (y0, y1) = scene.table.x_range, scene.table.y_range
+    unseen = []
+    for name, o in scene.objects.items():
+        r, h = FOOTPRINT[name], CATALOGUE[name].height
+        cx, cy = (o.x.lo + o.x.hi) / 2, (o.y.lo + o.y.hi) / 2
+        for x in np.linspace(max(cx - SPREAD, x0 + r), min(cx + SPREAD, x1 - r), 5):
+            for y in np.linspace(max(cy - SPREAD, y0 + r), min(cy + SPREAD, y1 - r), 5):
+                pts = np.array([[x + r * np.cos(a), y + r * np.sin(a), z]
+                                for a in np.linspace(0, 2 * np.pi, 12, endpoint=False) for z in (0.0, h)])
+                if not any(half_in_view(T, pts) for T in views):
+                    unseen.append((name, round(float(x), 2), round(float(y), 2)))
+    assert not unseen, unseen

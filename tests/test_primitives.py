@@ -48,6 +48,14 @@ def test_every_builtin_keeps_the_contract(cls):
         cls(*(["can"] * (len(cls.ARGS) + 1)))
 
 
+@pytest.fixture(autouse=True)
+def _fresh_blackboard():
+    # what earlier tests' leaves located is not in this test's world (run_mission clears it too)
+    py_trees.blackboard.Blackboard.storage.clear()
+    yield
+    py_trees.blackboard.Blackboard.storage.clear()
+
+
 def _run(world, leaves, timeout_s=120.0):
     io = RobotIO(world)            # the shipped YOLO detector
     root = py_trees.composites.Sequence("plan", memory=True, children=leaves)
@@ -70,7 +78,31 @@ def test_pick_and_place_ends_on_the_tray_upright():
                           B.Move("can", "tray"), B.Place("can", "tray"), B.Release("can"), B.Retract()])
         assert out.status == Status.SUCCESS, out.failed
         w.step(120)
-        assert w.on("can", "tray") and w.upright("can") and not w.held("can")
+        assert w.on("can", "tray") and w.upright("can") and not w.held("can"), (w.pose("can"), w.pose("tray"))
+
+
+def test_a_side_grasp_comes_in_from_a_side_clear_of_a_located_neighbour():
+    # the glass stands where the bottle's first choice of side grasp would bring the open hand
+    bottle = np.array([0.42, -0.17])
+    radial = bottle / np.linalg.norm(bottle)
+    glass = bottle - 0.10 * np.array([-radial[1], radial[0]])
+    objects = {"bottle": {"x": float(bottle[0]), "y": float(bottle[1]), "yaw": 0.0},
+               "glass": {"x": float(glass[0]), "y": float(glass[1])}, "tray": None, "apple": None, "plate": None}
+    import pybullet as p
+
+    with World("tabletop", seed=0, overrides={"objects": objects}) as w:
+        touched, step = [], w.step
+
+        def step_and_look(n=1):
+            step(n)
+            touched.extend(c[4] for c in p.getContactPoints(bodyA=w.robot.body, bodyB=w.objects["glass"],
+                                                             physicsClientId=w.client))
+        w.step = step_and_look
+        out, _ = _run(w, [B.Locate("glass"), B.Locate("bottle"), B.Reach("bottle"), B.Grasp("bottle"),
+                          B.Lift("bottle")])
+        assert out.status == Status.SUCCESS, out.failed
+        assert w.held("bottle") and w.upright("glass")
+        assert not touched, f"the hand touched the glass (links {sorted(set(touched))})"
 
 
 def test_a_grasp_where_nothing_stands_fails_with_its_reason():

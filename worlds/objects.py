@@ -128,6 +128,10 @@ def _box_walls(hx: float, hy: float, h: float, t: float, z0: float) -> list[Part
 PARTICLE_RADIUS = 0.005       # m; ~30 of these stand in for the water in the bottle
 PARTICLE_MASS = 0.0005        # kg, water density
 PARTICLE_FRICTION = 0.2       # slides once the bottle is steep, without shooting out
+# water is not rigid: a particle wedged against the bottle's wall boxes as it rushes into the neck
+# pushes back softly, where a rigid contact's correction kicks the bottle out of the grip
+PARTICLE_STIFFNESS = 2000.0   # N/m (a particle's weight presses it in 2.5 um)
+PARTICLE_DAMPING = 2.0        # N s/m, about critical for its mass
 
 _BOTTLE = dict(r_in=0.028, t=0.004, body_h=0.15, bottom=0.004, neck_r_in=0.019, neck_t=0.003, neck_h=0.03,
                shoulder_rise=0.022)
@@ -201,8 +205,10 @@ def _spoon() -> ObjectModel:
              ("cyl", (0.021, 0.008), (0.058, 0, 0.004), 0.0))
     return ObjectModel("spoon", parts, mass=0.045, friction=0.5, colour=(0.72, 0.74, 0.78, 1),
                        height=0.014, com=(0, 0, 0.006), tip=(0.058, 0, 0.004),
-                       extra={"grasp": (-0.035, 0.0, 0.007)},
-                       grasp=Grasp(closing="object_y", point=(-0.035, 0.0, 0.007)))   # across the handle
+                       extra={"grasp": (-0.025, 0.0, 0.007)},
+                       # across the handle, near the centre of mass, pressed: hung from a soft grip
+                       # 3.5 cm from it, the spoon turned about the pads and stirred beside the bowl
+                       grasp=Grasp(closing="object_y", point=(-0.025, 0.0, 0.007), force=40.0, firm=True))
 
 
 def _marker() -> ObjectModel:
@@ -344,7 +350,8 @@ def build_particles(client: int, bottle_xy: tuple[float, float], yaw: float, n: 
         # a falling particle moves more than a wall's thickness per step: sweep it (CCD) so it cannot tunnel
         p.changeDynamics(b, -1, lateralFriction=PARTICLE_FRICTION, rollingFriction=0.002, spinningFriction=0.001,
                          restitution=0.0, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
-                         ccdSweptSphereRadius=0.8 * r, physicsClientId=client)
+                         ccdSweptSphereRadius=0.8 * r, contactStiffness=PARTICLE_STIFFNESS,
+                         contactDamping=PARTICLE_DAMPING, physicsClientId=client)
         ids.append(b)
     return ids
 

@@ -3,7 +3,7 @@
 The validation split is drawn from the same phrasing families as training, so every
 good model scores 98-100 % on it and it cannot rank designs; the test split measures
 generalisation but is for reporting only. This benchmark builds a third, honest yardstick
-from training material alone (:func:`~instruct2act.parser.data.generate.generate_generalisation`):
+from training material alone (:func:`~instruct2act.parser.research.holdouts.generate_generalisation`):
 each architecture trains on the train split plus N generated rows of the development
 material, and is scored on rows that each use a verb frame or connective of the broader
 training-only material, which none of its training rows contain. Same training as
@@ -13,12 +13,12 @@ seed; the trained networks are not kept. The rows whose only unseen item is one 
 measure of reading an unseen verb, the test split's commonest held-out item.
 
 ``--split verbs`` scores that alone, harder: one development verb family per template is
-left out of training and validation (:data:`~instruct2act.parser.data.generate.VERB_HOLDOUT`),
+left out of training and validation (:data:`~instruct2act.parser.research.holdouts.VERB_HOLDOUT`),
 and the scored rows are phrased with those verbs ("raise the mug", "tip the bottle into the
 glass", "mix the tea in the cup").
 
 ``--split connectives`` does the same for connectives: the development connectives of
-:data:`~instruct2act.parser.data.generate.CONNECTIVE_HOLDOUT` ("followed by", "and after
+:data:`~instruct2act.parser.research.holdouts.CONNECTIVE_HOLDOUT` ("followed by", "and after
 that", "and finally") are left out of training and validation, and the scored rows are
 chains joined by them.
 
@@ -34,9 +34,9 @@ import json
 import time
 from pathlib import Path
 
-from instruct2act.parser.train import (DATA, FRAME_NETS, FT_LAYERS, FT_LR, LR, DataError, add_made_up_options,
-                                       check_shares, embed_splits, fit, ft_config, load_jsonl, made_up_record,
-                                       made_up_shares)
+from instruct2act.parser.errors import DataError
+from instruct2act.parser.research.made_up import add_made_up_options, check_shares, made_up_record, made_up_shares
+from instruct2act.parser.train import DATA, FRAME_NETS, FT_LAYERS, FT_LR, LR, embed_splits, fit, ft_config, load_jsonl
 
 ARCH_CHOICES = ("i2a_frames", "i2a_frames_ft", "i2a_grounded", "instruct2act", "bilstm_mha", "bilstm", "lstm")
 
@@ -74,10 +74,10 @@ def main(argv: list[str], prog: str) -> int:
     import torch
 
     from instruct2act.parser.bench import evaluate, metrics
-    from instruct2act.parser.data.generate import (generate_connective_holdout, generate_extra,
-                                                   generate_generalisation, generate_verb_holdout,
-                                                   selection_verb_only, unseen_verb_only,
-                                                   without_connective_holdout, without_verb_holdout)
+    from instruct2act.parser.data.generate import generate_extra
+    from instruct2act.parser.research.holdouts import (generate_connective_holdout, generate_generalisation,
+                                                       generate_verb_holdout, selection_verb_only, unseen_verb_only,
+                                                       without_connective_holdout, without_verb_holdout)
     from instruct2act.parser.embedder import Embedder
     from instruct2act.parser.model import FramesEnsemble
 
