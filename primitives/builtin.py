@@ -148,6 +148,8 @@ class _Leaf(Primitive):
                 off_since = (off_since or io.t) if err > LOST_TRACK else None
                 if off_since is not None and io.t - off_since > LOST_TRACK_S:
                     io.hold()
+                    if give_up_s is not None:      # a small move that may meet an obstacle: it ends here
+                        return
                     raise LeafFailed(f"the arm stalled {100 * err:.0f} cm off its path (a joint limit or an obstacle)")
             if err is not None and tracker.reference.finished(io.t - tracker._t0):
                 ref_over = io.t if ref_over is None else ref_over
