@@ -238,26 +238,19 @@ class _Leaf(Primitive):
             raise LeafFailed(f"the gripper has lost the {o}")
         return held
 
-    def reachable(self, poses) -> bool:
+    def reachable(self, poses, continuous: bool = False) -> bool:
+        """The arm can reach each of ``poses`` in turn. ``continuous``: it can follow them
+        (closely spaced) without a jump, each solved from the last one's joints as the PD loop
+        would move them, never from a fresh start (which may find another arm configuration
+        that the path cannot get to)."""
         q = self.io.q
+        tol, rot_tol, restarts = (1e-3, 1e-2, 0) if continuous else (5e-4, 5e-3, 8)
         for T in poses:
             try:
-                q = self.io.kin.ik(T[:3, 3], T[:3, :3], q0=q, tol=5e-4, rot_tol=5e-3, restarts=8)
+                q_next = self.io.kin.ik(T[:3, 3], T[:3, :3], q0=q, tol=tol, rot_tol=rot_tol, restarts=restarts)
             except UnreachableError:
                 return False
-        return True
-
-    def path_reachable(self, poses) -> bool:
-        """The arm can follow ``poses`` (closely spaced) from where it is without a jump: each
-        pose solved from the last one's joints, as the PD loop would move them, never from a
-        fresh start (which may find another arm configuration that the path cannot get to)."""
-        q = self.io.q
-        for T in poses:
-            try:
-                q_next = self.io.kin.ik(T[:3, 3], T[:3, :3], q0=q, tol=1e-3, rot_tol=1e-2, restarts=0)
-            except UnreachableError:
-                return False
-            if np.max(np.abs(q_next - q)) > 0.5:
+            if continuous and np.max(np.abs(q_next - q)) > 0.5:
                 return False
             q = q_next
         return True
@@ -361,10 +354,10 @@ class Reach(_Leaf):
             self.remember(new)
             return above(pre(new), new)[:3, 3]
 
-        side = pre(loc)[2, 2] > -0.5
-        T_via = above(pre(loc), loc)
-        if not self.reachable([T_via]):
-            T_via = pre(loc)
+        T_via = pre(loc)
+        side = T_via[2, 2] > -0.5
+        if side and self.reachable([above(T_via, loc)]):
+            T_via = above(T_via, loc)
         yield from self.datrn_to("approach", T_via, retarget=retarget)
         T_pre = pre(state["loc"])
         T_pre[:3, :3] = T_via[:3, :3]
@@ -628,7 +621,7 @@ class Tilt(_Leaf):
                                   start[:3, 3] + f * (first[:3, 3] - start[:3, 3])) for f in np.linspace(0.1, 1, 6)]
             return line + [tool_at(h, sg, th) for th in np.arange(65.0, 136.0, 5.0)]
         # a pose at each angle is not enough: the arm must get from one to the next on its way
-        plan = next(((h, sg) for h, sg in options if self.path_reachable(whole_path(h, sg))), None)
+        plan = next(((h, sg) for h, sg in options if self.reachable(whole_path(h, sg), continuous=True)), None)
         if plan is None:
             plan = next(((h, sg) for h, sg in options
                          if self.reachable([tool_at(h, sg, th) for th in (60.0, 85.0, 110.0, 135.0)])), None)
