@@ -7,11 +7,14 @@ one plan is shorter), parameters and training time; plus the default model's par
 latency after load and its start-up time to the first plan, and its confusion matrix.
 For every model, how the ``uncertain`` flag of `instruct2act parse` covers its wrong plans
 (``uncertain_rate``, ``errors_flagged``, ``exact_when_confident``).
+The test split's exact-plan accuracy is also given per hold-out group: rows phrased with a
+verb family or a connective that the training material never uses, and rows with neither.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import re
 import statistics
 import subprocess
 import sys
@@ -107,6 +110,45 @@ def plot_confusion(mats: dict[str, np.ndarray], path: Path, title: str) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+HOLDOUT_GROUPS = ("held-out verb and connective", "held-out verb", "held-out connective", "neither held out")
+
+
+def holdout_group(row: dict, lexicon: dict) -> str:
+    """Which of HOLDOUT_GROUPS a generated row falls in, from its ``family`` tag
+    ("verb|verb|connective/politeness", a clause of a pour being "verb+verb")."""
+    held_verbs, held_links = lexicon
+    parts = re.split(r"[|+]", row.get("family", "").split("/")[0])
+    verb = any(p in held_verbs for p in parts)
+    link = any(p in held_links for p in parts)
+    return HOLDOUT_GROUPS[0 if verb and link else 1 if verb else 2 if link else 3]
+
+
+def held_out_names() -> tuple[set, set]:
+    """(verb family names, connective names) that lexicon.yaml keeps out of training."""
+    from instruct2act.parser.data.generate import _LEX
+
+    verbs, links = set(), set()
+    for key, value in _LEX.items():
+        if key.startswith(("FAMILIES", "PUT_AFTER")):
+            for fam in (value if isinstance(value, list) else [f for fs in value.values() for f in fs]):
+                if fam[1]:
+                    verbs.add(fam[0])
+        elif key.startswith("CONNECT"):
+            links.update(c[0] for c in value if c[1])
+    return verbs, links
+
+
+def group_metrics(rows: list[dict], preds: list[list[str]]) -> dict:
+    """Exact-plan accuracy and row count per hold-out group."""
+    lex = held_out_names()
+    out = {}
+    for g in HOLDOUT_GROUPS:
+        idx = [i for i, r in enumerate(rows) if holdout_group(r, lex) == g]
+        out[g] = {"rows": len(idx), "exact_plan_accuracy":
+                  (sum(rows[i]["plan"] == preds[i] for i in idx) / len(idx)) if idx else None}
+    return out
 
 
 def evaluate(model, embedded, rows, flags: list | None = None) -> list[list[str]]:
@@ -217,6 +259,8 @@ def main(argv: list[str], prog: str) -> int:
             m = metrics([r["plan"] for r in rows], preds)
             m.update(flag_metrics([r["plan"] for r in rows], preds, flags))
             m.update(params=model.n_params(), train_s=meta.get("train_s", log.get(name, {}).get("train_s")))
+            if split == "test":
+                m["holdout_groups"] = group_metrics(rows, preds)
             result["models" if split == "test" else "dev"][name] = m
     best = default_model() if default_model() in names else names[-1]
     args.out.mkdir(parents=True, exist_ok=True)
@@ -239,6 +283,14 @@ def main(argv: list[str], prog: str) -> int:
             print(f"{name:<{w}}{split:<6}{100 * m['step_accuracy']:>8.1f}%{100 * m['exact_plan_accuracy']:>7.1f}%"
                   f"{100 * m['weighted_f1']:>7.1f}%{100 * m['weighted_recall']:>9.1f}%"
                   f"{m['params'] / 1e6:>8.2f}M{ts:>8}")
+    print("\ntest split, exact plans per hold-out group (phrasings the training material never uses):")
+    groups = result["models"][names[0]]["holdout_groups"]
+    print(f"{'model':<{w}}" + "".join(f"{g} ({groups[g]['rows']})".rjust(len(g) + 8) for g in HOLDOUT_GROUPS))
+    for name in names:
+        gm = result["models"][name]["holdout_groups"]
+        print(f"{name:<{w}}" + "".join(("-" if gm[g]["exact_plan_accuracy"] is None else
+                                        f"{100 * gm[g]['exact_plan_accuracy']:.1f}%").rjust(len(g) + 8)
+                                       for g in HOLDOUT_GROUPS))
     print(f"\nthe uncertain flag on the {best} plans (the executive confirms those before acting):")
     for split, key in (("test", "models"), ("dev", "dev")):
         m = result[key][best]

@@ -517,10 +517,28 @@ def collate(E, tokens: list, idx=None) -> dict:
             "tokens": torch.from_numpy(buf), "mask": torch.from_numpy(mask)}
 
 
+# matrices at least this big are stored as int8
+Q8_MIN_NUMEL = 4096
+
+
+def _quantise(v: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """Symmetric int8 per output row: (codes, fp32 scales); the error is at most half a step."""
+    scale = (v.abs().amax(dim=1, keepdim=True) / 127.0).clamp_min(1e-12)
+    return torch.round(v / scale).to(torch.int8), scale
+
+
 def save_checkpoint(model: nn.Module, path, meta: dict) -> None:
-    """Config + fp16 weights + vocabulary + whatever ``meta`` holds (embedder, metrics, seed)."""
-    state = {k: v.half() if v.is_floating_point() else v for k, v in model.state_dict().items()}
-    torch.save({"config": model.cfg.to_dict(), "state_dict": state, "actions": list(ACTIONS),
+    """Config + weights + vocabulary + whatever ``meta`` holds (embedder, metrics, seed).
+    Weight matrices are stored as int8 with a scale per row (what keeps the shipped package
+    small), everything else as fp16; ``load_checkpoint`` restores fp32."""
+    state, q8 = {}, {}
+    for k, v in model.state_dict().items():
+        v = v.detach().float() if v.is_floating_point() else v
+        if v.is_floating_point() and v.dim() == 2 and v.numel() >= Q8_MIN_NUMEL:
+            q8[k] = _quantise(v)
+        else:
+            state[k] = v.half() if v.is_floating_point() else v
+    torch.save({"config": model.cfg.to_dict(), "state_dict": state, "q8": q8, "actions": list(ACTIONS),
                 "values": list(VALUES), "meta": meta}, path)
 
 
@@ -540,5 +558,7 @@ def load_checkpoint(path) -> tuple[nn.Module, dict]:
     if ck["actions"] != list(ACTIONS) or ck["values"] != list(VALUES):
         raise InputError(f"{path}: checkpoint vocabulary differs from this grammar; retrain it")
     model = build(ParserConfig(**ck["config"]))
-    model.load_state_dict({k: v.float() for k, v in ck["state_dict"].items()})
+    state = {k: v.float() if v.is_floating_point() else v for k, v in ck["state_dict"].items()}
+    state.update({k: q.float() * scale.float() for k, (q, scale) in ck.get("q8", {}).items()})
+    model.load_state_dict(state)
     return model.eval(), ck["meta"]

@@ -119,7 +119,7 @@ def test_lex_drop_hides_only_the_input_embeddings_and_only_in_training():
     assert not torch.allclose(mem(x["tokens"], x["mask"]), mem(other, x["mask"]))
 
 
-def test_checkpoint_round_trip(tmp_path):
+def test_checkpoint_round_trip(tmp_path, monkeypatch):
     torch.manual_seed(0)
     for arch in ("i2a_grounded", "i2a_frames"):
         m = build(ParserConfig(arch=arch, **SMALL)).eval()
@@ -129,7 +129,25 @@ def test_checkpoint_round_trip(tmp_path):
         assert meta["seed"] == 0 and m2.cfg == m.cfg and type(m2) is type(m)
         a1, g1 = m.predict(x)
         a2, g2 = m2.predict(x)
-        assert torch.allclose(a1, a2, atol=5e-2) and torch.allclose(g1, g2, atol=5e-2)  # fp16 weights
+        assert torch.allclose(a1, a2, atol=5e-2) and torch.allclose(g1, g2, atol=5e-2)  # int8/fp16 weights
+    # the matrices are stored as int8 codes, each within half a step of its fp32 weight
+    # (these are tiny: lower the size from which a matrix is quantised)
+    import instruct2act.parser.model as model_module
+    monkeypatch.setattr(model_module, "Q8_MIN_NUMEL", 64)
+    save_checkpoint(m, tmp_path / "m.pt", {"embedder": "x", "seed": 0})
+    m2, _ = load_checkpoint(tmp_path / "m.pt")
+    ck = torch.load(tmp_path / "m.pt", weights_only=True)
+    assert ck["q8"] and all(q.dtype == torch.int8 for q, _ in ck["q8"].values())
+    sd = m.state_dict()
+    for k, (q, scale) in ck["q8"].items():
+        assert (sd[k] - q.float() * scale.float()).abs().max() <= 0.5 * scale.float().max() * 1.01
+    restored = m2.state_dict()
+    assert set(restored) == set(sd)
+
+
+def test_shipped_parser_weights_stay_under_40_mb():
+    total = sum(p.stat().st_size for p in WEIGHTS.iterdir() if p.suffix in (".pt", ".json"))
+    assert total < 40e6, f"{total / 1e6:.1f} MB of parser weights"
 
 
 def test_ensemble_averages_its_members_log_probabilities(tmp_path):
