@@ -121,22 +121,24 @@ class EnvironmentAnalyzer:
         """The frame's depth after the usual RGB-D clean-up (cached for the frame): a 5 x 5
         median, which fills the sensor's isolated missing pixels and takes the grain off its
         noise, where at least half the window has a reading; elsewhere the depth as read."""
-        if self._depth_for is None or self._depth_for[0] != id(frame):
+        # the cache holds the frame itself: keyed by id(), a new frame allocated where a freed
+        # one lived was served the old frame's depth (runs of one seed then differed)
+        if self._depth_for is None or self._depth_for[0] is not frame:
             import cv2
 
             d = np.ascontiguousarray(frame.depth, np.float32)
             med = cv2.medianBlur(d, 5)
             valid = cv2.blur((d > 0).astype(np.float32), (5, 5)) >= 0.5
             out = np.where(valid & (med > 0), med, d).astype(np.float32)
-            self._depth_for = (id(frame), out)
+            self._depth_for = (frame, out)
         return self._depth_for[1]
 
     def robot_mask(self, frame) -> np.ndarray | None:
         """The robot's own pixels in ``frame`` (cached for the frame), or None without a self-filter."""
         if self.self_filter is None:
             return None
-        if self._mask_for is None or self._mask_for[0] != id(frame):
-            self._mask_for = (id(frame), self.self_filter.mask(frame))
+        if self._mask_for is None or self._mask_for[0] is not frame:
+            self._mask_for = (frame, self.self_filter.mask(frame))
         return self._mask_for[1]
 
     # -- one frame ---------------------------------------------------------

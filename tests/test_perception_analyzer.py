@@ -259,3 +259,23 @@ def test_the_scan_sees_every_spot_the_bench_draws_an_object_at():
                 if not any(half_in_view(T, pts) for T in views):
                     unseen.append((name, round(float(x), 2), round(float(y), 2)))
     assert not unseen, unseen
+
+
+def test_filtered_depth_is_always_the_given_frames_own():
+    """The per-frame cache must never serve one frame's depth for another: a new frame can
+    be allocated where a freed one lived (same id()), which once made runs of a seed differ."""
+    import cv2
+
+    from instruct2act.worlds.camera import Frame, Intrinsics
+
+    analyzer = an.EnvironmentAnalyzer(lambda: None, OracleDetector(lambda body: None), centre_offsets={})
+    rng = np.random.default_rng(0)
+    depths = [rng.uniform(0.3, 1.0, (240, 320)).astype(np.float32) for _ in range(20)]
+    rgb, seg, K = np.zeros((240, 320, 3), np.uint8), np.full((240, 320), -1, np.int32), Intrinsics.gen3(320, 240)
+    ids = []
+    for depth in depths:
+        frame = Frame(rgb, depth, seg, K, np.eye(4))
+        ids.append(id(frame))
+        np.testing.assert_array_equal(analyzer.filtered_depth(frame), cv2.medianBlur(depth, 5))
+        del frame
+    assert len(set(ids)) < len(ids)   # addresses were reused, so the check above meant something
