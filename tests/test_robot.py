@@ -210,3 +210,39 @@ def test_side_grasp_survives_a_pouring_turn(sim):
     assert np.linalg.norm(after[:3, 3] - before[:3, 3]) < 0.005
     turned = np.degrees(np.arccos(np.clip((np.trace(before[:3, :3].T @ after[:3, :3]) - 1) / 2, -1, 1)))
     assert turned < 3.0
+
+
+def test_the_foam_sponge_yields_to_the_grip_and_lifts_flat():
+    """The sponge is compliant: squeezed by the default grip it gives about 2 mm a side, so the
+    pads hold it over a patch rather than at edges (a rigid box once tipped 36 degrees in the grip)."""
+    import math
+
+    from instruct2act.worlds import grasping as G
+    from instruct2act.worlds.objects import CATALOGUE
+    from instruct2act.worlds.world import World
+
+    sponge = CATALOGUE["sponge"]
+    over = {"objects": {n: None for n in CATALOGUE if n != "sponge"}}
+    over["objects"]["sponge"] = {"x": 0.25, "y": 0.30, "yaw": -0.2}
+    with World("tabletop", seed=0, overrides=over) as w:
+        body = w.objects["sponge"]
+        damping, stiffness = p.getDynamicsInfo(body, -1, physicsClientId=w.client)[8:10]
+        assert (stiffness, damping) == pytest.approx(sponge.compliance)
+        Tg = G.grasp_candidates("sponge", w.transform("sponge"), w.robot.frame_pose("tool")[:3, :3])[0]
+        q = w.robot.kin.ik(Tg[:3, 3], Tg[:3, :3], q0=w.robot.q)
+        w.robot.reset(q, opening=0.085)
+        w.robot.command_positions(q)
+        w.step(60)
+        w.robot.gripper.close(force=sponge.grasp.force, speed=0.1, firm=sponge.grasp.firm)
+        w.step(240)
+        assert w.robot.gripper.opening < 2 * sponge.extra["half"][1] - 0.001   # pressed in, not a rigid 60 mm
+        for k in range(1, 121):
+            T = Tg.copy()
+            T[2, 3] += 0.05 * k / 120
+            q = w.robot.kin.ik(T[:3, 3], T[:3, :3], q0=q)
+            w.robot.command_positions(q)
+            w.step(2)
+        w.step(120)
+        T = w.transform("sponge")
+        assert T[2, 3] == pytest.approx(0.05, abs=0.005)
+        assert math.degrees(math.acos(min(1.0, T[2, 2]))) < 3.0

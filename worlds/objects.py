@@ -86,6 +86,9 @@ class ObjectModel:
     extra: dict = field(default_factory=dict)
     grasp: Grasp = field(default_factory=Grasp)
     rolling: float = 0.0001          # rolling friction (a round object's resistance to rolling)
+    # a compliant body's contact (stiffness N/m, damping N s/m); None: rigid. A rigid box squeezed
+    # between rigid pads touches them at edges, and unequal edges tip it over in the grip
+    compliance: tuple[float, float] | None = None
 
 
 def _ring(r_in: float, t: float, h: float, z0: float, n: int) -> list[Part]:
@@ -223,7 +226,9 @@ def _sponge() -> ObjectModel:
     return ObjectModel("sponge", (("box", (0.045, 0.03, 0.0175), (0, 0, 0.0175), 0.0),), mass=0.05,
                        friction=1.0, colour=(1.0, 0.88, 0.2, 1), height=0.035, com=(0, 0, 0.0175),
                        extra={"half": (0.045, 0.03)},
-                       grasp=Grasp(height=0.02475, closing="object_y", absolute=True))   # across the 60 mm width
+                       grasp=Grasp(height=0.02475, closing="object_y", absolute=True),   # across the 60 mm width
+                       # foam: the default grip presses each side in about 2 mm, its weight 0.1 mm
+                       compliance=(4000.0, 30.0))
 
 
 def _can() -> ObjectModel:
@@ -322,6 +327,9 @@ def build_object(client: int, name: str, x: float, y: float, yaw: float) -> int:
         p.changeDynamics(body, link, lateralFriction=m.friction, spinningFriction=0.001, rollingFriction=m.rolling,
                          restitution=0.0, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
                          physicsClientId=client)
+        if m.compliance is not None:
+            p.changeDynamics(body, link, contactStiffness=m.compliance[0], contactDamping=m.compliance[1],
+                             physicsClientId=client)
     return body
 
 
