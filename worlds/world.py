@@ -24,6 +24,9 @@ from .errors import WorldError
 from .objects import CATALOGUE, build_dirt, build_hand, build_object, build_particles, build_table
 from .scene import OBJECT_NAMES, SceneSpec, load_scene
 
+# 15 sweeps left a firmly held spoon or bottle turning about the line between the pads under
+# torques far below their friction limit (the solver had not converged); 30 hold them
+SOLVER_ITERATIONS = 30
 UPRIGHT_TOL = math.radians(15.0)     # tilt of an object's +z from vertical that still counts as upright
 WIPE_HEIGHT = 0.006                  # the sponge's bottom within this of the table top counts as touching it
 BOOKKEEPING_EVERY = 4                # the dirt, stirring and person bookkeeping runs at 60 Hz
@@ -51,7 +54,7 @@ class World:
 
     def __init__(self, scene: str | SceneSpec = "tabletop", seed: int = 0, gui: bool = False,
                  overrides: dict | None = None, camera: tuple[int, int] | None = (320, 240),
-                 settle_s: float = 0.25, solver_iterations: int = 15, depth_noise: bool = True):
+                 settle_s: float = 0.25, solver_iterations: int = SOLVER_ITERATIONS, depth_noise: bool = True):
         import pybullet as p
 
         from .camera import DepthNoise, Intrinsics, WristCamera
