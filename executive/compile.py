@@ -25,6 +25,8 @@ import sys
 import py_trees
 from py_trees.common import Access, Status
 
+from instruct2act.worlds.objects import CATALOGUE
+
 from .mission import Node, parse_step
 
 GOAL_STEPS = {"move": 1, "tilt": 1, "stir": 0, "place": 1}     # step -> index of its goal argument
@@ -289,7 +291,10 @@ def default_checks(plan: list[str]) -> list[str]:
             out.append(f"given({o})")
         elif "place" in names:
             d = args["place"][1]
-            out += [f"on({o}, {d})", f"upright({o})"]
+            out.append(f"on({o}, {d})")
+            # a ball-shaped object has no up: it may come to rest turned any way
+            if o not in CATALOGUE or CATALOGUE[o].has_up:
+                out.append(f"upright({o})")
         elif names[-1] == "lift":
             out.append(f"held({o})")
     return [c for c in dict.fromkeys(out) if "?" not in c]

@@ -90,6 +90,11 @@ class ObjectModel:
     # between rigid pads touches them at edges, and unequal edges tip it over in the grip
     compliance: tuple[float, float] | None = None
 
+    @property
+    def has_up(self) -> bool:
+        """False for a body that looks the same turned any way (one sphere): it cannot stand upright."""
+        return not (len(self.parts) == 1 and self.parts[0][0] == "sphere")
+
 
 def _ring(r_in: float, t: float, h: float, z0: float, n: int) -> list[Part]:
     """A hollow cylinder wall: n boxes tangent to the circle, overlapping at the outer corners."""
