@@ -83,9 +83,9 @@ def test_bench_tasks_smoke_runs_the_pipeline_and_writes_the_interface_json(tmp_p
         assert row["trials"] == 1 and 0 <= row["successes"] <= 1
         assert set(row["failures"]) <= {"planning", "perception", "motion", "system"}
         assert sum(row["failures"].values()) == row["trials"] - row["successes"]
-        # the parser ran (its speed is the benchmark's figure, not this test's: on a loaded
-        # machine one parse took 2 s)
-        assert 0.0 < row["parse_s_max"] < 10.0 and row["sim_s_median"] > 5.0
+        # the parser ran (its speed is the benchmark's figure, not this test's: on a starved
+        # machine one parse took 27 s)
+        assert row["parse_s_max"] > 0.0 and row["sim_s_median"] > 5.0
     for t in res["trials"]:
         assert t["instruction"] and (t["success"] or Path(t["run_dir"]).is_dir())
     text = capsys.readouterr().out
