@@ -13,6 +13,7 @@ verb family or a connective that the training material never uses, and rows with
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import re
 import statistics
@@ -115,17 +116,19 @@ def plot_confusion(mats: dict[str, np.ndarray], path: Path, title: str) -> None:
 HOLDOUT_GROUPS = ("held-out verb and connective", "held-out verb", "held-out connective", "neither held out")
 
 
-def holdout_group(row: dict, lexicon: dict) -> str:
+def holdout_group(row: dict, held: tuple[frozenset, frozenset]) -> str:
     """Which of HOLDOUT_GROUPS a generated row falls in, from its ``family`` tag
-    ("verb|verb|connective/politeness", a clause of a pour being "verb+verb")."""
-    held_verbs, held_links = lexicon
+    ("verb|verb|connective/politeness", a clause of a pour being "verb+verb") and
+    ``held`` = :func:`held_out_names`."""
+    held_verbs, held_links = held
     parts = re.split(r"[|+]", row.get("family", "").split("/")[0])
     verb = any(p in held_verbs for p in parts)
     link = any(p in held_links for p in parts)
     return HOLDOUT_GROUPS[0 if verb and link else 1 if verb else 2 if link else 3]
 
 
-def held_out_names() -> tuple[set, set]:
+@functools.lru_cache(maxsize=1)
+def held_out_names() -> tuple[frozenset, frozenset]:
     """(verb family names, connective names) that lexicon.yaml keeps out of training."""
     from instruct2act.parser.data.generate import _LEX
 
@@ -137,15 +140,15 @@ def held_out_names() -> tuple[set, set]:
                     verbs.add(fam[0])
         elif key.startswith("CONNECT"):
             links.update(c[0] for c in value if c[1])
-    return verbs, links
+    return frozenset(verbs), frozenset(links)
 
 
 def group_metrics(rows: list[dict], preds: list[list[str]]) -> dict:
     """Exact-plan accuracy and row count per hold-out group."""
-    lex = held_out_names()
+    groups = [holdout_group(r, held_out_names()) for r in rows]
     out = {}
     for g in HOLDOUT_GROUPS:
-        idx = [i for i, r in enumerate(rows) if holdout_group(r, lex) == g]
+        idx = [i for i, h in enumerate(groups) if h == g]
         out[g] = {"rows": len(idx), "exact_plan_accuracy":
                   (sum(rows[i]["plan"] == preds[i] for i in idx) / len(idx)) if idx else None}
     return out

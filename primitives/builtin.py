@@ -145,7 +145,7 @@ class _Leaf(Primitive):
             err = getattr(tracker, "error", None)
             if err is not None:
                 # far off the reference for long: a joint limit or an obstacle holds the arm back
-                off_since = (off_since or io.t) if err > LOST_TRACK else None
+                off_since = (io.t if off_since is None else off_since) if err > LOST_TRACK else None
                 if off_since is not None and io.t - off_since > LOST_TRACK_S:
                     io.hold()
                     if give_up_s is not None:      # a small move that may meet an obstacle: it ends here

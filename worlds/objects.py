@@ -329,12 +329,11 @@ def build_object(client: int, name: str, x: float, y: float, yaw: float) -> int:
     for link in range(-1, extra):
         p.changeVisualShape(body, link, rgbaColor=list(m.colour), physicsClientId=client)
         # resting bodies may sleep (a touch wakes them): a still table costs almost nothing to simulate
+        soft = {} if m.compliance is None else {"contactStiffness": m.compliance[0],
+                                                 "contactDamping": m.compliance[1]}
         p.changeDynamics(body, link, lateralFriction=m.friction, spinningFriction=0.001, rollingFriction=m.rolling,
                          restitution=0.0, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
-                         physicsClientId=client)
-        if m.compliance is not None:
-            p.changeDynamics(body, link, contactStiffness=m.compliance[0], contactDamping=m.compliance[1],
-                             physicsClientId=client)
+                         physicsClientId=client, **soft)
     return body
 
 
