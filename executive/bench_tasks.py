@@ -42,7 +42,7 @@ KEYWORDS = (
     ("perception", ("not found", "not in view", "lost sight", "cannot see", "no detection", "located")),
     ("system", ("did not finish within", "error", "exception", "timed out after")),
     ("motion", ("unreachable", "no joint configuration", "missed", "slip", "fell", "drop", "collision",
-                "stall", "between the pads", "did not take", "not in the gripper", "stopped short")),
+                "stall", "between the pads", "did not take", "not in the gripper", "short of its goal", "in the way")),
 )
 
 

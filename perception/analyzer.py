@@ -141,6 +141,19 @@ class EnvironmentAnalyzer:
             self._mask_for = (frame, self.self_filter.mask(frame))
         return self._mask_for[1]
 
+    def obstacle_points(self, frame=None) -> np.ndarray:
+        """What stands on the table in the current (or given) frame: its pixels above the table
+        that are not the robot's, back-projected to the base frame, (N, 3). A grasp checks its
+        fingers' way down against them: the neighbours of an object need not be detected."""
+        frame = self.capture() if frame is None else frame
+        depth = self.filtered_depth(frame)
+        pts = g.depth_to_points(depth, frame.intrinsics.K, frame.T_base_cam)
+        keep = np.nan_to_num(pts[..., 2], nan=-1.0) > TABLE_CLEARANCE
+        robot = self.robot_mask(frame)
+        if robot is not None:
+            keep &= ~robot
+        return pts[keep]
+
     # -- one frame ---------------------------------------------------------
     def choose(self, o: str, detections: Sequence[Detection], frame, hint: np.ndarray | None = None
                ) -> Located | None:

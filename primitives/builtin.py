@@ -40,8 +40,10 @@ LIFT = 0.12                # m
 # the start of the flow, passes over the rim, whose position is known to a centimetre
 POUR_ABOVE_RIM = 0.04
 LOST_TRACK, LOST_TRACK_S = 0.05, 2.0   # m off the reference, s: the motion is stuck
+BLOCKED_S = 3.0            # s a motion whose reference is over may stay short of its goal, not closing in
 HAND_HALF_WIDTH = 0.07      # m: half the open hand's width across its way in, fingers and a margin
 SIDE_APPROACH_ABOVE = 0.05  # m: a side grasp's approach comes down behind the object from this far above its top
+OWN_MARGIN = 0.008         # m beyond an object's footprint where the depth points are still its own
 HAND_OVER_S = 1.0          # s the object is presented still before release lets the person take it
 
 
@@ -164,6 +166,11 @@ class _Leaf(Primitive):
                 elif give_up_s is not None and io.t - since > give_up_s:
                     io.hold()
                     return
+                elif give_up_s is None and io.t - since > BLOCKED_S:
+                    # short of the goal and no longer closing in: something holds the arm back,
+                    # and waiting out the leaf's timeout would not move it
+                    io.hold()
+                    raise LeafFailed(f"the arm stopped {100 * err:.1f} cm short of its goal (something is in the way)")
             io.command_velocities(cmd)
             yield
 
@@ -384,7 +391,14 @@ class Reach(_Leaf):
             raise LeafFailed(f"the {o} is out of reach at {dist:.2f} m")
         others = [(x.position[:2], FOOTPRINT[n]) for n in CATALOGUE if n != o
                   for x in [self.located(n)] if x is not None and getattr(x, "found", True)]
-        return next((k for k in ok if self._clear(cands[k], others)), ok[0])
+        # a top grasp's fingers come down beside the object: what the camera sees there (a
+        # neighbour need not have been located) must leave them room
+        seen = self.io.analyzer.obstacle_points()
+        own = FOOTPRINT[o] + OWN_MARGIN
+
+        def clear(k):
+            return self._clear(cands[k], others) and G.fingers_clear(cands[k], seen, loc.position, own)
+        return next((k for k in ok if clear(k)), ok[0])
 
     @staticmethod
     def _clear(Tg: np.ndarray, others) -> bool:

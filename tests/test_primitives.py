@@ -105,6 +105,66 @@ def test_a_side_grasp_comes_in_from_a_side_clear_of_a_located_neighbour():
         assert not touched, f"the hand touched the glass (links {sorted(set(touched))})"
 
 
+def test_a_top_grasp_turns_its_fingers_clear_of_an_unlocated_neighbour():
+    # the bench's pick_up trial 8: the bowl stands 6 mm from the apple across the robot's line of
+    # sight, where the tangent grasp's finger comes down; only the apple is located
+    apple = np.array([0.512, -0.022])
+    radial = apple / np.linalg.norm(apple)
+    bowl = apple + 0.117 * np.array([-radial[1], radial[0]])
+    objects = {"apple": {"x": float(apple[0]), "y": float(apple[1])}, "bowl": {"x": float(bowl[0]), "y": float(bowl[1])},
+               "tray": None, "plate": None, "glass": None}
+    import pybullet as p
+
+    with World("tabletop", seed=0, overrides={"objects": objects}) as w:
+        touched, step = [], w.step
+
+        def step_and_look(n=1):
+            step(n)
+            touched.extend(c[4] for c in p.getContactPoints(bodyA=w.robot.body, bodyB=w.objects["bowl"],
+                                                             physicsClientId=w.client))
+        w.step = step_and_look
+        out, _ = _run(w, [B.Locate("apple"), B.Reach("apple"), B.Grasp("apple"), B.Lift("apple")])
+        assert out.status == Status.SUCCESS, out.failed
+        assert w.held("apple")
+        assert not touched, f"the hand touched the bowl (links {sorted(set(touched))})"
+
+
+def test_fingers_clear_sees_what_stands_under_a_finger_and_not_the_object_itself():
+    from instruct2act.worlds import grasping as G
+
+    T = G.grasp_candidates("apple", G.object_pose(np.array([0.5, 0.0, 0.036]), 0.0, "apple"), np.eye(3))
+    assert len(T) == 4                                  # a round thing: four diameters, the tangent first
+    assert abs(T[0][1, 0]) > 0.99                        # the tangent closes across the line of sight (y)
+    apple = np.random.default_rng(0).normal([0.5, 0.0, 0.04], 0.01, (200, 3))
+    finger_y = np.array([[0.5, 0.05, 0.05]])            # a neighbour's rim where the tangent's finger goes
+    assert G.fingers_clear(T[0], apple, own_xy=(0.5, 0.0), own_radius=0.044)
+    assert not G.fingers_clear(T[0], finger_y, own_xy=(0.5, 0.0), own_radius=0.044)
+    assert G.fingers_clear(T[1], finger_y, own_xy=(0.5, 0.0), own_radius=0.044)   # turned a quarter
+    assert G.fingers_clear(T[0], finger_y - [0, 0, 0.04], own_xy=(0.5, 0.0), own_radius=0.044)  # below the tips
+
+
+class _PressIntoTable(B._Leaf):
+    NAME = "press"
+    HELP = "push the open fingers 1.5 cm into the table (a motion something holds back)"
+
+    def run(self):
+        from instruct2act.worlds import grasping as G
+
+        T = self.io.tool_pose().copy()
+        T[2, 3] = G.PAD_OFFSET + G.PAD_HALF - 0.015
+        yield from self.line_to(T, speed=0.15)
+
+
+def test_a_blocked_motion_fails_with_its_reason_not_the_leaf_timeout():
+    empty = {n: None for n in ("tray", "box", "bowl", "bottle", "glass", "mug", "can", "apple", "plate", "sponge",
+                               "spoon", "marker")}
+    with World("tabletop", seed=0, overrides={"objects": empty}) as w:
+        out, _ = _run(w, [_PressIntoTable()], timeout_s=60.0)
+        assert out.status == Status.FAILURE
+        assert out.failed.startswith("press(): the arm stopped ") and "short of its goal" in out.failed, out.failed
+        assert out.sim_s < B._Leaf.TIMEOUT / 2, out.sim_s
+
+
 def test_a_grasp_where_nothing_stands_fails_with_its_reason():
     with World("tabletop", seed=0) as w:
         reach, grasp = B.Reach("can"), B.Grasp("can")

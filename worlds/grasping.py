@@ -25,6 +25,13 @@ PAD_HALF = 0.01875         # half the pad length along the tool axis
 TABLE_CLEARANCE = 0.004    # keep the pad tips this far above the table
 SAFE_Z = 0.26              # tool height at which an empty gripper clears everything on the table
 PREGRASP_BACK = 0.10       # m: the pre-grasp pose stands this far back along the approach
+# a finger of the open 2F-85 seen from above: pad and strut reach this far out from the pad's
+# inner face, and the pad is this wide (gen3.yaml), each with a margin for the estimate's error
+FINGER_OUT = 0.0145 + 0.008
+FINGER_HALF_WIDTH = 0.011 + 0.008
+OPEN_WIDTH = 0.085         # m between the open pads
+# a round object can be taken across any diameter: after the tangent, these turns of it
+ROUND_TURNS = (math.pi / 2, math.pi / 4, -math.pi / 4)
 
 
 def rotz(a: float) -> np.ndarray:
@@ -109,13 +116,40 @@ def grasp_candidates(name: str, T_obj: np.ndarray, R_now: np.ndarray) -> list[np
             out.append(homogeneous(Rt, axis - Rt[:, 2] * PAD_OFFSET))
         return out
     closing = {"tangent": tangent, "object_x": R[:2, 0], "object_y": R[:2, 1]}[g.closing]
+    closings = [closing]
+    if g.closing == "tangent":
+        # any diameter of a round thing will do: the others are there for when a neighbour
+        # stands where the tangent's fingers would come down
+        closings += [np.array([math.cos(a) * tangent[0] - math.sin(a) * tangent[1],
+                               math.sin(a) * tangent[0] + math.cos(a) * tangent[1]]) for a in ROUND_TURNS]
     if g.point is not None:
         p = T_obj @ np.array([*g.point, 1.0])
         xy, h = p[:2], max(p[2], floor)
     else:
         xy = pos[:2]
         h = g.height if g.absolute else max(g.height if g.height is not None else 0.6 * m.height, floor)
-    return [homogeneous(yaw_nearest(top_down(closing), R_now), [xy[0], xy[1], h + PAD_OFFSET])]
+    return [homogeneous(yaw_nearest(top_down(cl), R_now), [xy[0], xy[1], h + PAD_OFFSET]) for cl in closings]
+
+
+def fingers_clear(T_grasp: np.ndarray, points: np.ndarray, own_xy=None, own_radius: float = 0.0,
+                  opening: float = OPEN_WIDTH) -> bool:
+    """A top grasp's open fingers come down to ``T_grasp`` without meeting any of ``points``
+    ((N, 3), base frame: what the camera sees standing on the table). Points within
+    ``own_radius`` of ``own_xy`` are the object itself, which the pads close on. A side grasp
+    is not checked here (its way in is)."""
+    if T_grasp[2, 2] > -0.5 or len(points) == 0:
+        return True
+    pts = np.asarray(points, float)
+    if own_xy is not None:
+        pts = pts[np.linalg.norm(pts[:, :2] - np.asarray(own_xy)[:2], axis=1) > own_radius]
+    bottom = T_grasp[2, 3] - PAD_OFFSET - PAD_HALF      # the pad tips at the grasp
+    pts = pts[pts[:, 2] > bottom]
+    if len(pts) == 0:
+        return True
+    local = (pts[:, :2] - T_grasp[:2, 3]) @ T_grasp[:2, :2]   # along the closing axis, across it
+    x, y = np.abs(local[:, 0]), np.abs(local[:, 1])
+    inside = (x > opening / 2 - 0.004) & (x < opening / 2 + FINGER_OUT) & (y < FINGER_HALF_WIDTH)
+    return not bool(inside.any())
 
 
 def pregrasp(T_grasp: np.ndarray, back: float = PREGRASP_BACK) -> np.ndarray:
