@@ -1,7 +1,8 @@
 """`instruct2act run MISSION.yaml` and `instruct2act tree MISSION.yaml`.
 
 One runner owns the clock: each pass it ticks the tree once and steps the physics by one
-control period (``World.dt``); no leaf blocks or steps the world. After the tree ends, the
+control period (``World.control_dt``, 60 Hz, four 240 Hz physics steps); no leaf blocks or
+steps the world. After the tree ends, the
 mission's ``expect`` (default: the checks that follow from the plan's templates) is judged
 by the *world's* checks: success only when every one holds. Every run writes
 ``summary.json`` and ``episode.jsonl`` into ``--log DIR``, also when it fails, halts or is
@@ -87,7 +88,7 @@ class Recorder:
 
         path.parent.mkdir(parents=True, exist_ok=True)
         self.cam = ThirdPersonCamera(world.client, *size)
-        self.every = max(1, int(round(1.0 / (self.FPS * world.dt))))
+        self.every = max(1, int(round(1.0 / (self.FPS * world.control_dt))))   # ticks per video frame
         self.out = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), self.FPS, size)
         if not self.out.isOpened():
             from .mission import MissionError
@@ -178,7 +179,7 @@ def run_mission(mission, given: dict[str, str], registry, log: Path, *, seed: in
             elif lines is not None:
                 lines.events(events, sim)
             if t.root.status == Status.RUNNING:
-                world.step(1)
+                world.step(world.control_steps)
                 clock["k"] = k + 1
 
         tree.add_post_tick_handler(after_tick)
@@ -227,7 +228,7 @@ def run_main(argv: list[str], prog: str) -> int:
     ap = argparse.ArgumentParser(prog=prog, description=(
         "Run a mission: parse its instruction (if it has one), compile the plan or tree into a "
         "py_trees tree of the registered primitives, tick it against the PyBullet world (one tick, "
-        "one physics step), then judge the mission's checks with the world's own. Exit 0 success, "
+        "one 60 Hz control period of four physics steps), then judge the mission's checks with the world's own. Exit 0 success, "
         "1 failed or halted (reason printed), 2 bad input, 130 interrupted."))
     ap.add_argument("mission", help="the mission file (YAML; see missions/)")
     ap.add_argument("--seed", type=int, default=None, help="world seed (default: the mission's)")

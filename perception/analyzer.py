@@ -265,7 +265,7 @@ class EnvironmentAnalyzer:
     # -- scan ----------------------------------------------------------------
     def scan_steps(self, o: str, robot, poses: Sequence[np.ndarray], dt: float,
                    hint: np.ndarray | None = None, settle_s: float = 0.25) -> Iterator[Located | NotFound | None]:
-        """Non-blocking scan: a generator the caller advances once per physics step.
+        """Non-blocking scan: a generator the caller advances once per control period (``dt``).
 
         Looks in the current view first, then moves through ``poses`` with
         ruckig joint trajectories (position commands along the trajectory) and

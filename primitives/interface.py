@@ -28,7 +28,7 @@ class RobotIO:
         self._robot = world.robot
         self._clock = world                          # read for ``t`` only
         self.kin = world.robot.kin
-        self.dt = float(world.dt)
+        self.dt = float(world.control_dt)      # one control period (a tick)
         self.analyzer = analyzer if analyzer is not None else EnvironmentAnalyzer.for_world(world, backend,
                                                                                               inference=inference)
         self.hand_over_point = np.array(world.hand_over_zone[0], float)

@@ -1,4 +1,4 @@
-"""A plain loop that ticks a tree of primitives against a world: one tick, one physics step.
+"""A plain loop that ticks a tree of primitives against a world: one tick, one control period (``World.control_steps`` physics steps).
 
 The executive's runner will replace it for missions; until then it runs plans for the
 tests and ``instruct2act bench leaves``. Success is the world's checks, never the tree's.
@@ -30,7 +30,7 @@ def plan_tree(steps: list[str], registry=None) -> py_trees.composites.Sequence:
 
 
 def tick(root: py_trees.behaviour.Behaviour, world, io, timeout_s: float = 180.0) -> Outcome:
-    """Set ``root`` up with ``io`` and tick it once per physics step until it stops."""
+    """Set ``root`` up with ``io`` and tick it once per control period until it stops."""
     for node in root.iterate():
         node.setup(io=io) if hasattr(node, "io") else node.setup()
     t0, w0 = world.t, time.perf_counter()
@@ -49,7 +49,7 @@ def tick(root: py_trees.behaviour.Behaviour, world, io, timeout_s: float = 180.0
             root.stop(Status.INVALID)
             return Outcome(Status.FAILURE, f"the plan did not finish within {timeout_s:.0f} s", world.t - t0,
                            time.perf_counter() - w0, changes)
-        world.step(1)
+        world.step(world.control_steps)
     failed = next((n.feedback_message for n in root.iterate()
                    if n is not root and n.status == Status.FAILURE and n.feedback_message), None)
     return Outcome(root.status, failed, world.t - t0, time.perf_counter() - w0, changes)

@@ -70,6 +70,27 @@ def test_poured_counts_the_particles_inside(world):
     assert w.poured("bottle", "mug") == 0.0
 
 
+def test_still_water_freezes_and_follows_its_bottle_once_the_bottle_moves():
+    from instruct2act.worlds.objects import CATALOGUE
+
+    with World("tabletop", seed=0) as w:
+        w.step(240)
+        assert w.water_frozen                         # it came to rest in the untouched bottle
+        rest = w.particle_positions().copy()
+        w.step(240)
+        assert np.array_equal(w.particle_positions(), rest)
+        # the bottle is lifted 3 mm and let go: the water thaws, falls with it and stays in it
+        pos, quat = w.pose("bottle")
+        _put(w, "bottle", pos + [0.0, 0.0, 0.003], quat)
+        w.step(8)
+        assert not w.water_frozen
+        w.step(480)
+        assert not np.array_equal(w.particle_positions(), rest)
+        xy = w.particle_positions()[:, :2] - w.pose("bottle")[0][:2]
+        assert np.all(np.linalg.norm(xy, axis=1) < CATALOGUE["bottle"].extra["radius"])
+        assert w.upright("bottle")
+
+
 def test_wiped_is_the_fraction_under_the_sponge(world):
     w = world
     cx, cy = w.layout.dirt_centre

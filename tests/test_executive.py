@@ -208,7 +208,10 @@ def test_a_plan_mission_succeeds_and_logs_every_tick(tmp_path):
     assert code == 0 and s["success"] and s["halted"] is None
     assert s["checks"] == {"on(can, tray)": True, "upright(can)": True}
     lines = (log / "episode.jsonl").read_text().splitlines()
-    assert abs(len(lines) - (s["sim_s"] * 240 + 1)) <= 1.5        # one line a tick; sim_s is rounded to 10 ms
+    from instruct2act.worlds.world import World
+
+    # one line a tick (a 60 Hz control period); sim_s is rounded to 10 ms
+    assert abs(len(lines) - (s["sim_s"] / World.control_dt + 1)) <= 1.5
     assert any("grasp(can): SUCCESS" in e for line in lines for e in json.loads(line)["events"])
 
 

@@ -27,6 +27,11 @@ from .scene import OBJECT_NAMES, SceneSpec, load_scene
 # 15 sweeps left a firmly held spoon or bottle turning about the line between the pads under
 # torques far below their friction limit (the solver had not converged); 30 hold them
 SOLVER_ITERATIONS = 30
+# physics steps per control period: the tree is ticked and the arm commanded at 60 Hz (a
+# velocity command is held over the period, as a real arm's high-level interface holds it),
+# while contact and friction are integrated at 240 Hz; ticking at 240 Hz cost more wall time
+# than the physics itself
+CONTROL_STEPS = 4
 UPRIGHT_TOL = math.radians(15.0)     # tilt of an object's +z from vertical that still counts as upright
 WIPE_HEIGHT = 0.006                  # the sponge's bottom within this of the table top counts as touching it
 BOOKKEEPING_EVERY = 4                # the dirt, stirring and person bookkeeping runs at 60 Hz
@@ -34,6 +39,9 @@ TAKE_AFTER = 2                       # bookkeeping ticks (33 ms) an object must 
 HAND_GRIP_FORCE = 60.0               # N the person's hold can exert
 PRESENT_S = 0.5                      # s an object must be held out still in the hand zone before the person takes it
 PRESENT_SPEED = 0.005                # m/s: slower than this counts as still
+WATER_STILL_S = 0.5                  # s the water and what holds it must be still before it is frozen
+WATER_STILL_SPEED = 0.003            # m/s: a particle slower than this counts as still
+WATER_THAW_MOVE, WATER_THAW_TURN = 0.0003, 0.005   # m, rad: what holds frozen water moved this far: it thaws
 CHECKS = ("on", "upright", "held", "poured", "wiped", "stirred", "given")
 _ARITY = {"on": 2, "upright": 1, "held": 1, "poured": 2, "wiped": 1, "stirred": 1, "given": 1}
 _EXPR = re.compile(r"^\s*([a-z_]+)\s*\(\s*([^()]*?)\s*\)\s*(?:(>=|<=|>|<|==)\s*([-+0-9.eE]+)\s*)?$")
@@ -50,7 +58,9 @@ def _rot(quat) -> np.ndarray:
 class World:
     """A headless (or GUI) PyBullet world built from a scene file and a seed."""
 
-    dt = 1.0 / 240.0
+    dt = 1.0 / 240.0                    # physics step
+    control_steps = CONTROL_STEPS
+    control_dt = CONTROL_STEPS * dt     # control period: one tick of the tree, one command
 
     def __init__(self, scene: str | SceneSpec = "tabletop", seed: int = 0, gui: bool = False,
                  overrides: dict | None = None, camera: tuple[int, int] | None = (320, 240),
@@ -104,6 +114,13 @@ class World:
         self._turns = {n: 0.0 for n in self._containers}
         self._last_angle: dict[tuple[str, str], float] = {}
         self._last_raw: dict[str, tuple] = {}
+        # still water is frozen (asleep, unable to wake) until what holds it moves or is touched:
+        # Bullet merges the islands of bodies whose bounding boxes overlap, so the passing arm
+        # kept the particles of an untouched bottle awake, which cost more than the rest of the
+        # physics together
+        self._water_frozen = False
+        self._water_still = 0.0
+        self._water_holders: dict[int, tuple] = {}     # body -> its pose when the water froze
         # the wrist depth is a sensor's: noise growing with distance, holes at edges (camera.DepthNoise)
         noise = DepthNoise(seed=self.seed) if depth_noise else None
         self.camera = WristCamera(c, self.robot, Intrinsics.gen3(*camera), noise=noise) if camera is not None else None
@@ -193,6 +210,57 @@ class World:
         if moved.intersection(self._tools) or self._last_angle:
             self._stir()
         self._person(now)
+        if self.particles:
+            self._water()
+
+    @property
+    def water_frozen(self) -> bool:
+        """The water has come to rest and is frozen until what holds it moves (see ``_water``)."""
+        return self._water_frozen
+
+    def _water(self) -> None:
+        """Freeze still water, thaw it when what holds it moves or the robot touches it.
+
+        Frozen particles sleep, cannot be woken and collide with nothing, so no island holds
+        them; they stay exactly where they came to rest. Bullet merges the islands of bodies
+        whose bounding boxes overlap, so without this the arm passing near an untouched bottle
+        kept its thirty particles awake, at more cost than the rest of the physics together."""
+        p, c = self._p, self.client
+        bodies = set(self.particles)
+        touched = {cp[2] for cp in p.getContactPoints(bodyA=self.robot.body, physicsClientId=c)}
+        if self._water_frozen:
+            holders = self._water_holders
+            # a woken island jiggles its bodies by micrometres: only a real move thaws the water
+            shifted = any(self._shifted(b, pq) for b, pq in holders.items())
+            if shifted or touched & set(holders):
+                for b in self.particles:
+                    p.setCollisionFilterGroupMask(b, -1, 1, -1, physicsClientId=c)
+                    p.changeDynamics(b, -1, activationState=p.ACTIVATION_STATE_ENABLE_WAKEUP, physicsClientId=c)
+                    p.changeDynamics(b, -1, activationState=p.ACTIVATION_STATE_WAKE_UP, physicsClientId=c)
+                self._water_frozen, self._water_still = False, 0.0
+            return
+        busy = bool(touched & bodies) or any(
+            np.dot(v, v) > WATER_STILL_SPEED ** 2
+            for v in (np.asarray(p.getBaseVelocity(b, physicsClientId=c)[0]) for b in self.particles))
+        self._water_still = 0.0 if busy else self._water_still + BOOKKEEPING_EVERY * self.dt
+        if self._water_still < WATER_STILL_S:
+            return
+        holders = {cp[2] for b in self.particles for cp in p.getContactPoints(bodyA=b, physicsClientId=c)}
+        holders -= bodies | {self.table, self.floor}
+        if self.robot.body in holders or touched & holders:
+            self._water_still = 0.0
+            return
+        for b in self.particles:
+            p.changeDynamics(b, -1, activationState=p.ACTIVATION_STATE_SLEEP, physicsClientId=c)
+            p.changeDynamics(b, -1, activationState=p.ACTIVATION_STATE_DISABLE_WAKEUP, physicsClientId=c)
+            p.setCollisionFilterGroupMask(b, -1, 0, 0, physicsClientId=c)
+        self._water_frozen = True
+        self._water_holders = {b: p.getBasePositionAndOrientation(b, physicsClientId=c) for b in holders}
+
+    def _shifted(self, body: int, pq) -> bool:
+        pos, quat = self._p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+        dq = abs(float(np.dot(quat, pq[1])))
+        return float(np.linalg.norm(np.subtract(pos, pq[0]))) > WATER_THAW_MOVE or dq < math.cos(WATER_THAW_TURN / 2)
 
     def _wipe(self) -> None:
         if not self._dirt_left.any():

@@ -107,7 +107,7 @@ def test_path_geometry():
 
 @pytest.mark.parametrize("obj", ["can", "apple"])
 def test_push_in_physics(obj):
-    """locate(o), locate(tray), push(o, tray) ticked once per physics step, seeing through the
+    """locate(o), locate(tray), push(o, tray) ticked once per control period, seeing through the
     shipped YOLO detector on the wrist camera."""
     from instruct2act.primitives.interface import RobotIO
     from instruct2act.worlds.world import World
@@ -121,11 +121,11 @@ def test_push_in_physics(obj):
         for leaf in seq.children:
             leaf.setup(io=io)
         start, tray = w.pose(obj)[0].copy(), w.pose("tray")[0].copy()
-        for _ in range(240 * 60):
+        for _ in range(int(60 / w.control_dt)):
             seq.tick_once()
             if seq.status != Status.RUNNING:
                 break
-            w.step()
+            w.step(w.control_steps)
         end = w.pose(obj)[0]
         assert [c.status for c in seq.children] == [Status.SUCCESS] * 3, [c.feedback_message for c in seq.children]
         assert seq.children[-1].feedback_message == f"push({obj}, tray): pushed"
