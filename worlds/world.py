@@ -21,12 +21,14 @@ import re
 import numpy as np
 
 from .errors import WorldError
-from .objects import CATALOGUE, build_dirt, build_hand, build_object, build_particles, build_table
+from .objects import CATALOGUE, build_dirt, build_hand, build_object, build_particles, build_table, particle
 from .scene import OBJECT_NAMES, SceneSpec, load_scene
 
 # 15 sweeps left a firmly held spoon or bottle turning about the line between the pads under
-# torques far below their friction limit (the solver had not converged); 30 hold them
-SOLVER_ITERATIONS = 30
+# torques far below their friction limit (the solver had not converged); 30 held them with the
+# arm commanded every physics step, but at 60 Hz control three pours in twenty still turned
+# the bottle in the grip; 50 hold them (the bench's pick_pour 1, 5 and 11)
+SOLVER_ITERATIONS = 50
 # physics steps per control period: the tree is ticked and the arm commanded at 60 Hz (a
 # velocity command is held over the period, as a real arm's high-level interface holds it),
 # while contact and friction are integrated at 240 Hz; ticking at 240 Hz cost more wall time
@@ -221,24 +223,22 @@ class World:
     def _water(self) -> None:
         """Freeze still water, thaw it when what holds it moves or the robot touches it.
 
-        Frozen particles sleep, cannot be woken and collide with nothing, so no island holds
-        them; they stay exactly where they came to rest. Bullet merges the islands of bodies
-        whose bounding boxes overlap, so without this the arm passing near an untouched bottle
-        kept its thirty particles awake, at more cost than the rest of the physics together."""
+        Frozen, each particle is replaced by its look alone (no mass, no collision) where it came
+        to rest; thawed, by a particle again, at rest. Bullet merges the islands of bodies whose
+        bounding boxes overlap, so without this the arm passing near an untouched bottle kept its
+        thirty particles awake, at more cost than the rest of the physics together. (Making the
+        particles sleep and collide with nothing instead left them stuck to the bottle once
+        thawed: a pour then poured nothing.)"""
         p, c = self._p, self.client
-        bodies = set(self.particles)
         touched = {cp[2] for cp in p.getContactPoints(bodyA=self.robot.body, physicsClientId=c)}
         if self._water_frozen:
             holders = self._water_holders
             # a woken island jiggles its bodies by micrometres: only a real move thaws the water
-            shifted = any(self._shifted(b, pq) for b, pq in holders.items())
-            if shifted or touched & set(holders):
-                for b in self.particles:
-                    p.setCollisionFilterGroupMask(b, -1, 1, -1, physicsClientId=c)
-                    p.changeDynamics(b, -1, activationState=p.ACTIVATION_STATE_ENABLE_WAKEUP, physicsClientId=c)
-                    p.changeDynamics(b, -1, activationState=p.ACTIVATION_STATE_WAKE_UP, physicsClientId=c)
+            if touched & set(holders) or any(self._shifted(b, pq) for b, pq in holders.items()):
+                self._swap_particles(frozen=False)
                 self._water_frozen, self._water_still = False, 0.0
             return
+        bodies = set(self.particles)
         busy = bool(touched & bodies) or any(
             np.dot(v, v) > WATER_STILL_SPEED ** 2
             for v in (np.asarray(p.getBaseVelocity(b, physicsClientId=c)[0]) for b in self.particles))
@@ -250,12 +250,15 @@ class World:
         if self.robot.body in holders or touched & holders:
             self._water_still = 0.0
             return
-        for b in self.particles:
-            p.changeDynamics(b, -1, activationState=p.ACTIVATION_STATE_SLEEP, physicsClientId=c)
-            p.changeDynamics(b, -1, activationState=p.ACTIVATION_STATE_DISABLE_WAKEUP, physicsClientId=c)
-            p.setCollisionFilterGroupMask(b, -1, 0, 0, physicsClientId=c)
+        self._swap_particles(frozen=True)
         self._water_frozen = True
         self._water_holders = {b: p.getBasePositionAndOrientation(b, physicsClientId=c) for b in holders}
+
+    def _swap_particles(self, frozen: bool) -> None:
+        pos = self.particle_positions()
+        for b in self.particles:
+            self._p.removeBody(b, physicsClientId=self.client)
+        self.particles = [particle(self.client, q, frozen=frozen) for q in pos]
 
     def _shifted(self, body: int, pq) -> bool:
         pos, quat = self._p.getBasePositionAndOrientation(body, physicsClientId=self.client)
