@@ -81,6 +81,20 @@ def test_pick_and_place_ends_on_the_tray_upright():
         assert w.on("can", "tray") and w.upright("can") and not w.held("can"), (w.pose("can"), w.pose("tray"))
 
 
+def _record_touches(w, name: str) -> list[int]:
+    """The robot links that touch ``name``, appended after every physics step of ``w``."""
+    import pybullet as p
+
+    touched, step = [], w.step
+
+    def step_and_look(n=1):
+        step(n)
+        touched.extend(c[4] for c in p.getContactPoints(bodyA=w.robot.body, bodyB=w.objects[name],
+                                                         physicsClientId=w.client))
+    w.step = step_and_look
+    return touched
+
+
 def test_a_side_grasp_comes_in_from_a_side_clear_of_a_located_neighbour():
     # the glass stands where the bottle's first choice of side grasp would bring the open hand
     bottle = np.array([0.42, -0.17])
@@ -88,16 +102,8 @@ def test_a_side_grasp_comes_in_from_a_side_clear_of_a_located_neighbour():
     glass = bottle - 0.10 * np.array([-radial[1], radial[0]])
     objects = {"bottle": {"x": float(bottle[0]), "y": float(bottle[1]), "yaw": 0.0},
                "glass": {"x": float(glass[0]), "y": float(glass[1])}, "tray": None, "apple": None, "plate": None}
-    import pybullet as p
-
     with World("tabletop", seed=0, overrides={"objects": objects}) as w:
-        touched, step = [], w.step
-
-        def step_and_look(n=1):
-            step(n)
-            touched.extend(c[4] for c in p.getContactPoints(bodyA=w.robot.body, bodyB=w.objects["glass"],
-                                                             physicsClientId=w.client))
-        w.step = step_and_look
+        touched = _record_touches(w, "glass")
         out, _ = _run(w, [B.Locate("glass"), B.Locate("bottle"), B.Reach("bottle"), B.Grasp("bottle"),
                           B.Lift("bottle")])
         assert out.status == Status.SUCCESS, out.failed
@@ -113,16 +119,8 @@ def test_a_top_grasp_turns_its_fingers_clear_of_an_unlocated_neighbour():
     bowl = apple + 0.117 * np.array([-radial[1], radial[0]])
     objects = {"apple": {"x": float(apple[0]), "y": float(apple[1])}, "bowl": {"x": float(bowl[0]), "y": float(bowl[1])},
                "tray": None, "plate": None, "glass": None}
-    import pybullet as p
-
     with World("tabletop", seed=0, overrides={"objects": objects}) as w:
-        touched, step = [], w.step
-
-        def step_and_look(n=1):
-            step(n)
-            touched.extend(c[4] for c in p.getContactPoints(bodyA=w.robot.body, bodyB=w.objects["bowl"],
-                                                             physicsClientId=w.client))
-        w.step = step_and_look
+        touched = _record_touches(w, "bowl")
         out, _ = _run(w, [B.Locate("apple"), B.Reach("apple"), B.Grasp("apple"), B.Lift("apple")])
         assert out.status == Status.SUCCESS, out.failed
         assert w.held("apple")

@@ -354,19 +354,28 @@ def build_particles(client: int, bottle_xy: tuple[float, float], yaw: float, n: 
         layer += 1
     c, s = math.cos(yaw), math.sin(yaw)
     pos = [[bottle_xy[0] + c * px - s * py, bottle_xy[1] + s * px + c * py, pz] for px, py, pz in slots[:n]]
-    return [particle(client, q) for q in pos]
+    shapes = particle_shapes(client)
+    return [particle(client, q, shapes) for q in pos]
 
 
-def particle(client: int, position, frozen: bool = False) -> int:
-    """One water particle at ``position``; ``frozen``: its look alone (no mass, no collision),
-    standing in for a particle of water at rest (see ``World._water``)."""
+def particle_shapes(client: int) -> tuple[int, int]:
+    """The (collision, visual) sphere every water particle of ``client`` shares."""
     import pybullet as p
 
     r = PARTICLE_RADIUS
-    vis = p.createVisualShape(p.GEOM_SPHERE, radius=r, rgbaColor=[0.3, 0.7, 1.0, 1], physicsClientId=client)
+    return (p.createCollisionShape(p.GEOM_SPHERE, radius=r, physicsClientId=client),
+            p.createVisualShape(p.GEOM_SPHERE, radius=r, rgbaColor=[0.3, 0.7, 1.0, 1], physicsClientId=client))
+
+
+def particle(client: int, position, shapes: tuple[int, int], frozen: bool = False) -> int:
+    """One water particle at ``position`` (``shapes`` from :func:`particle_shapes`); ``frozen``:
+    its look alone (no mass, no collision), standing in for water at rest (``World._water``)."""
+    import pybullet as p
+
+    r = PARTICLE_RADIUS
+    col, vis = shapes
     if frozen:
         return p.createMultiBody(0.0, -1, vis, basePosition=list(position), physicsClientId=client)
-    col = p.createCollisionShape(p.GEOM_SPHERE, radius=r, physicsClientId=client)
     b = p.createMultiBody(PARTICLE_MASS, col, vis, basePosition=list(position), physicsClientId=client)
     # a falling particle moves more than a wall's thickness per step: sweep it (CCD) so it cannot tunnel
     p.changeDynamics(b, -1, lateralFriction=PARTICLE_FRICTION, rollingFriction=0.002, spinningFriction=0.001,

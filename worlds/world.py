@@ -21,7 +21,8 @@ import re
 import numpy as np
 
 from .errors import WorldError
-from .objects import CATALOGUE, build_dirt, build_hand, build_object, build_particles, build_table, particle
+from .objects import (CATALOGUE, build_dirt, build_hand, build_object, build_particles, build_table, particle,
+                      particle_shapes)
 from .scene import OBJECT_NAMES, SceneSpec, load_scene
 
 # 15 sweeps left a firmly held spoon or bottle turning about the line between the pads under
@@ -116,10 +117,8 @@ class World:
         self._turns = {n: 0.0 for n in self._containers}
         self._last_angle: dict[tuple[str, str], float] = {}
         self._last_raw: dict[str, tuple] = {}
-        # still water is frozen (asleep, unable to wake) until what holds it moves or is touched:
-        # Bullet merges the islands of bodies whose bounding boxes overlap, so the passing arm
-        # kept the particles of an untouched bottle awake, which cost more than the rest of the
-        # physics together
+        # still water is frozen until what holds it moves or is touched (``_water``)
+        self._particle_shapes = particle_shapes(c)
         self._water_frozen = False
         self._water_still = 0.0
         self._water_holders: dict[int, tuple] = {}     # body -> its pose when the water froze
@@ -226,9 +225,7 @@ class World:
         Frozen, each particle is replaced by its look alone (no mass, no collision) where it came
         to rest; thawed, by a particle again, at rest. Bullet merges the islands of bodies whose
         bounding boxes overlap, so without this the arm passing near an untouched bottle kept its
-        thirty particles awake, at more cost than the rest of the physics together. (Making the
-        particles sleep and collide with nothing instead left them stuck to the bottle once
-        thawed: a pour then poured nothing.)"""
+        thirty particles awake, at more cost than the rest of the physics together."""
         p, c = self._p, self.client
         touched = {cp[2] for cp in p.getContactPoints(bodyA=self.robot.body, physicsClientId=c)}
         if self._water_frozen:
@@ -258,7 +255,7 @@ class World:
         pos = self.particle_positions()
         for b in self.particles:
             self._p.removeBody(b, physicsClientId=self.client)
-        self.particles = [particle(self.client, q, frozen=frozen) for q in pos]
+        self.particles = [particle(self.client, q, self._particle_shapes, frozen=frozen) for q in pos]
 
     def _shifted(self, body: int, pq) -> bool:
         pos, quat = self._p.getBasePositionAndOrientation(body, physicsClientId=self.client)
