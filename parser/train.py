@@ -274,6 +274,9 @@ def main(argv: list[str], prog: str) -> int:
                     help="training only: hide the input embedding of this share of word pieces "
                          "(reads words through their context; default 0, or the arch's setting)")
     add_made_up_options(ap)
+    ap.add_argument("--keep-near-twins", action="store_true",
+                    help="also train on the rows that use a near-twin of a held-out test item (lexicon.yaml's "
+                         "NEAR_TWINS; left out by default): how the models before that rule were trained")
     ap.add_argument("--ft-layers", type=int, default=FT_LAYERS, metavar="K",
                     help=f"i2a_frames_ft: how many of the embedder's last layers train with it (default {FT_LAYERS})")
     ap.add_argument("--ft-lr", type=float, default=FT_LR,
@@ -311,6 +314,8 @@ def main(argv: list[str], prog: str) -> int:
 
     torch.set_num_threads(args.threads)
     rows = {k: load_jsonl(args.data / f"{k}.jsonl")[:args.limit] for k in ("train", "val")}
+    if not args.keep_near_twins:
+        rows["train"] = [r for r in rows["train"] if not r.get("near_twin")]
     embedder = Embedder(args.embedder)
     # i2a_frames_ft reads the hidden state entering the embedder's last layers as well
     top = args.ft_layers if any(NETWORK.get(a, a) == "i2a_frames_ft" for a in args.arch) else 0
@@ -321,7 +326,8 @@ def main(argv: list[str], prog: str) -> int:
         from instruct2act.parser.data.generate import generate_extra
         from instruct2act.parser.embedder import encode_cached
 
-        extra_rows = generate_extra(extra_n, seed=args.seed, **made_up_shares(args))
+        extra_rows = generate_extra(extra_n, seed=args.seed, near_twins=args.keep_near_twins,
+                                    **made_up_shares(args))
         extra_emb = encode_cached(embedder, [r["instruction"] for r in extra_rows], tag="extra", top=top)
     args.out.mkdir(parents=True, exist_ok=True)
     log = read_train_log(args.out)
@@ -357,7 +363,7 @@ def main(argv: list[str], prog: str) -> int:
                 "train_s": round(secs, 1), "best_val_loss": min(hist["val"]), "lr": lr,
                 "batch": args.batch, "precision": precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
                 "bucketed": arch in BUCKET, "threads": args.threads, "arch": arch,
-                "lex_drop": args.lex_drop or 0.0,
+                "lex_drop": args.lex_drop or 0.0, "near_twins": args.keep_near_twins,
                 **{dest: share if n_extra else 0.0 for dest, share in made_up_record(args).items()},
                 **({"ft_layers": args.ft_layers, "ft_lr": args.ft_lr} if NETWORK.get(arch, arch) == "i2a_frames_ft" else {})}
         save_checkpoint(model, args.out / f"{name}.pt", meta)

@@ -109,8 +109,8 @@ def test_made_up_verbs_are_no_real_word_and_keep_the_plans_valid():
         w = gen.pseudo_verb(r)
         assert w not in vocab and w not in gen.IRREGULAR and w not in gen.IRREGULAR_B and w.isalpha()
     # a share of 0 leaves the generated rows (which the shipped weights trained on) as they were
-    # before made-up verbs existed: the fingerprint of these rows then
-    text = "\n".join(x["instruction"] for x in plain)
+    # before made-up verbs existed, under the rule of their time (near-twins kept): the fingerprint
+    text = "\n".join(x["instruction"] for x in gen.generate_extra(300, seed=4, near_twins=True))
     assert hashlib.sha1(text.encode()).hexdigest() == "6fc730399af60e48631c2f3e12d48528746e43e7"
 
 
@@ -230,3 +230,66 @@ def test_lexicon_holds_only_text_where_words_are():
 
     walk(yaml.safe_load((DATA / "lexicon.yaml").read_text(encoding="utf-8")), "lexicon")
     assert gen.NOISE[5:7] == ["yes", "no"] and "on" in gen.ON["tray"]
+
+
+def _twin_used(text: str) -> bool:
+    """Whether a sentence carries a near-twin's words (the patterns and links as words)."""
+    t = " " + re.sub(r"[^a-z ]", "", text.lower()) + " "
+    return bool(re.search(r" and afterwards | followed by | once youve | rest(ing|ed)? ", t))
+
+
+def test_near_twins_of_held_out_items_are_marked_in_training_and_never_generated(splits):
+    marked = [r for r in splits["train"] if r.get("near_twin")]
+    assert 40 < len(marked) < 200
+    # the rows said with a near-twin connective (the family records it) are all marked, and
+    # most marked rows carry a near-twin's words (typos hide some)
+    for r in splits["train"]:
+        if set(re.split(r"[|/+]", r["family"])) & set(gen.TWIN_CONNECTIVES):
+            assert r.get("near_twin"), r
+    assert sum(_twin_used(r["instruction"]) for r in marked) > 0.8 * len(marked)
+    assert not any("near_twin" in r for r in splits["val"] + splits["test"])
+    extra = gen.generate_extra(1500, seed=3, struct=0.3)
+    names = {p for r in extra for p in re.split(r"[|/+]", r["family"])}
+    assert not names & set(gen.TWIN_CONNECTIVES)
+    assert not any(_twin_used(r["instruction"]) for r in extra)
+    # the old rule, for reproducing the models trained before it, still draws them
+    old = gen.generate_extra(1500, seed=3, near_twins=True)
+    assert {p for r in old for p in re.split(r"[|/+]", r["family"])} & set(gen.TWIN_CONNECTIVES)
+
+
+def test_structure_material_keeps_valid_plans_and_says_what_it_claims():
+    rows = gen.generate_extra(1200, seed=4, struct=1.0)
+    kinds = {}
+    for r in rows:
+        validate_plan(r["plan"], r["unsupported"])
+        kinds.setdefault(r["family"].split("/")[0], []).append(r)
+    assert {"lead", "appos", "backref", "ellipsis", "spill", "missinglast"} <= set(kinds)
+    assert sum(r["category"] == "chain3" for r in rows) > 80  # the lists of three
+    # a lead-in names the object and the request calls it "it"/"that": one task, no more
+    for r in kinds["lead"]:
+        assert len([s for s in r["plan"] if s.startswith("reach")]) == 1, r
+    said_it = [r for r in kinds["lead"] if re.search(r"\b(it|that)\b", r["instruction"].lower())]
+    assert len(said_it) > 0.85 * len(kinds["lead"])
+    # a back-reference: two tasks sharing an object, said with "it"
+    for r in kinds["backref"]:
+        assert r["category"] == "chain2" and re.search(r"\bit\b", r["instruction"].lower()), r
+    # the object "it" points to is the one the other clause names: pour into X, stir X
+    shared = 0
+    for r in kinds["backref"]:
+        tilt = [s for s in r["plan"] if s.startswith("tilt(")]
+        stir = [s for s in r["plan"] if s.startswith("stir(")]
+        if tilt and stir:
+            shared += 1
+            assert tilt[0].split(", ")[1] == stir[0][5:], r
+    assert shared > 10
+    # an ellipsis repeats the first task's template on another (or the same) object
+    for r in kinds["ellipsis"]:
+        steps = [s.split("(")[0] for s in r["plan"]]
+        half = len(steps) // 2
+        assert steps[:half] == steps[half:], r
+    # an afterthought only describes: one task
+    for r in kinds["appos"]:
+        assert len([s for s in r["plan"] if s.startswith("reach")]) == 1, r
+    # with no share asked for, the stream is the one the earlier models were trained on
+    assert [r["instruction"] for r in gen.generate_extra(50, seed=2, near_twins=True)] == \
+        [r["instruction"] for r in gen.generate_extra(50, seed=2, near_twins=True, struct=0.0)]

@@ -108,6 +108,14 @@ SEL_OOD, SEL_FOREIGN, SEL_NOISE = _LEX["SEL_OOD"], _LEX["SEL_FOREIGN"], _LEX["SE
 FILLERS, STT = _LEX["FILLERS"], _LEX["STT"]
 # made-up connectives ({X}, {Y}: made-up words between clauses) and chatter ({X} around a request {T})
 MADE_UP_LINKS2, MADE_UP_LINKS3, MADE_UP_WRAPS = _LEX["MADE_UP_LINKS2"], _LEX["MADE_UP_LINKS3"], _LEX["MADE_UP_WRAPS"]
+# near-twins of held-out test items: drawn by the splits, never trained on
+TWIN_PATTERNS = frozenset(_LEX["NEAR_TWINS"]["patterns"])
+TWIN_LINKS = frozenset(_LEX["NEAR_TWINS"]["links"])
+TWIN_CONNECTIVES = frozenset(_LEX["NEAR_TWINS"]["connectives"])
+# the structure material (generated rows with ctx.struct only)
+LEAD_O, LEAD_C, LEAD_D, LEAD_JOIN = _LEX["LEAD_O"], _LEX["LEAD_C"], _LEX["LEAD_D"], _LEX["LEAD_JOIN"]
+SPILL, SPILL_CLAUSE, APPOS, ELLIPSIS = _LEX["SPILL"], _LEX["SPILL_CLAUSE"], _LEX["APPOS"], _LEX["ELLIPSIS"]
+CONNECT3_X, MISSING_LAST_LINKS, POUR_CONTENTS = _LEX["CONNECT3_X"], _LEX["MISSING_LAST_LINKS"], _LEX["POUR_CONTENTS"]
 
 
 # ---------------------------------------------------------------- object mentions
@@ -127,6 +135,8 @@ class Ctx:
     exclude: frozenset = frozenset()  # phrasing families never to use (the verb hold-out split)
     only: frozenset = frozenset()  # phrasing families to use where a template has one
     select: bool = False  # with test: the selection material takes the test material's place
+    struct: float = 0.0  # share of rows built with the structure material (extra rows only)
+    twin: bool = False  # set when a near-twin of a held-out item was used in the current row
 
     def pick(self, train: list, test: list | None = None, sel: list | None = None):
         if self.select:
@@ -316,6 +326,8 @@ def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = Non
         need = ("{in_d}", "{d}") if slot == "d" else ("{" + slot + "}",)
         pats = [p for p in pats if any(n in p for n in need)] or pats
     pat = r.choice(pats)
+    if ctx.struct and f.task == "pour" and "o" in pron and r.random() < 0.3:
+        pat = r.choice(POUR_CONTENTS)  # "pour what's in it into the bowl"
     if form != "imp" and not pat.startswith("<"):
         pat = r.choice([p for fam_ in families
                         for p in fam_[2] if p.startswith("<") and not fam_[1]])
@@ -340,8 +352,12 @@ def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = Non
         "t": np("t", a.get("t", "spoon")) if "t" in a else "",
         "p": person(ctx), "s": surface(ctx), "liq": r.choice(LIQUIDS), "cont": r.choice(CONTENTS),
     }
+    ctx.twin |= pat in TWIN_PATTERNS
     if "d" in a and f.task == "pick_place":
-        if "d" in missing:
+        if "d" in pron:
+            vals["in_d"] = r.choice(ON[a["d"]]) + " " + pron["d"]
+            vals["d"] = pron["d"]
+        elif "d" in missing:
             vals["in_d"] = r.choice(MISSING_IN_D)
             vals["d"] = r.choice(MISSING_D)
         else:
@@ -357,7 +373,9 @@ def clause(ctx: Ctx, f: Frame, form: str = "imp", missing: set[str] | None = Non
         # the put clause keeps its real verb: with both verbs made up, "V the bottle into the
         # glass and W it on the plate" reads as well as two templates as one pour-then-put
         put = conj(r.choice(ppats).format(o2=o2, in_d=in_d(ctx, a["d"])), form)
-        text = text + r.choice(broad(ctx, PUT_LINK, PUT_LINK_B)) + put
+        link = r.choice(broad(ctx, PUT_LINK, PUT_LINK_B))
+        ctx.twin |= link in TWIN_LINKS
+        text = text + link + put
         fam += "+" + pfam
     return text, fam
 
@@ -579,6 +597,7 @@ def chain(ctx: Ctx, n: int) -> dict:
             tb = mid_polite(ctx, tb, forms.get("B", "imp"), last == "B")
         text = re.sub(r"\{([AB])(:\w+)?\}", lambda m: ta if m.group(1) == "A" else tb, pat)
         fam = f"{fa}|{fb}|{name}"
+        ctx.twin |= name in TWIN_CONNECTIVES
     else:
         name, _, pat, _ = ctx.family(allowed(ctx, CONNECT3, CONNECT3_B, CONNECT3_S))
         order = [pat.index("{" + k) for k in "ABC"]
@@ -644,6 +663,173 @@ def unsupported(ctx: Ctx) -> dict:
     return _row(ctx, text, [], "unsupported", fam, unsupported=True)
 
 
+# ---------------------------------------------------------------- the structure material
+def _lead(ctx: Ctx, f: Frame) -> tuple[str, dict[str, str]] | None:
+    """A sentence before the request naming one of its objects, and the slot the request
+    then says as "it" ("the nurse left her cup on the bedside table, take it and put it on
+    the tray")."""
+    r = ctx.rng
+    slots = {"pick_up": ["o"], "give": ["o"], "pick_place": ["o", "o", "d"], "pour": ["c", "c", "o"],
+             "stir": ["c"]}.get(f.task)
+    if not slots:
+        return None
+    slot = r.choice(slots)
+    obj = f.args[slot]
+    if obj == "table" or (f.task == "pour" and slot == "o" and obj == "bottle"):
+        return None
+    place = r.choice([p for p in broad(ctx, PLACES, PLACES_B) if p.split(" ")[0] in PREPOSITIONS])
+    lead = r.choice({"o": LEAD_O, "c": LEAD_C, "d": LEAD_D}[slot])
+    lead = lead.format(p=person(ctx), place=place, **{slot: mention(ctx, obj)})
+    return lead, {slot: r.choice(["it", "it", "it", "that"])}
+
+
+def _appositive(ctx: Ctx, obj: str) -> str:
+    """An afterthought describing ``obj`` ("..., the blue one on the left")."""
+    r = ctx.rng
+    other = r.choice([o for o in NOUNS if o != obj])
+    return r.choice(APPOS).format(
+        adj=r.choice(broad(ctx, ADJ, ADJ_B)), noun=r.choice(NOUNS[obj][:3]),
+        place=r.choice(broad(ctx, PLACES, PLACES_B)),
+        relpos=r.choice(broad(ctx, RELPOS, RELPOS_B)).format(x=r.choice(NOUNS[other][:2])))
+
+
+def _last_object(f: Frame) -> str:
+    a = f.args
+    for slot in ("d", "c", "o"):
+        if slot in a and a[slot] not in ("table", "?"):
+            return a[slot]
+    return a.get("t", "sponge")
+
+
+PREPOSITIONS = {"on", "in", "by", "near", "at", "next", "over", "under", "beside", "behind", "closest"}
+# (task done first, task done second, slot of the first, slot of the second) sharing one object
+BACKREFS = [("pour", "stir", "c", "c"), ("pick_place", "give", "d", "o"), ("stir", "give", "c", "o"),
+            ("pour", "give", "c", "o"), ("stir", "pick_place", "c", "o")]
+# of these, the ones whose "it" is clear when said in order ("stir the mug and hand it to me")
+FORWARD_OK = {("stir", "give"), ("stir", "pick_place")}
+
+
+def _backref(ctx: Ctx) -> dict:
+    """Two tasks on one object, the second-said clause pointing back with "it": said in
+    reverse ("stir the bowl, but first pour some milk into it", "hand the nurse the tray,
+    but first put the glass on it") or, where unambiguous, in order."""
+    r = ctx.rng
+    first, second, s1, s2 = r.choice(BACKREFS)
+    while True:
+        fa, fb = rand_frame(ctx, first), rand_frame(ctx, second)
+        args = dict(fb.args)
+        args[s2] = fa.args[s1]
+        fb = Frame(second, args)
+        if frame_ok(fb) and fa.args[s1] != "table":
+            break
+    frames = [fa, fb]
+    reverse = (first, second) not in FORWARD_OK or r.random() < 0.5
+    if reverse:
+        conns = [c for c in allowed(ctx, CONNECTIVES, CONNECTIVES_B) if c[3] and c[0] not in TWIN_CONNECTIVES]
+        name, _, pat, _ = ctx.family(conns)
+        forms = dict(re.findall(r"\{([AB]):(\w+)\}", pat))
+        tb, fam_b = clause(ctx, fb, forms.get("B", "imp"))
+        ta, fam_a = clause(ctx, fa, forms.get("A", "imp"), pron={s1: "it"})
+    else:
+        conns = [c for c in allowed(ctx, CONNECTIVES, CONNECTIVES_B) if not c[3] and c[0] not in TWIN_CONNECTIVES]
+        name, _, pat, _ = ctx.family(conns)
+        forms = dict(re.findall(r"\{([AB]):(\w+)\}", pat))
+        ta, fam_a = clause(ctx, fa, forms.get("A", "imp"))
+        tb, fam_b = clause(ctx, fb, forms.get("B", "imp"), pron={s2: "it"})
+    text = re.sub(r"\{([AB])(:\w+)?\}", lambda m: ta if m.group(1) == "A" else tb, pat)
+    text, tag = style(ctx, text)
+    return _row(ctx, text, frames, "chain2", f"backref/{fam_a}|{fam_b}|{name}/{tag}")
+
+
+def _ellipsis(ctx: Ctx) -> dict:
+    """A second task that reuses the first one's verb: "put the can in the box, then the
+    apple too", "..., then the other one too" (the same kind of object again)."""
+    r = ctx.rng
+    task = r.choice(["pick_place", "pick_place", "give", "stir", "pour"])
+    slot = {"pick_place": "o", "give": "o", "stir": "c", "pour": "c"}[task]
+    while True:
+        f = rand_frame(ctx, task)
+        pat = r.choice(ELLIPSIS)
+        same = "{o2}" not in pat
+        o2 = f.args[slot] if same else r.choice(
+            [o for o in (VESSELS + list(NOUNS)) if o != f.args[slot]])
+        args = dict(f.args)
+        args[slot] = o2
+        g = Frame(task, args)
+        if frame_ok(g):
+            break
+    text, fam = clause(ctx, f)
+    text += pat.format(o2=mention(ctx, o2))
+    text, tag = style(ctx, text)
+    return _row(ctx, text, [f, g], "chain2", f"ellipsis/{fam}/{tag}")
+
+
+def _chain3(ctx: Ctx) -> dict:
+    """Three clauses as a list or with the last-done one said first."""
+    r = ctx.rng
+    while True:
+        tasks = tuple(r.choice(list(FAMILIES) + ["pick_place", "give"]) for _ in range(3))
+        if chain_ok(tasks) and len(set(tasks)) > 1:
+            break
+    frames = [rand_frame(ctx, t) for t in tasks]
+    name, _, pat, _ = ctx.family(CONNECT3_X)
+    forms = dict(re.findall(r"\{([ABC]):(\w+)\}", pat))
+    parts = [clause(ctx, f, forms.get(k, "imp")) for k, f in zip("ABC", frames)]
+    text = re.sub(r"\{([ABC])(:\w+)?\}", lambda m: parts["ABC".index(m.group(1))][0], pat)
+    text, tag = style(ctx, text)
+    return _row(ctx, text, frames, "chain3", "|".join(p[1] for p in parts) + f"|{name}/{tag}")
+
+
+def _missing_last(ctx: Ctx) -> dict:
+    """A task, then one whose object is only "that": "wipe the table then pass me that"."""
+    r = ctx.rng
+    first = rand_frame(ctx, r.choice(["clean", "pick_place", "give", "stir"]))
+    task = r.choice(["give", "pick_place", "pick_up"])
+    f = rand_frame(ctx, task)
+    args = dict(f.args)
+    args["o"] = "?"
+    ta, fa = clause(ctx, first)
+    tb, fb = clause(ctx, f, missing={"o"})
+    text, tag = style(ctx, ta + r.choice(MISSING_LAST_LINKS) + tb)
+    return _row(ctx, text, [first, Frame(task, args)], "missing", f"missinglast/{fa}|{fb}/{tag}")
+
+
+def structure(ctx: Ctx) -> dict:
+    """A row of the structure material (see ``lexicon.yaml``): the words do not say one
+    task a clause, so the parser must read which words are a task, which only describe an
+    object, and what "it" points to."""
+    r = ctx.rng
+    u = r.random()
+    if u < 0.2:
+        return _backref(ctx)
+    if u < 0.32:
+        return _ellipsis(ctx)
+    if u < 0.44:
+        return _chain3(ctx)
+    if u < 0.5:
+        return _missing_last(ctx)
+    if u < 0.56:  # "someone spilled juice on the bench, grab the cloth and clean it up"
+        lead = r.choice(SPILL).format(liq=r.choice(LIQUIDS), s=surface(ctx), p=person(ctx))
+        t = mention(ctx, "sponge")
+        text = lead + r.choice(LEAD_JOIN) + conj(r.choice(SPILL_CLAUSE).format(t=t), "imp")
+        text, tag = style(ctx, text, form_ok=False)
+        return _row(ctx, text, [Frame("clean", {"t": "sponge"})], "clean", f"spill/{tag}")
+    task = r.choice(["pick_up", "pick_place", "pick_place", "give", "give", "pour", "stir"])
+    f = rand_frame(ctx, task)
+    if u < 0.8 and (lead := _lead(ctx, f)):  # "she wants the pen, pass it over"
+        text, pron = lead
+        body, fam = clause(ctx, f, pron=pron)
+        join = r.choice(LEAD_JOIN)
+        if join.endswith("you ") and not imperative(ctx, body):
+            join = ". "
+        text, tag = style(ctx, text + join + body, form_ok=False)
+        return _row(ctx, text, [f], task, f"lead/{fam}/{tag}")
+    body, fam = clause(ctx, f)  # "..., the green one"
+    text, tag = style(ctx, body)
+    text += _appositive(ctx, _last_object(f))
+    return _row(ctx, text, [f], task, f"appos/{fam}/{tag}")
+
+
 def _row(ctx: Ctx, text: str, frames: list[Frame], category: str, family: str,
          unsupported: bool = False) -> dict:
     text = surface_form(ctx.rng, text, ctx.broad)
@@ -663,6 +849,9 @@ MIX_B = [("pick_up", 0.06), ("pick_place", 0.12), ("pour", 0.08), ("pour_put", 0
 
 
 def sample(ctx: Ctx) -> dict:
+    ctx.twin = False
+    if ctx.struct and ctx.rng.random() < ctx.struct:
+        return structure(ctx)
     u, acc = ctx.rng.random(), 0.0
     for cat, w in (MIX_B if ctx.broad else MIX):
         acc += w
@@ -689,6 +878,8 @@ def generate(seed: int = 0) -> dict[str, list[dict]]:
         key = re.sub(r"[^a-z ]", "", row["instruction"].lower())
         if key not in seen:
             seen.add(key)
+            if dev_ctx.twin:
+                row["near_twin"] = True
             pool.append(row)
     test: list[dict] = []
     while len(test) < N_TEST:
@@ -699,6 +890,8 @@ def generate(seed: int = 0) -> dict[str, list[dict]]:
             seen.add(key)
             test.append(row)
     random.Random(seed + 2).shuffle(pool)
+    for row in pool[N_TRAIN:]:  # the mark matters to training only
+        row.pop("near_twin", None)
     splits = {"train": pool[:N_TRAIN], "val": pool[N_TRAIN:], "test": test}
     for name, rows in splits.items():
         for i, row in enumerate(rows):
@@ -732,7 +925,8 @@ def split_sentences(seed: int) -> set[str]:
     return {sentence_key(r) for rows in generate(seed).values() for r in rows}
 
 
-def generate_extra(n: int, seed: int = 0, broad: bool = True, **made_up: float) -> list[dict]:
+def generate_extra(n: int, seed: int = 0, broad: bool = True, near_twins: bool = False,
+                   struct: float = 0.0, **made_up: float) -> list[dict]:
     """``n`` further training rows from the development material and the broader training
     material (``FAMILIES_B`` ...; never the test split's held-out items), none equal to a
     row of the three splits. ``broad=False``: the development material alone. ``made_up``:
@@ -740,9 +934,12 @@ def generate_extra(n: int, seed: int = 0, broad: bool = True, **made_up: float) 
     made-up words (:func:`pseudo_verb`); ``pseudo_conn``, of forward chains whose connectives
     are (:func:`made_up_connective`); ``mid_polite``, of chain clauses with politeness of
     their own (:func:`mid_polite`); ``pseudo_wrap``, of requests wrapped in made-up chatter
-    (:func:`made_up_wrapper`)."""
-    ctx = Ctx(random.Random(seed + 1000), False, broad=broad, **made_up)
-    return draw_new(n, lambda: sample(ctx), split_sentences(seed), "extra", "extra", digits=5)
+    (:func:`made_up_wrapper`). ``struct``: the share of rows built with the structure
+    material (:func:`structure`). No row uses a near-twin of a held-out item
+    (``NEAR_TWINS``) unless ``near_twins`` (how models before that rule were trained)."""
+    ctx = Ctx(random.Random(seed + 1000), False, broad=broad, struct=struct, **made_up)
+    keep = (lambda row: True) if near_twins else (lambda row: not ctx.twin)
+    return draw_new(n, lambda: sample(ctx), split_sentences(seed), "extra", "extra", keep, digits=5)
 
 
 N_SELECT = 600
@@ -769,7 +966,8 @@ def write(splits: dict[str, list[dict]], out: Path) -> None:
     for name, rows in splits.items():
         with open(out / f"{name}.jsonl", "w") as fh:
             for row in rows:
-                fh.write(json.dumps({k: row[k] for k in keys}) + "\n")
+                extra = {"near_twin": True} if row.get("near_twin") else {}
+                fh.write(json.dumps({**{k: row[k] for k in keys}, **extra}) + "\n")
 
 
 def main(argv: list[str] | None = None, prog: str = "generate") -> int:

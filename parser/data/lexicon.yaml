@@ -716,3 +716,61 @@
 # made-up chatter ({X}) around a request ({T}): what a person says besides the request itself
 "MADE_UP_WRAPS": ["{X}, {T}", "{X} so {T}", "{X}. {T}", "{X}, so {T}", "{X} and {T}", "{T}, {X}", "{T} {X}",
   "{T}. {X}"]
+
+# ---------------------------------------------------------------- near-twins of held-out material
+# Development items so close to a held-out test item that a model trained on them is not
+# tested on new wording there: the test's held-out PUT_AFTER "store" ("rest it on the tray"),
+# its "afterwards", "once you've ... " (reversed) and "followed by" connectives. The splits
+# still draw them (so every split's random stream stays as it was), but a training row that
+# used one is marked `near_twin` and left out of training, and generated rows never use them.
+"NEAR_TWINS":
+  "patterns": ["<rest> {o} {in_d}"]
+  "links": [", and afterwards "]
+  "connectives": ["onceyouve", "followedby"]
+
+# ---------------------------------------------------------------- the structure material
+# Constructions in which the words that say the tasks are not one clause a task (generated
+# rows only, `train parser --structures S`): a sentence before the request that names the
+# object the request calls "it"; descriptions and afterthoughts that only describe an object
+# already named; a second clause that reuses the first one's verb; chains said in reverse
+# order whose first-done clause points back with "it"; lists of three clauses; a missing
+# object in the last clause. None is a held-out item of the test or selection split.
+"LEAD_O": ["{p} wants {o}", "{p} left {o} {place}", "there's {o} {place}", "see {o}?", "you see {o}",
+  "{o} is in the way", "{o} is over there", "{p} has been asking for {o}", "i can't reach {o}",
+  "{o} is {place}", "look at {o}", "{o} has been sitting there all day", "{p} is looking for {o}",
+  "i found {o}", "{p} dropped {o} earlier", "so {o} is {place}", "about {o}", "{o} is still out",
+  "{p} was using {o}", "{p} would love {o}"]
+"LEAD_C": ["{c} is empty", "{c} is {place}", "there's {c} {place}", "{p} is thirsty and {c} is empty",
+  "see {c}", "{c} needs a top-up", "look at {c}"]
+"LEAD_D": ["{d} is {place}", "there's {d} {place}", "see {d}", "{d} is empty", "{p} brought {d} over",
+  "{d} is free now"]
+"LEAD_JOIN": [", ", ". ", ", so ", ", could you ", ". can you ", " - ", ", please ", "; ", ", can you ",
+  ". would you "]
+"SPILL": ["someone spilled {liq} all over {s}", "there's {liq} on {s}", "{s} is sticky",
+  "{p} knocked a drink over on {s}", "{s} is a mess", "there are crumbs all over {s}",
+  "i spilled some {liq}", "{s} is filthy"]
+"SPILL_CLAUSE": ["<clean> it up", "<wipe> it up", "<wipe> it down", "<clean> it", "<wipe> that up",
+  "<grab> {t} and <clean> it up", "<take> {t} and <wipe> it", "<get> {t} and <wipe> it down",
+  "<wipe> it up with {t}", "<use> {t} to clean it up"]
+"APPOS": [", the {adj} one", ", the {adj} one {place}", ", the one {place}", ", i mean the {noun}",
+  ", you know, the {adj} one", ", the {noun} {place}", " - the {adj} {noun}", ", that {adj} one",
+  ", the {adj} {noun} {relpos}", ", not the other one", ", the one {relpos}", ", the {adj} {noun}",
+  ", that one", ", the {noun}, i mean"]
+"ELLIPSIS": [", then {o2} too", " and {o2} as well", ". same with {o2}", ", and do the same with {o2}",
+  ", then {o2}", ", and {o2} too", ". {o2} as well", ", then the other one too", ", and then the other one",
+  ". now do {o2}", " - {o2} too", ", same for {o2}"]
+# three clauses: a list, and the third said first
+"CONNECT3_X":
+  - {name: "list3_x", held_out: false, pattern: "{A}, {B} and {C}", order: [0, 1, 2]}
+  - {name: "listcomma3_x", held_out: false, pattern: "{A}, {B}, and {C}", order: [0, 1, 2]}
+  - {name: "listplain3_x", held_out: false, pattern: "{A}, {B}, {C}", order: [0, 1, 2]}
+  - {name: "beforeyou3_x", held_out: false, pattern: "before you {C}, {A} and {B}", order: [0, 1, 2]}
+  - {name: "afterger3_x", held_out: false, pattern: "{C} after {A:ger} and {B:ger}", order: [0, 1, 2]}
+  - {name: "afterperf3_x", held_out: false, pattern: "{C} after you've {A:perf} and {B:perf}", order: [0, 1, 2]}
+  - {name: "butfirstand3_x", held_out: false, pattern: "{C}, but first {A} and {B}", order: [0, 1, 2]}
+  - {name: "then3and_x", held_out: false, pattern: "{A} and {B}, then {C}", order: [0, 1, 2]}
+# a missing object said in the last clause ("wipe the table then pass me that")
+"MISSING_LAST_LINKS": [", then ", " and then ", " and ", ". then ", ", and after that "]
+# the vessel of a pour said by what is in it
+"POUR_CONTENTS": ["<pour> what's in {o} into {c}", "<pour> the contents of {o} into {c}",
+  "<empty> {o} into {c}", "<tip> what's in {o} into {c}", "<pour> whatever is in {o} into {c}"]

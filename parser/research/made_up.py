@@ -23,6 +23,10 @@ MADE_UP_OPTIONS = [
     ("--pseudo-wrappers", "pseudo_wrap", "W", "generated rows: this share of requests are wrapped in made-up "
      "chatter ('blorf skag, so put the cup on the tray'), so words around a request that the parser does "
      "not know neither change it nor make it out of domain"),
+    ("--structures", "struct", "S", "generated rows: this share are built with the structure material "
+     "(a sentence before the request that names its object, afterthoughts that only describe an object, "
+     "a second clause reusing the first one's verb, chains said in reverse with 'it' pointing back, lists "
+     "of three), so the parser reads which words are a task and what 'it' points to"),
 ]
 
 
