@@ -154,6 +154,47 @@ def group_metrics(rows: list[dict], preds: list[list[str]]) -> dict:
     return out
 
 
+ERROR_KINDS = ("refused a supported request", "acted on an unsupported one", "a task dropped", "a task added",
+               "tasks in the wrong order", "a wrong task", "'?' where the object is named",
+               "an object where '?' was due", "a wrong object")
+
+
+def error_kind(gold: list[str], pred: list[str]) -> str | None:
+    """What is wrong with a predicted plan, as one of ERROR_KINDS (None when it is right): the
+    structure first (refused, dropped, added, reordered, another task), then the slots."""
+    from instruct2act.parser.grammar import plan_to_frames
+
+    if gold == pred:
+        return None
+    if not pred or not gold:
+        return ERROR_KINDS[0 if gold else 1]
+    g, p = plan_to_frames(gold), plan_to_frames(pred)
+    if len(p) != len(g):
+        return ERROR_KINDS[2 if len(p) < len(g) else 3]
+    gt, pt = [f.task for f in g], [f.task for f in p]
+    if gt != pt:
+        return ERROR_KINDS[4 if sorted(gt) == sorted(pt) else 5]
+    for fg, fp in zip(g, p):
+        for slot, value in fg.args.items():
+            if fp.args.get(slot) != value:
+                if fp.args.get(slot) == "?":
+                    return ERROR_KINDS[6]
+                if value == "?":
+                    return ERROR_KINDS[7]
+    return ERROR_KINDS[8]
+
+
+def error_table(rows: list[dict], preds: list[list[str]]) -> dict[str, dict[str, int]]:
+    """Wrong plans counted by kind (:func:`error_kind`) and the row's category."""
+    out: dict[str, dict[str, int]] = {}
+    for r, pred in zip(rows, preds):
+        kind = error_kind([] if r["unsupported"] else r["plan"], pred)
+        if kind:
+            cats = out.setdefault(kind, {})
+            cats[r["category"]] = cats.get(r["category"], 0) + 1
+    return out
+
+
 def evaluate(model, embedded, rows, flags: list | None = None) -> list[list[str]]:
     """The model's plans for ``rows``; with ``flags``, also appends whether each plan is one
     `instruct2act parse` marks uncertain."""
@@ -272,6 +313,7 @@ def main(argv: list[str], prog: str) -> int:
                     for k, rows in sets.items()}, png, "sub-actions")
     result["confusion_png"] = str(png)
     result["default_model"] = best
+    result["errors"] = {k: error_table(rows, preds_all[best][k]) for k, rows in sets.items()}
     if not args.no_timing:
         result["timing"] = timing(best, args.weights, [r["instruction"] for r in sets["test"][:100]])
     # the table
@@ -301,6 +343,14 @@ def main(argv: list[str], prog: str) -> int:
         sure = "-" if m["exact_when_confident"] is None else f"{100 * m['exact_when_confident']:.1f} %"
         print(f"  {split}: {100 * m['uncertain_rate']:.1f} % of plans flagged, {caught} of the wrong plans among "
               f"them; exact among the unflagged {sure}")
+    print(f"\nthe {best} model's wrong plans by kind (and the rows' categories):")
+    for split, table in result["errors"].items():
+        total = sum(n for cats in table.values() for n in cats.values())
+        print(f"  {split}: {total} wrong of {len(sets[split])}")
+        for kind in ERROR_KINDS:
+            if kind in table:
+                cats = ", ".join(f"{c} {n}" for c, n in sorted(table[kind].items(), key=lambda x: -x[1]))
+                print(f"    {kind:<32}{sum(table[kind].values()):>4}   {cats}")
     if "timing" in result:
         t = result["timing"]
         print(f"\n{best}: parse latency median {t['latency_ms_median']:.1f} ms (p95 {t['latency_ms_p95']:.1f} ms)"

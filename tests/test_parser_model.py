@@ -252,7 +252,32 @@ def test_train_and_bench_smoke(tmp_path, capsys):
         for k in ("errors_flagged", "exact_when_confident"):
             assert m[k] is None or 0 <= m[k] <= 1
     assert (tmp_path / "confusion_matrix.png").exists()
-    assert "exact" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "exact" in printed and "wrong plans by kind" in printed
+    # the error table counts every wrong plan of the default once
+    wrong = 12 - round(12 * res["models"][res["default_model"]]["exact_plan_accuracy"])
+    assert sum(n for cats in res["errors"]["test"].values() for n in cats.values()) == wrong
+
+
+def test_error_kinds_name_what_is_wrong_with_a_plan():
+    from instruct2act.parser.bench import error_kind
+    from instruct2act.parser.grammar import Frame, chain_steps
+
+    pp = Frame("pick_place", {"o": "can", "d": "box"})
+    give = Frame("give", {"o": "apple"})
+    stir = Frame("stir", {"t": "spoon", "c": "mug"})
+    assert error_kind(chain_steps([pp]), chain_steps([pp])) is None
+    assert error_kind(chain_steps([pp]), []) == "refused a supported request"
+    assert error_kind([], chain_steps([pp])) == "acted on an unsupported one"
+    assert error_kind(chain_steps([pp, give]), chain_steps([pp])) == "a task dropped"
+    assert error_kind(chain_steps([give]), chain_steps([give, give])) == "a task added"
+    assert error_kind(chain_steps([pp, give]), chain_steps([give, pp])) == "tasks in the wrong order"
+    assert error_kind(chain_steps([pp]), chain_steps([stir])) == "a wrong task"
+    assert error_kind(chain_steps([pp]), chain_steps([Frame("pick_place", {"o": "can", "d": "?"})])) \
+        == "'?' where the object is named"
+    assert error_kind(chain_steps([Frame("give", {"o": "?"})]), chain_steps([give])) == "an object where '?' was due"
+    assert error_kind(chain_steps([pp]), chain_steps([Frame("pick_place", {"o": "can", "d": "tray"})])) \
+        == "a wrong object"
 
 
 def test_train_named_members_and_ensemble_smoke(tmp_path, capsys):
