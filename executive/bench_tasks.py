@@ -105,8 +105,10 @@ _PARSER = None
 def _parser():
     global _PARSER
     if _PARSER is None:
+        import torch
+
         from instruct2act.parser.inference import Parser
-        _PARSER = Parser()
+        _PARSER = Parser(threads=torch.get_num_threads())  # a worker's one thread stays one
     return _PARSER
 
 
