@@ -455,7 +455,9 @@ def build_ensemble(args) -> int:
     scores = {**exact_scores(model, emb["val"], rows, "val"), **selection_score(model, embedder, args.data, args.limit)}
     info = {"embedder": meta["embedder"], **accuracies(scores),
             "val_nll": round(frame_nll(model, emb["val"], rows), 5),
-            "members": members, "train_s": meta["train_s"]}
+            "members": members, "train_s": meta["train_s"],
+            # trained without the near-twins only if every member was
+            "near_twins": any(read_train_log(args.out).get(m, {}).get("near_twins", True) for m in members)}
     write_ensemble(path, members, info)
     log = read_train_log(args.out)
     log[name] = {**info, **scores, "params": model.n_params()}

@@ -53,12 +53,16 @@ def choose_default(log: dict, out: Path) -> str:
     :func:`rank_key`. The selection split's 600 rows separate models only so finely, so
     every model the leader does not beat significantly (:func:`beaten`) is its equal, and
     among those the best fit to validation (:func:`fit_key`) is the default. Where some
-    logged models have a selection score, only those compete (``--rescore`` scores the others)."""
+    logged models have a selection score, only those compete (``--rescore`` scores the others),
+    and where some were trained without the near-twins of held-out items, only those."""
     from instruct2act.parser.model import weights_file
 
     # the log keeps the history of models no longer shipped: only those with weights here compete
     present = {k: v for k, v in log.items() if weights_file(k, out).exists()}
     log = present or log
+    # models trained on near-twins of held-out test items (lexicon.yaml's NEAR_TWINS: all
+    # before that rule, which logged no "near_twins") compete only where no other does
+    log = {k: v for k, v in log.items() if v.get("near_twins") is False} or log
     scored = [k for k in log if "select_exact_plan_accuracy" in log[k]] or list(log)
     leader = max(scored, key=lambda k: rank_key(log[k]))
     equals = [k for k in scored if k == leader or not beaten(log[leader], log[k])]
