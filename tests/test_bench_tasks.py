@@ -101,13 +101,3 @@ def test_bad_arguments_are_one_line_exit_2(argv, message, capsys):
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
 
-
-def test_the_pour_whose_bottle_rolled_out_of_the_pads_now_holds_it(tmp_path):
-    """Bench trial pick_pour #4 (plan given): tipped to 135 deg the bottle rolled about its own
-    axis between the pads, about 13 deg/s, until they squeezed it out on the way back upright
-    (the pads had no rolling resistance). The pads' rolling friction holds it."""
-    from instruct2act.executive import bench_tasks as B
-
-    row = B.run_trial(B.trial("pick_pour", 4, 0, B.load_tasks()["pick_pour"]), True, tmp_path, detector="yolo")
-    assert row["success"], row.get("detail")
-    assert row["checks"]["upright(bottle)"] and row["checks"]["poured(bottle, glass)"] >= 0.8

@@ -56,7 +56,5 @@ gripper:
   finger_mass: 0.12                 # knuckle + finger + inner knuckle + tip of the PickNik model, rounded
   pad: {width: 0.022, length: 0.0375, thickness: 0.00635, centre_z: 0.1303}   # centre height above the flange, open
   pad_friction: 1.2
-  # a rubber pad's patch resists an object rolling on it (m: torque per newton pressed); bare
-  # point contacts let a firmly held bottle roll about its own axis in the pads while tipped
-  pad_rolling_friction: 0.01
+  pad_rolling_friction: 0.0       # m; 0.01 stopped one pour's bottle rolling in the pads but spoilt three others
   body_friction: 0.5

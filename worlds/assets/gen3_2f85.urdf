@@ -237,7 +237,7 @@
     <contact>
       <lateral_friction value="1.2"/>
       <spinning_friction value="0.005"/>
-      <rolling_friction value="0.01"/>
+      <rolling_friction value="0"/>
       <friction_anchor/>
     </contact>
     <inertial>
@@ -275,7 +275,7 @@
     <contact>
       <lateral_friction value="1.2"/>
       <spinning_friction value="0.005"/>
-      <rolling_friction value="0.01"/>
+      <rolling_friction value="0"/>
       <friction_anchor/>
     </contact>
     <inertial>
