@@ -453,13 +453,13 @@ def build_ensemble(args) -> int:
     embedder = Embedder(None if meta["embedder"] == "all-MiniLM-L6-v2" else meta["embedder"])
     emb = embed_splits(embedder, {"val": rows}, top_layers(model))
     scores = {**exact_scores(model, emb["val"], rows, "val"), **selection_score(model, embedder, args.data, args.limit)}
+    log = read_train_log(args.out)
     info = {"embedder": meta["embedder"], **accuracies(scores),
             "val_nll": round(frame_nll(model, emb["val"], rows), 5),
             "members": members, "train_s": meta["train_s"],
             # trained without the near-twins only if every member was
-            "near_twins": any(read_train_log(args.out).get(m, {}).get("near_twins", True) for m in members)}
+            "near_twins": any(log.get(m, {}).get("near_twins", True) for m in members)}
     write_ensemble(path, members, info)
-    log = read_train_log(args.out)
     log[name] = {**info, **scores, "params": model.n_params()}
     write_train_log(args.out, log)
     print(f"{name}: ensemble of {', '.join(members)}, val exact {scores['val_exact_plan_accuracy']:.3f}, "

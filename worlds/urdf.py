@@ -162,8 +162,7 @@ def _gripper(n: dict) -> str:
     strut_size = [strut_t, pad["width"], round(tip - housing_bottom + 0.005, 6)]
     strut_z = (housing_bottom - 0.005 + tip) / 2
     contact = (f'    <contact>\n      <lateral_friction value="{_num(g["pad_friction"])}"/>\n'
-               '      <spinning_friction value="0.005"/>\n'
-               f'      <rolling_friction value="{_num(g["pad_rolling_friction"])}"/>\n'
+               '      <spinning_friction value="0.005"/>\n      <rolling_friction value="0"/>\n'
                '      <friction_anchor/>\n    </contact>\n')
     for side, name, joint in ((1, FINGER_LINKS[0], FINGER_JOINTS[0]), (-1, FINGER_LINKS[1], FINGER_JOINTS[1])):
         pad_centre = [side * pad["thickness"] / 2, 0, pad["centre_z"]]

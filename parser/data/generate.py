@@ -547,6 +547,16 @@ def single(ctx: Ctx, task: str) -> dict:
     return _row(ctx, text, [f], task, fam + "/" + tag)
 
 
+def pattern_forms(pat: str) -> dict[str, str]:
+    """The verb form each clause slot of a chain pattern asks for: "after {A:ger}, {B}" -> {"A": "ger"}."""
+    return dict(re.findall(r"\{([ABC]):(\w+)\}", pat))
+
+
+def fill(pat: str, texts: dict[str, str]) -> str:
+    """A chain pattern with its clause slots ({A}, {B:ger}, ...) replaced by their texts."""
+    return re.sub(r"\{([ABC])(:\w+)?\}", lambda m: texts[m.group(1)], pat)
+
+
 def chain(ctx: Ctx, n: int) -> dict:
     r = ctx.rng
     while True:
@@ -588,14 +598,14 @@ def chain(ctx: Ctx, n: int) -> dict:
             name, _, pat, rev = next(c for c in CONNECTIVES if c[0] == "then")
         if not rev and ctx.pseudo_conn and r.random() < ctx.pseudo_conn:
             name, pat = "madeup", made_up_connective(ctx, 2)
-        forms = {k: f for k, f in re.findall(r"\{([AB]):(\w+)\}", pat)}
+        forms = pattern_forms(pat)
         ta, fa = clause(ctx, frames[0], forms.get("A", "imp"), pron=pron[0])
         tb, fb = clause(ctx, frames[1], forms.get("B", "imp"), pron=pron[1])
         if ctx.mid_polite:
             last = said_last(pat, "AB")
             ta = mid_polite(ctx, ta, forms.get("A", "imp"), last == "A")
             tb = mid_polite(ctx, tb, forms.get("B", "imp"), last == "B")
-        text = re.sub(r"\{([AB])(:\w+)?\}", lambda m: ta if m.group(1) == "A" else tb, pat)
+        text = fill(pat, {"A": ta, "B": tb})
         fam = f"{fa}|{fb}|{name}"
         ctx.twin |= name in TWIN_CONNECTIVES
     else:
@@ -607,12 +617,12 @@ def chain(ctx: Ctx, n: int) -> dict:
             forward = True
         if forward and ctx.pseudo_conn and r.random() < ctx.pseudo_conn:
             name, pat = "madeup3", made_up_connective(ctx, 3)
-        forms = {k: f for k, f in re.findall(r"\{([ABC]):(\w+)\}", pat)}
+        forms = pattern_forms(pat)
         parts = [clause(ctx, f, forms.get(k, "imp"), pron=p) for k, f, p in zip("ABC", frames, pron)]
         if ctx.mid_polite:
             last = said_last(pat, "ABC")
             parts = [(mid_polite(ctx, t, forms.get(k, "imp"), k == last), fam_) for k, (t, fam_) in zip("ABC", parts)]
-        text = re.sub(r"\{([ABC])(:\w+)?\}", lambda m: parts["ABC".index(m.group(1))][0], pat)
+        text = fill(pat, {k: t for k, (t, _) in zip("ABC", parts)})
         fam = "|".join(p[1] for p in parts) + "|" + name
     text, tag = style(ctx, text)
     return _row(ctx, text, frames, f"chain{n}", fam + "/" + tag)
@@ -724,19 +734,15 @@ def _backref(ctx: Ctx) -> dict:
             break
     frames = [fa, fb]
     reverse = (first, second) not in FORWARD_OK or r.random() < 0.5
-    if reverse:
-        conns = [c for c in allowed(ctx, CONNECTIVES, CONNECTIVES_B) if c[3] and c[0] not in TWIN_CONNECTIVES]
-        name, _, pat, _ = ctx.family(conns)
-        forms = dict(re.findall(r"\{([AB]):(\w+)\}", pat))
-        tb, fam_b = clause(ctx, fb, forms.get("B", "imp"))
-        ta, fam_a = clause(ctx, fa, forms.get("A", "imp"), pron={s1: "it"})
-    else:
-        conns = [c for c in allowed(ctx, CONNECTIVES, CONNECTIVES_B) if not c[3] and c[0] not in TWIN_CONNECTIVES]
-        name, _, pat, _ = ctx.family(conns)
-        forms = dict(re.findall(r"\{([AB]):(\w+)\}", pat))
-        ta, fam_a = clause(ctx, fa, forms.get("A", "imp"))
-        tb, fam_b = clause(ctx, fb, forms.get("B", "imp"), pron={s2: "it"})
-    text = re.sub(r"\{([AB])(:\w+)?\}", lambda m: ta if m.group(1) == "A" else tb, pat)
+    conns = [c for c in allowed(ctx, CONNECTIVES, CONNECTIVES_B)
+             if bool(c[3]) == reverse and c[0] not in TWIN_CONNECTIVES]
+    name, _, pat, _ = ctx.family(conns)
+    forms = pattern_forms(pat)
+    # the clause said first is rendered first; the one said second says "it"
+    said = [("B", fb, {}), ("A", fa, {s1: "it"})] if reverse else [("A", fa, {}), ("B", fb, {s2: "it"})]
+    done = {k: clause(ctx, f, forms.get(k, "imp"), pron=pron) for k, f, pron in said}
+    (ta, fam_a), (tb, fam_b) = done["A"], done["B"]
+    text = fill(pat, {"A": ta, "B": tb})
     text, tag = style(ctx, text)
     return _row(ctx, text, frames, "chain2", f"backref/{fam_a}|{fam_b}|{name}/{tag}")
 
@@ -773,9 +779,9 @@ def _chain3(ctx: Ctx) -> dict:
             break
     frames = [rand_frame(ctx, t) for t in tasks]
     name, _, pat, _ = ctx.family(CONNECT3_X)
-    forms = dict(re.findall(r"\{([ABC]):(\w+)\}", pat))
+    forms = pattern_forms(pat)
     parts = [clause(ctx, f, forms.get(k, "imp")) for k, f in zip("ABC", frames)]
-    text = re.sub(r"\{([ABC])(:\w+)?\}", lambda m: parts["ABC".index(m.group(1))][0], pat)
+    text = fill(pat, {k: t for k, (t, _) in zip("ABC", parts)})
     text, tag = style(ctx, text)
     return _row(ctx, text, frames, "chain3", "|".join(p[1] for p in parts) + f"|{name}/{tag}")
 

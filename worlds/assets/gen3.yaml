@@ -56,5 +56,4 @@ gripper:
   finger_mass: 0.12                 # knuckle + finger + inner knuckle + tip of the PickNik model, rounded
   pad: {width: 0.022, length: 0.0375, thickness: 0.00635, centre_z: 0.1303}   # centre height above the flange, open
   pad_friction: 1.2
-  pad_rolling_friction: 0.0       # m; 0.01 stopped one pour's bottle rolling in the pads but spoilt three others
   body_friction: 0.5
