@@ -293,12 +293,19 @@ class Instruct2ActFrames(nn.Module):
         """(B, T, 2d): the frozen embedder's last hidden state and input word-piece embedding."""
         return x["tokens"][..., :2 * self.cfg.d]
 
+    def _memory_mask(self, mask: torch.Tensor, n_q: int, dtype: torch.dtype) -> torch.Tensor:
+        """The padding as an additive cross-attention mask (B * heads, n_q, T). The same numbers
+        as ``memory_key_padding_mask``, whose shape check imports sympy through torch's symbolic
+        shapes on first use: 1.3 s of the parser's start-up."""
+        m = torch.zeros(mask.shape, dtype=dtype, device=mask.device).masked_fill_(~mask, float("-inf"))
+        return m[:, None, None, :].expand(-1, self.cfg.n_head, n_q, -1).reshape(-1, n_q, mask.shape[1])
+
     def forward(self, x: dict, targets: dict | None = None):
         mask = x["mask"]
         mem = self.memory(self.token_features(x), mask)                       # (B, T, 256)
         B = mem.shape[0]
         q = self.queries.unsqueeze(0).expand(B, -1, -1) + self.sent(x["E"]).unsqueeze(1)  # (B, 3, 256)
-        h = self.decoder(q, mem, memory_key_padding_mask=~mask)               # (B, 3, 256)
+        h = self.decoder(q, mem, memory_mask=self._memory_mask(mask, q.shape[1], mem.dtype))  # (B, 3, 256)
         type_logits = self.type_head(h)                                       # (B, 3, 8)
         slot_logp = self.args(h, mem, mask)                                   # (B, 3, 4, V)
         loss = None

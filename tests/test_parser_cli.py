@@ -61,11 +61,13 @@ def test_bad_input_is_exit_2_with_one_line(capsys, argv, match):
     assert err.startswith("instruct2act: error:") and match in err and len(err.strip().splitlines()) == 1
 
 
-def test_console_command_starts_without_pybullet():
+def test_console_command_starts_without_pybullet_or_sympy():
+    # sympy comes in through torch's symbolic shapes (a key-padding-mask check): 1.3 s of start-up
     code = ("import sys, io, contextlib; from instruct2act.executive import cli; "
             "buf = io.StringIO()\nwith contextlib.redirect_stdout(buf): c = cli.main(['parse', 'stir the mug'])\n"
             "assert c == 0 and 'stir(mug)' in buf.getvalue(), buf.getvalue()\n"
-            "assert 'pybullet' not in sys.modules")
+            "assert 'pybullet' not in sys.modules\n"
+            "assert 'sympy' not in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
 
 
