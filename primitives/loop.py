@@ -30,7 +30,12 @@ def plan_tree(steps: list[str], registry=None) -> py_trees.composites.Sequence:
 
 
 def tick(root: py_trees.behaviour.Behaviour, world, io, timeout_s: float = 180.0) -> Outcome:
-    """Set ``root`` up with ``io`` and tick it once per control period until it stops."""
+    """Set ``root`` up with ``io`` and tick it once per control period until it stops.
+
+    The blackboard starts empty, as the executive's runner starts it: what the leaves of an
+    earlier run located (in another world) must not steer this one (``bench leaves`` runs
+    many in one process: its pour on seed 0 halted after the 25 runs before it, and passed alone)."""
+    py_trees.blackboard.Blackboard.storage.clear()
     for node in root.iterate():
         node.setup(io=io) if hasattr(node, "io") else node.setup()
     t0, w0 = world.t, time.perf_counter()

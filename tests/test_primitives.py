@@ -56,6 +56,27 @@ def _fresh_blackboard():
     py_trees.blackboard.Blackboard.storage.clear()
 
 
+def test_a_run_starts_from_an_empty_blackboard():
+    """What an earlier run's leaves located, in another world, is gone when the next run starts
+    (tree logic only: a stand-in clock for a world)."""
+    py_trees.blackboard.Blackboard.storage["/objects/glass"] = "where the last world's glass stood"
+    seen = []
+
+    class Peek(py_trees.behaviour.Behaviour):
+        def update(self):
+            seen.append(dict(py_trees.blackboard.Blackboard.storage))
+            return Status.SUCCESS
+
+    class Clock:
+        t, control_steps = 0.0, 4
+
+        def step(self, n):
+            self.t += n / 240
+
+    out = tick(Peek("peek"), Clock(), io=None)
+    assert out.status == Status.SUCCESS and seen == [{}]
+
+
 def _run(world, leaves, timeout_s=120.0):
     io = RobotIO(world)            # the shipped YOLO detector
     root = py_trees.composites.Sequence("plan", memory=True, children=leaves)
