@@ -32,10 +32,17 @@ def plan_tree(steps: list[str], registry=None) -> py_trees.composites.Sequence:
 def tick(root: py_trees.behaviour.Behaviour, world, io, timeout_s: float = 180.0) -> Outcome:
     """Set ``root`` up with ``io`` and tick it once per control period until it stops.
 
-    The blackboard starts empty, as the executive's runner starts it: what the leaves of an
-    earlier run located (in another world) must not steer this one (``bench leaves`` runs
-    many in one process: its pour on seed 0 halted after the 25 runs before it, and passed alone)."""
-    py_trees.blackboard.Blackboard.storage.clear()
+    The run's blackboard goes with it, as the executive's runner clears its own: what these
+    leaves located in this world must not steer the next run, in another world (``bench
+    leaves`` runs many in one process: its pour on seed 0 halted after the 25 runs before it,
+    and passed alone). What was put there before the run (a test's belief) stays for it."""
+    try:
+        return _tick(root, world, io, timeout_s)
+    finally:
+        py_trees.blackboard.Blackboard.storage.clear()
+
+
+def _tick(root, world, io, timeout_s: float) -> Outcome:
     for node in root.iterate():
         node.setup(io=io) if hasattr(node, "io") else node.setup()
     t0, w0 = world.t, time.perf_counter()

@@ -56,15 +56,15 @@ def _fresh_blackboard():
     py_trees.blackboard.Blackboard.storage.clear()
 
 
-def test_a_run_starts_from_an_empty_blackboard():
-    """What an earlier run's leaves located, in another world, is gone when the next run starts
-    (tree logic only: a stand-in clock for a world)."""
-    py_trees.blackboard.Blackboard.storage["/objects/glass"] = "where the last world's glass stood"
+def test_what_a_run_located_does_not_reach_the_next_run():
+    """What one run's leaves put on the blackboard (in its world) is gone when the next run
+    starts (tree logic only: a stand-in clock for a world)."""
     seen = []
 
     class Peek(py_trees.behaviour.Behaviour):
         def update(self):
             seen.append(dict(py_trees.blackboard.Blackboard.storage))
+            py_trees.blackboard.Blackboard.storage["/objects/glass"] = "where this world's glass stood"
             return Status.SUCCESS
 
     class Clock:
@@ -73,8 +73,9 @@ def test_a_run_starts_from_an_empty_blackboard():
         def step(self, n):
             self.t += n / 240
 
-    out = tick(Peek("peek"), Clock(), io=None)
-    assert out.status == Status.SUCCESS and seen == [{}]
+    for _ in range(2):
+        assert tick(Peek("peek"), Clock(), io=None).status == Status.SUCCESS
+    assert seen == [{}, {}]
 
 
 def _run(world, leaves, timeout_s=120.0):
