@@ -209,7 +209,9 @@ def run_mission(mission, given: dict[str, str], registry, log: Path, *, seed: in
             checks = mission.expect or default_checks(_resolved(plan, root))
             values = _evaluate(world, checks)
             summary["checks"] = values
-            summary["success"] = summary["halted"] is None and all(values[c] is True for c in checks)
+            summary["collisions"] = world.arm_collisions()
+            summary["success"] = (summary["halted"] is None and all(values[c] is True for c in checks)
+                                  and not summary["collisions"])
             code = EXIT_OK if summary["success"] else EXIT_FAILED
         return _finish(summary, log, w0, code, view != "quiet")
     except KeyboardInterrupt:           # during parsing or building: nothing moved yet
@@ -309,6 +311,8 @@ def _finish(summary: dict, log: Path, w0: float, code: int, show: bool = True) -
     verdict = "success" if summary["success"] else ("halted: " + summary["halted"] if summary["halted"] else "FAILED")
     for name, value in summary["checks"].items():
         print(f"  {name:34s} {value}")
+    for hit in summary.get("collisions", []):
+        print(f"  collision: {hit}")
     print(f"{summary['mission']}: {verdict}  [sim {summary['sim_s']:.1f} s, wall {summary['wall_s']:.1f} s]  log: {log}")
     return code, summary
 

@@ -84,8 +84,12 @@ def configure() -> None:
     from ultralytics.utils import SETTINGS
 
     runs = _writable(DATA_DIR / "runs")
-    SETTINGS.update(**_SETTINGS_OFF, runs_dir=str(runs), weights_dir=str(runs / "weights"),
-                    datasets_dir=str(_writable(DATA_DIR)))
+    want = dict(_SETTINGS_OFF, runs_dir=str(runs), weights_dir=str(runs / "weights"),
+                datasets_dir=str(_writable(DATA_DIR)))
+    # update() rewrites settings.json: parallel processes (bench tasks --jobs 2) each rewriting
+    # it read one another's half-written file and warned that it was broken
+    if any(SETTINGS.get(k) != v for k, v in want.items()):
+        SETTINGS.update(**want)
     _done = True
 
 

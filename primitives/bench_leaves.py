@@ -51,9 +51,10 @@ def run_one(template: str, seed: int, backend: str = "yolo", timeout_s: float = 
         out = tick(plan_tree(list(steps)), w, io, timeout_s=timeout_s)
         w.step(int(0.5 / w.dt))                 # let things settle before the checks
         values = evaluate(w, checks)
-    ok = all(values[c] is True for c in checks)
+        collisions = w.arm_collisions()
+    ok = all(values[c] is True for c in checks) and not collisions
     return {"template": template, "seed": seed, "success": ok, "tree": out.status.value, "failed": out.failed,
-            "checks": values, "sim_s": round(out.sim_s, 2), "wall_s": round(out.wall_s, 2)}
+            "checks": values, "collisions": collisions, "sim_s": round(out.sim_s, 2), "wall_s": round(out.wall_s, 2)}
 
 
 def table(rows: list[dict], templates: list[str]) -> str:
@@ -70,6 +71,8 @@ def table(rows: list[dict], templates: list[str]) -> str:
         for x in fails:
             why = x["failed"] or "the tree succeeded; the world's checks did not: " + ", ".join(
                 f"{k} = {v}" for k, v in x["checks"].items())
+            if x.get("collisions"):
+                why += "; collision: " + ", ".join(x["collisions"])
             lines.append(f"  {x['template']} seed {x['seed']}: {why}")
     return "\n".join(lines)
 

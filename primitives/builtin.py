@@ -36,6 +36,7 @@ PLACE_OVER = 0.03          # m: a held object this near above its place goes str
 PLACE_CLEARANCE = 0.012    # m above an (estimated) support where place lets the object down
 TABLE_PLACE_CLEARANCE = 0.005   # m above the table top (z = 0, known): a tall bottle is not dropped
 LIFT = 0.12                # m
+ARM_TABLE_GAP = 0.01       # m the upper arm, elbow and forearm keep above the table in a planned pose
 # m the bottle's mouth stays above the container's rim when pouring: its neck, nearly level at
 # the start of the flow, passes over the rim, whose position is known to a centimetre
 POUR_ABOVE_RIM = 0.04
@@ -259,8 +260,17 @@ class _Leaf(Primitive):
                 return False
             if continuous and np.max(np.abs(q_next - q)) > 0.5:
                 return False
+            if not self.clear_of_table(q_next):
+                return False
             q = q_next
         return True
+
+    def clear_of_table(self, q) -> bool:
+        """The upper arm, elbow and forearm at ``q`` stay ``ARM_TABLE_GAP`` above the table. The
+        IK knows the joint limits, not the table: an elbow left on it made the arm push at its
+        shoulder's full torque, and the tool lag, jolt and squeeze what it held."""
+        z, radius, _ = self.io.kin.body_heights(q)
+        return bool(np.min(z - radius) >= ARM_TABLE_GAP)
 
     def estimated_pose(self, o: str, loc) -> np.ndarray:
         """``o``'s frame from the camera's estimate; a grasp that needs its yaw needs the estimate's."""

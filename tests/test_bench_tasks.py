@@ -70,6 +70,10 @@ def test_failures_are_attributed_like_the_paper():
                      gold)[0] == "system"
     reason, detail = attribute({"plan": gold, "halted": None, "checks": {"held(can)": False}}, gold)
     assert reason == "motion" and "held(can)" in detail
+    # every check met, but the arm leant on the table on the way: a collision, not a success
+    reason, detail = attribute({"plan": gold, "halted": None, "checks": {"held(can)": True},
+                                "collisions": ["half_arm_2_link on the table (175 N)"]}, gold)
+    assert reason == "motion" and detail.startswith("collision") and "half_arm_2_link on the table" in detail
 
 
 def test_bench_tasks_smoke_runs_the_pipeline_and_writes_the_interface_json(tmp_path, capsys):

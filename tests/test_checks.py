@@ -156,3 +156,17 @@ def test_an_object_dropped_in_the_zone_without_being_presented_is_not_taken(worl
 def test_bad_checks_are_world_errors(world, expr, match):
     with pytest.raises(WorldError, match=match):
         world.check(expr)
+
+
+def test_the_arm_pressing_on_the_table_is_recorded_as_a_collision():
+    # the arm as it held the bottle over the glass in a pour (bench tasks pick_pour #4)
+    elbow_down = np.array([-1.29, -2.12, 4.35, -1.55, 0.69, -1.47, 3.91])
+    with World("tabletop", seed=0) as w:
+        w.step(240)
+        assert w.arm_collisions() == []                       # at home nothing touches the arm
+        w.robot.reset(elbow_down)
+        w.robot.command_positions(elbow_down)             # held there, pressing on the table
+        w.step(60)
+        hits = w.arm_collisions()
+        assert hits and hits[0].startswith("half_arm_2_link on the table ("), hits
+        assert w.arm_collisions(min_force=1e4) == []          # the most force seen, not a count

@@ -66,6 +66,44 @@ def test_pinocchio_and_pybullet_agree_on_every_link(kin):
         p.disconnect(client)
 
 
+# the arm as it held the bottle over the glass in a pour (bench tasks pick_pour #4): its elbow
+# pressed on the table at the shoulder's full torque
+ELBOW_ON_TABLE = np.array([-1.29, -2.12, 4.35, -1.55, 0.69, -1.47, 3.91])
+
+
+def test_body_heights_bound_the_links_distance_to_the_table_as_pybullet_measures_it(kin):
+    from instruct2act.worlds.kinematics import CLEARANCE_LINKS
+
+    rng = np.random.default_rng(1)
+    client = p.connect(p.DIRECT)
+    try:
+        body = p.loadURDF(str(urdf.URDF_PATH), useFixedBase=True, physicsClientId=client)
+        plane = p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client),
+                                  physicsClientId=client)                       # the table top, z = 0
+        links = {p.getJointInfo(body, j, physicsClientId=client)[12].decode(): j
+                 for j in range(p.getNumJoints(body, physicsClientId=client))}
+        arm = [j for j in range(p.getNumJoints(body, physicsClientId=client))
+               if p.getJointInfo(body, j, physicsClientId=client)[1].decode() in urdf.ARM_JOINTS]
+        gaps = {}
+        for q in [HOME, ELBOW_ON_TABLE, *random_q(kin, rng, 30)]:
+            for j, a in zip(arm, q):
+                p.resetJointState(body, j, a, physicsClientId=client)
+            z, radius, J = kin.body_heights(q)
+            est = (z - radius).reshape(len(CLEARANCE_LINKS), 2).min(1)      # two ends a link
+            for name, e in zip(CLEARANCE_LINKS, est):
+                d = min(c[8] for c in p.getClosestPoints(body, plane, 2.0, linkIndexA=links[name],
+                                                         physicsClientId=client))
+                assert e <= d + 2e-3, (name, e, d)           # never more clearance than there is (to a mm)
+                assert d - e < 0.05, (name, e, d)            # and near it (a tilted cylinder's rim)
+            gaps[tuple(q)] = est.min()
+            eps = 1e-6                                        # the derivative is the heights'
+            Jn = np.array([(kin.body_heights(q + eps * np.eye(7)[i])[0] - z) / eps for i in range(7)]).T
+            np.testing.assert_allclose(J, Jn, atol=1e-5)
+        assert gaps[tuple(HOME)] > 0.15 and gaps[tuple(ELBOW_ON_TABLE)] < 0.0
+    finally:
+        p.disconnect(client)
+
+
 def test_flange_at_zero_angles(kin):
     T = kin.fk(np.zeros(7), "flange")
     np.testing.assert_allclose(T[:3, 3], [0.0, -0.02485, 1.187385], atol=1e-6)

@@ -209,6 +209,22 @@ def test_reach_explains_a_missing_estimate_and_an_unreachable_one():
         assert out.status == Status.FAILURE and out.failed == "reach(can): the can is out of reach at 1.60 m"
 
 
+def test_a_pose_the_arm_would_reach_with_its_elbow_on_the_table_is_not_reachable():
+    from instruct2act.worlds.robot import HOME
+
+    # the arm as it held the bottle over the glass in a pour (bench tasks pick_pour #4)
+    elbow_down = np.array([-1.29, -2.12, 4.35, -1.55, 0.69, -1.47, 3.91])
+    with World("tabletop", seed=0) as w:
+        leaf = B.Tilt("bottle", "glass")
+        leaf.setup(io=RobotIO(w))
+        T = leaf.io.kin.fk(elbow_down)
+        w.robot.reset(elbow_down)                 # from here the IK, like the PD loop, keeps the elbow down
+        assert not leaf.clear_of_table(leaf.io.q)
+        assert not leaf.reachable([T]) and not leaf.reachable([T], continuous=True)
+        w.robot.reset(HOME)                       # from home it finds the same tool pose with the elbow up
+        assert leaf.reachable([T])
+
+
 def test_locate_of_an_object_not_on_the_table_fails_after_the_scan():
     with World("tabletop", seed=0, overrides={"objects": {"plate": None}}) as w:
         assert "plate" not in w.objects

@@ -22,6 +22,10 @@ from .urdf import ARM_JOINTS, FINGER_JOINTS, URDF_PATH
 HOME = np.radians([0.0, 15.0, 180.0, -130.0, 0.0, 55.0, 90.0])
 RETRACT = np.radians([0.0, -20.0, 180.0, -146.0, 0.0, -50.0, 90.0])
 
+# The arm's links whose bodies must stay clear of the surface the arm stands on: the upper
+# arm, the elbow and the forearm. The wrist and the gripper go down to the table by design.
+CLEARANCE_LINKS = ("half_arm_1_link", "half_arm_2_link", "forearm_link", "spherical_wrist_1_link")
+
 
 class Kinematics:
     """Forward kinematics, frame Jacobians and damped-least-squares IK of the Gen3 arm."""
@@ -57,6 +61,7 @@ class Kinematics:
         self.effort_limit = np.array(self.model.effortLimit[self._idx_v])
         self.finger_upper = float(hi[self._idx_q[7]])
         self._frame_ids: dict[str, int] = {}
+        self.body_points = _cylinder_ends(self.urdf_path, CLEARANCE_LINKS)
 
     # -- configuration --------------------------------------------------------------------------
     def to_pin(self, q, fingers=None) -> np.ndarray:
@@ -108,6 +113,25 @@ class Kinematics:
         J = pin.computeFrameJacobian(self.model, self.data, self.to_pin(q), fid,
                                      pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
         return J[:, self._idx_v]
+
+    def body_heights(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The ends of the :data:`CLEARANCE_LINKS`' collision cylinders: their heights (n,) in the
+        base frame, the cylinders' radii (n,) and d height / dq (n, 7)."""
+        x = self.to_pin(q)
+        pin.computeJointJacobians(self.model, self.data, x)
+        pin.updateFramePlacements(self.model, self.data)
+        z, J = [], []
+        for link, pts, _ in self.body_points:
+            fid = self.frame_id(link)
+            M = self.data.oMf[fid]
+            Jf = pin.getFrameJacobian(self.model, self.data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:, self._idx_v]
+            for p in pts:
+                r = M.rotation @ p
+                z.append(M.translation[2] + r[2])
+                # a point of the link moves at v + w x r; its height at v_z + w_x r_y - w_y r_x
+                J.append(Jf[2] + r[1] * Jf[3] - r[0] * Jf[4])
+        radii = np.array([rad for _, pts, rad in self.body_points for _ in pts])
+        return np.array(z), radii, np.array(J)
 
     # -- inverse kinematics ---------------------------------------------------------------------
     def clip(self, q) -> np.ndarray:
@@ -178,3 +202,24 @@ class Kinematics:
         c = self.continuous
         q[c] = ref[c] + (q[c] - ref[c] + np.pi) % (2 * np.pi) - np.pi
         return q
+
+
+def _cylinder_ends(urdf_path: str, links) -> list[tuple[str, list[np.ndarray], float]]:
+    """(link, the two ends of its collision cylinder's axis in the link frame, radius) per link."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(urdf_path).getroot()
+    out = []
+    for name in links:
+        link = root.find(f"link[@name='{name}']")
+        col = None if link is None else link.find("collision")
+        cyl = None if col is None else col.find("geometry/cylinder")
+        if cyl is None:
+            raise WorldError(f"{Path(urdf_path).name}: link {name} has no collision cylinder")
+        o = col.find("origin")
+        xyz = np.array([float(v) for v in (o.get("xyz", "0 0 0") if o is not None else "0 0 0").split()])
+        rpy = [float(v) for v in (o.get("rpy", "0 0 0") if o is not None else "0 0 0").split()]
+        R = pin.rpy.rpyToMatrix(*rpy)
+        half = float(cyl.get("length")) / 2
+        out.append((name, [xyz + R[:, 2] * half, xyz - R[:, 2] * half], float(cyl.get("radius"))))
+    return out

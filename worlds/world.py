@@ -38,6 +38,11 @@ CONTROL_STEPS = 4
 UPRIGHT_TOL = math.radians(15.0)     # tilt of an object's +z from vertical that still counts as upright
 WIPE_HEIGHT = 0.006                  # the sponge's bottom within this of the table top counts as touching it
 BOOKKEEPING_EVERY = 4                # the dirt, stirring and person bookkeeping runs at 60 Hz
+# the arm's own links (shoulder to bracelet, not the gripper, whose work is touching things)
+# pressing on anything with more than this is a collision: a real Gen3 would stop on it
+ARM_LINKS = ("shoulder_link", "half_arm_1_link", "half_arm_2_link", "forearm_link", "spherical_wrist_1_link",
+             "spherical_wrist_2_link", "bracelet_link")
+COLLISION_N = 20.0
 TAKE_AFTER = 2                       # bookkeeping ticks (33 ms) an object must stay free in the zone before it is taken
 HAND_GRIP_FORCE = 60.0               # N the person's hold can exert
 PRESENT_S = 0.5                      # s an object must be held out still in the hand zone before the person takes it
@@ -93,6 +98,10 @@ class World:
         t = self.spec.table
         self.table, self.floor = build_table(c, t.size, t.centre, t.friction)
         self.robot = Gen3(c)
+        links = {p.getJointInfo(self.robot.body, j, physicsClientId=c)[12].decode(): j
+                 for j in range(p.getNumJoints(self.robot.body, physicsClientId=c))}
+        self._arm_links = {links[n]: n for n in ARM_LINKS}
+        self._arm_hits: dict[tuple[int, int], float] = {}    # (link, body) -> most newtons seen
         self.objects: dict[str, int] = {}
         for name, (x, y, yaw) in self.layout.poses.items():
             self.objects[name] = build_object(c, name, x, y, yaw)
@@ -211,8 +220,27 @@ class World:
         if moved.intersection(self._tools) or self._last_angle:
             self._stir()
         self._person(now)
+        self._arm_contacts()
         if self.particles:
             self._water()
+
+    def _arm_contacts(self) -> None:
+        force: dict[tuple[int, int], float] = {}
+        for cp in self._p.getContactPoints(bodyA=self.robot.body, physicsClientId=self.client):
+            if cp[3] in self._arm_links and cp[2] != self.robot.body:
+                force[(cp[3], cp[2])] = force.get((cp[3], cp[2]), 0.0) + cp[9]
+        for k, f in force.items():
+            if f > self._arm_hits.get(k, 0.0):
+                self._arm_hits[k] = f
+
+    def arm_collisions(self, min_force: float = COLLISION_N) -> list[str]:
+        """Where the arm's own links pressed on something since the start, with more than
+        ``min_force`` N (the most seen, summed over a pair's contact points), strongest first:
+        ``"half_arm_2_link on the table (175 N)"``. A trial that succeeds by leaning the arm on
+        the table has not succeeded: the runner and ``bench tasks`` count these as failures."""
+        hits = sorted(((f, link, body) for (link, body), f in self._arm_hits.items() if f > min_force), reverse=True)
+        return [f"{self._arm_links[link]} on the {self.name_of(body) or f'body {body}'} ({f:.0f} N)"
+                for f, link, body in hits]
 
     @property
     def water_frozen(self) -> bool:
