@@ -2,4 +2,6 @@
 name: chain-clean-then-place
 world: {scene: tabletop, seed: 1}
 instruction: "wipe the table and then put the can on the tray"
-answers: {confirm: yes}      # the parser flags this chain uncertain: headless, the run needs the go-ahead
+answers: {confirm: yes}      # should the parser flag the chain uncertain: headless, the run needs the go-ahead
+# what the person meant, judged whatever the parser made of it
+expect: ["wiped(table) >= 0.9", "on(can, tray)", "upright(can)"]

@@ -69,10 +69,15 @@ def table(rows: list[dict], templates: list[str]) -> str:
     if fails:
         lines += ["", "failures:"]
         for x in fails:
-            why = x["failed"] or "the tree succeeded; the world's checks did not: " + ", ".join(
-                f"{k} = {v}" for k, v in x["checks"].items())
+            bad = {k: v for k, v in x["checks"].items() if v is False or v is None}
+            if x["failed"]:
+                why = x["failed"]
+            elif bad:
+                why = "the tree succeeded; the world's checks did not: " + ", ".join(f"{k} = {v}" for k, v in bad.items())
+            else:
+                why = "the tree succeeded and the world's checks hold, but"
             if x.get("collisions"):
-                why += "; collision: " + ", ".join(x["collisions"])
+                why += ("; " if x["failed"] or bad else " ") + "collision: " + ", ".join(x["collisions"])
             lines.append(f"  {x['template']} seed {x['seed']}: {why}")
     return "\n".join(lines)
 
