@@ -95,8 +95,9 @@ def attribute(summary: dict, gold: list[str]) -> tuple[str, str]:
             if any(w in low for w in words):
                 return reason, why
         return "motion", why
-    # a measure without a comparison ("poured(bottle, glass)": 0.9) is reported, not judged
-    bad = [c for c, v in summary.get("checks", {}).items() if v is False or v is None]
+    from instruct2act.worlds.scripted import unmet
+
+    bad = unmet(summary.get("checks", {}))
     if not bad and summary.get("collisions"):
         return "motion", "collision: the arm pressed on what it should not: " + ", ".join(summary["collisions"])
     why = "the tree succeeded; the world's checks did not: " + ", ".join(bad)

@@ -58,6 +58,8 @@ def run_one(template: str, seed: int, backend: str = "yolo", timeout_s: float = 
 
 
 def table(rows: list[dict], templates: list[str]) -> str:
+    from instruct2act.worlds.scripted import unmet
+
     lines = [f"{'template':12s}{'seeds':>6s}{'successes':>11s}{'sim s (median)':>16s}{'wall s (median)':>17s}"]
     for t in templates:
         r = [x for x in rows if x["template"] == t]
@@ -69,7 +71,7 @@ def table(rows: list[dict], templates: list[str]) -> str:
     if fails:
         lines += ["", "failures:"]
         for x in fails:
-            bad = {k: v for k, v in x["checks"].items() if v is False or v is None}
+            bad = {k: x["checks"][k] for k in unmet(x["checks"])}
             if x["failed"]:
                 why = x["failed"]
             elif bad:

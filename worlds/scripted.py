@@ -473,6 +473,12 @@ def evaluate(world: World, checks: tuple[str, ...]) -> dict[str, object]:
     return out
 
 
+def unmet(values: dict[str, object]) -> list[str]:
+    """The judged checks of ``evaluate``'s values that do not hold; a bare measure reported beside
+    its comparison ("poured(bottle, glass)": 0.9) is not judged."""
+    return [c for c, v in values.items() if v is False or v is None]
+
+
 def run_task(world: World, task: str) -> tuple[bool, dict[str, object], str | None]:
     """Run ``task`` with the oracle on ``world``; returns (success, check values, failure reason)."""
     t = TASKS[task]

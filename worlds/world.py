@@ -98,9 +98,7 @@ class World:
         t = self.spec.table
         self.table, self.floor = build_table(c, t.size, t.centre, t.friction)
         self.robot = Gen3(c)
-        links = {p.getJointInfo(self.robot.body, j, physicsClientId=c)[12].decode(): j
-                 for j in range(p.getNumJoints(self.robot.body, physicsClientId=c))}
-        self._arm_links = {links[n]: n for n in ARM_LINKS}
+        self._arm_links = {self.robot.link_by_name[n]: n for n in ARM_LINKS}
         self._arm_hits: dict[tuple[int, int], float] = {}    # (link, body) -> most newtons seen
         self.objects: dict[str, int] = {}
         for name, (x, y, yaw) in self.layout.poses.items():
@@ -220,13 +218,14 @@ class World:
         if moved.intersection(self._tools) or self._last_angle:
             self._stir()
         self._person(now)
-        self._arm_contacts()
+        robot_contacts = self._p.getContactPoints(bodyA=self.robot.body, physicsClientId=self.client)
+        self._arm_contacts(robot_contacts)
         if self.particles:
-            self._water()
+            self._water(robot_contacts)
 
-    def _arm_contacts(self) -> None:
+    def _arm_contacts(self, contacts) -> None:
         force: dict[tuple[int, int], float] = {}
-        for cp in self._p.getContactPoints(bodyA=self.robot.body, physicsClientId=self.client):
+        for cp in contacts:
             if cp[3] in self._arm_links and cp[2] != self.robot.body:
                 force[(cp[3], cp[2])] = force.get((cp[3], cp[2]), 0.0) + cp[9]
         for k, f in force.items():
@@ -247,7 +246,7 @@ class World:
         """The water has come to rest and is frozen until what holds it moves (see ``_water``)."""
         return self._water_frozen
 
-    def _water(self) -> None:
+    def _water(self, robot_contacts) -> None:
         """Freeze still water, thaw it when what holds it moves or the robot touches it.
 
         Frozen, each particle is replaced by its look alone (no mass, no collision) where it came
@@ -255,7 +254,7 @@ class World:
         bounding boxes overlap, so without this the arm passing near an untouched bottle kept its
         thirty particles awake, at more cost than the rest of the physics together."""
         p, c = self._p, self.client
-        touched = {cp[2] for cp in p.getContactPoints(bodyA=self.robot.body, physicsClientId=c)}
+        touched = {cp[2] for cp in robot_contacts}
         if self._water_frozen:
             holders = self._water_holders
             # a woken island jiggles its bodies by micrometres: only a real move thaws the water
