@@ -41,6 +41,7 @@ from .detector import WEIGHTS_DIR, Detection
 
 OFFSETS_FILE = WEIGHTS_DIR / "centre_offsets.json"
 TABLE_CLEARANCE = 0.004  # m; depth pixels lower than this above z = 0 belong to the table
+SEEN_VOXEL = 0.01        # m: the cell of the map of what stands on the table
 
 
 @dataclass(frozen=True)
@@ -99,6 +100,7 @@ class EnvironmentAnalyzer:
         self.self_filter = self_filter
         self._mask_for: tuple[int, np.ndarray] | None = None  # (id of the frame, its robot mask)
         self._depth_for: tuple[int, np.ndarray] | None = None  # (id of the frame, its filtered depth)
+        self._seen: dict[tuple[int, int, int], np.ndarray] = {}  # voxel -> a point seen standing there
 
     @classmethod
     def for_world(cls, world, backend: str = "yolo", conf: float = 0.5, weights=None,
@@ -153,6 +155,19 @@ class EnvironmentAnalyzer:
         if robot is not None:
             keep &= ~robot
         return pts[keep]
+
+    def remember_surroundings(self, frame=None) -> None:
+        """Add what stands on the table in the current (or given) frame to :meth:`seen_points`."""
+        pts = self.obstacle_points(frame)
+        keys, first = np.unique(np.floor(pts / SEEN_VOXEL).astype(np.int64), axis=0, return_index=True)
+        for k, i in zip(map(tuple, keys), first):
+            self._seen.setdefault(k, pts[i])
+
+    def seen_points(self) -> np.ndarray:
+        """One point per 1 cm cell of everything :meth:`remember_surroundings` was shown, (N, 3):
+        what the arm must keep clear of once a held object blocks the view. Things may have
+        moved since (the held one has): a map, not a frame."""
+        return np.array(list(self._seen.values())).reshape(-1, 3)
 
     # -- one frame ---------------------------------------------------------
     def choose(self, o: str, detections: Sequence[Detection], frame, hint: np.ndarray | None = None
@@ -281,14 +296,20 @@ class EnvironmentAnalyzer:
             for _ in range(max(1, int(round(settle_s / dt)))):
                 yield None
 
+        def look():
+            # every view also maps what stands on the table (seen_points)
+            frame = self.capture()
+            self.remember_surroundings(frame)
+            return self.locate(o, frame, hint=hint)
+
         views = 1
-        hit = self.locate(o, hint=hint)
+        hit = look()
         for q_goal in poses:
             if hit.found:
                 break
             yield from move(q_goal)
             views += 1
-            hit = self.locate(o, hint=hint)
+            hit = look()
         if not hit.found:
             yield NotFound(o, f"{o} not found in the wrist camera view after scanning {views} views", views)
             return
@@ -301,7 +322,9 @@ class EnvironmentAnalyzer:
                 q_goal = None
             if q_goal is not None:
                 yield from move(q_goal)
-                hit = self.look_again(o, hit)
+                frame = self.capture()
+                self.remember_surroundings(frame)
+                hit = self.look_again(o, hit, frame)
         yield hit
 
     def scan(self, world, o: str, poses: Sequence[np.ndarray] | None = None,

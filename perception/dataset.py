@@ -152,7 +152,7 @@ class SceneRandomiser:
     def __init__(self, world, rng: np.random.Generator):
         import pybullet as p
 
-        from instruct2act.worlds.objects import FOOTPRINT
+        from instruct2act.worlds.objects import FOOTPRINT, grip_band_link
         from instruct2act.worlds.scene import load_scene
 
         self.p, self.w, self.rng = p, world, rng
@@ -162,7 +162,8 @@ class SceneRandomiser:
         self.rest = {n: p.getBasePositionAndOrientation(b, physicsClientId=c) for n, b in world.objects.items()}
         self.colours = {}
         for n, b in world.objects.items():
-            self.colours[n] = [(s[1], s[7]) for s in p.getVisualShapeData(b, physicsClientId=c)]
+            band = grip_band_link(n)          # its hidden speck is not paint: the draws stay as they were
+            self.colours[n] = [(s[1], s[7]) for s in p.getVisualShapeData(b, physicsClientId=c) if s[1] != band]
         self.distractors: list[int] = []
 
     def arrange(self, empty: bool = False) -> dict[str, np.ndarray]:

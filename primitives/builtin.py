@@ -37,9 +37,11 @@ PLACE_CLEARANCE = 0.012    # m above an (estimated) support where place lets the
 TABLE_PLACE_CLEARANCE = 0.005   # m above the table top (z = 0, known): a tall bottle is not dropped
 LIFT = 0.12                # m
 ARM_TABLE_GAP = 0.01       # m the upper arm, elbow and forearm keep above the table in a planned pose
+ARM_OBSTACLE_GAP = 0.015   # m the forearm and wrist keep from what the camera saw, in a planned pose
 # m the bottle's mouth stays above the container's rim when pouring: its neck, nearly level at
 # the start of the flow, passes over the rim, whose position is known to a centimetre
 POUR_ABOVE_RIM = 0.04
+POUR_HIGHER = 0.015        # m more, where the arm would meet a neighbour of the container at POUR_ABOVE_RIM
 LOST_TRACK, LOST_TRACK_S = 0.05, 2.0   # m off the reference, s: the motion is stuck
 BLOCKED_S = 3.0            # s a motion whose reference is over may stay short of its goal, not closing in
 HAND_HALF_WIDTH = 0.07      # m: half the open hand's width across its way in, fingers and a margin
@@ -246,11 +248,12 @@ class _Leaf(Primitive):
             raise LeafFailed(f"the gripper has lost the {o}")
         return held
 
-    def reachable(self, poses, continuous: bool = False) -> bool:
+    def reachable(self, poses, continuous: bool = False, avoid: np.ndarray | None = None) -> bool:
         """The arm can reach each of ``poses`` in turn. ``continuous``: it can follow them
         (closely spaced) without a jump, each solved from the last one's joints as the PD loop
         would move them, never from a fresh start (which may find another arm configuration
-        that the path cannot get to)."""
+        that the path cannot get to). ``avoid``: points (N, 3) its forearm and wrist keep
+        ``ARM_OBSTACLE_GAP`` from."""
         q = self.io.q
         tol, rot_tol, restarts = (1e-3, 1e-2, 0) if continuous else (5e-4, 5e-3, 8)
         for T in poses:
@@ -262,8 +265,20 @@ class _Leaf(Primitive):
                 return False
             if not self.clear_of_table(q_next):
                 return False
+            if avoid is not None and len(avoid) and not self.clear_of_points(q_next, avoid):
+                return False
             q = q_next
         return True
+
+    def clear_of_points(self, q, points: np.ndarray) -> bool:
+        """The forearm and wrist at ``q`` (:data:`~instruct2act.worlds.kinematics.REACH_LINKS`'
+        cylinders) stay ``ARM_OBSTACLE_GAP`` from every one of ``points``."""
+        a, b, radius = self.io.kin.link_segments(q)
+        ab = b - a
+        rel = points[None, :, :] - a[:, None, :]                                  # (links, N, 3)
+        f = np.clip(np.einsum("lnk,lk->ln", rel, ab) / np.einsum("lk,lk->l", ab, ab)[:, None], 0.0, 1.0)
+        d = np.linalg.norm(rel - f[..., None] * ab[:, None, :], axis=2)
+        return bool(np.all(d >= radius[:, None] + ARM_OBSTACLE_GAP))
 
     def clear_of_table(self, q) -> bool:
         """The upper arm, elbow and forearm at ``q`` stay ``ARM_TABLE_GAP`` above the table. The
@@ -620,47 +635,61 @@ class Tilt(_Leaf):
         if abs(io.tool_pose()[2, 2]) > 0.5:
             raise LeafFailed(f"pouring needs the {o} held from the side")
 
-        def vessel_at(h, sign, theta_deg):
-            # the tool turned to point along the horizontal h, the vessel upright as held, then
-            # tipped about h: about the tool's own axis, so the pads do not pivot on the vessel.
+        def vessel_at(h, sign, theta_deg, up=0.0):
+            # the tool turned to head along the horizontal h, the vessel upright as held, then
+            # tipped about h: the vessel's weight turns onto the lower pad, not along the pads.
             # Its mouth just above the rim, set back against the way the water leaves it; while
             # it still points up its body hangs below the mouth, so the mouth rides higher
-            R_b = G.axis_angle(h, -sign * math.radians(theta_deg)) @ G.side_on(h) @ held.T_tool_obj[:3, :3]
+            R_to = held.T_tool_obj[:3, :3]
+            R_b = G.axis_angle(h, -sign * math.radians(theta_deg)) @ G.heading_on(R_to, h) @ R_to
             out = R_b[:2, 2] / max(np.linalg.norm(R_b[:2, 2]), 1e-9)
             e = math.radians(max(0.0, 90.0 - theta_deg))
-            dz = POUR_ABOVE_RIM + 0.075 * math.tan(min(e, math.radians(80))) + 0.032 * (1 / math.cos(e) - 1)
+            dz = POUR_ABOVE_RIM + up + 0.075 * math.tan(min(e, math.radians(80))) + 0.032 * (1 / math.cos(e) - 1)
             M = rim + np.array([-0.016 * out[0], -0.016 * out[1], dz])
             return G.homogeneous(R_b, M - R_b @ mouth)
 
-        def tool_at(h, sign, theta):
-            return G.tool_for(vessel_at(h, sign, theta), held.T_tool_obj)
-        options = [(h, sg) for h in (tangent, -tangent, radial) for sg in (1.0, -1.0)]
+        def tool_at(h, sign, theta, up=0.0):
+            return G.tool_for(vessel_at(h, sign, theta, up), held.T_tool_obj)
+        # across the robot's line of sight first, then along it, then the diagonals between
+        diagonals = [(radial + tangent) / 1.414, (radial - tangent) / 1.414]
+        headings = [tangent, -tangent, radial] + diagonals + [-d for d in diagonals]
+        options = [(h, sg, 0.0) for h in headings for sg in (1.0, -1.0)]
         start = io.tool_pose()
 
-        def whole_path(h, sg):
+        def whole_path(h, sg, up):
             # the line from here to the first tilt, then the tilt to its deepest and back
-            first = tool_at(h, sg, self.PROFILE[0][0])
+            first = tool_at(h, sg, self.PROFILE[0][0], up)
             turn = _turning(start[:3, :3], first[:3, :3], 1.0)
             line = [G.homogeneous(turn(f) if callable(turn) else turn,
                                   start[:3, 3] + f * (first[:3, 3] - start[:3, 3])) for f in np.linspace(0.1, 1, 6)]
-            return line + [tool_at(h, sg, th) for th in np.arange(65.0, 136.0, 5.0)]
-        # a pose at each angle is not enough: the arm must get from one to the next on its way
-        plan = next(((h, sg) for h, sg in options if self.reachable(whole_path(h, sg), continuous=True)), None)
+            return line + [tool_at(h, sg, th, up) for th in np.arange(65.0, 136.0, 5.0)]
+        # a pose at each angle is not enough: the arm must get from one to the next on its way,
+        # and its forearm and wrist, swung low over the table, clear of what stood around (the
+        # held object has left its place, and its place is empty now)
+        seen = io.analyzer.seen_points()
+        was = self.located(o)
+        if was is not None and len(seen):
+            seen = seen[np.linalg.norm(seen[:, :2] - was.position[:2], axis=1) > FOOTPRINT[o] + OWN_MARGIN]
+        # where every way at the rim's height meets something, the same a little higher
+        higher = [(h, sg, POUR_HIGHER) for h, sg, _ in options]
+        plan = next((x for x in options + higher if self.reachable(whole_path(*x), continuous=True, avoid=seen)), None)
         if plan is None:
-            plan = next(((h, sg) for h, sg in options
-                         if self.reachable([tool_at(h, sg, th) for th in (60.0, 85.0, 110.0, 135.0)])), None)
+            plan = next((x for x in options if self.reachable(whole_path(*x), continuous=True)), None)
+        if plan is None:
+            plan = next((x for x in options
+                         if self.reachable([tool_at(x[0], x[1], th) for th in (60.0, 85.0, 110.0, 135.0)])), None)
         if plan is None:
             raise LeafFailed(f"no pouring pose over the {c} is reachable with the {o} held this way")
-        h, sg = plan
+        h, sg, up = plan
         # slowly: a quick turn sloshes the water, which walks the vessel in the pads
-        yield from self.line_to(tool_at(h, sg, self.PROFILE[0][0]), speed=0.06, turn_speed=0.3)
+        yield from self.line_to(tool_at(h, sg, self.PROFILE[0][0], up), speed=0.06, turn_speed=0.3)
         # the profile, sampled every control period: tool positions and rotations
         thetas, th = [], self.PROFILE[0][0]
         for target, secs in self.PROFILE[1:]:
             n = max(1, int(round(secs / io.dt)))
             thetas += list(th + (target - th) * _minjerk(np.arange(1, n + 1) / n))
             th = target
-        poses = [tool_at(h, sg, x) for x in thetas[:-int(round(self.PROFILE[-1][1] / io.dt))]]
+        poses = [tool_at(h, sg, x, up) for x in thetas[:-int(round(self.PROFILE[-1][1] / io.dt))]]
         # the last leg: upright again, back to where the tilt began (above the container)
         n_last = int(round(self.PROFILE[-1][1] / io.dt))
         T_a, s_last = poses[-1], _minjerk(np.arange(1, n_last + 1) / n_last)
@@ -727,7 +756,12 @@ class Release(_Leaf):
         io, (o,) = self.io, self.values
         if self.held is None or self.held.name != o:
             raise LeafFailed(f"the {o} is not in the gripper")
-        approach = io.tool_pose()[:3, 2]
+        approach = io.tool_pose()[:3, 2].copy()
+        if abs(approach[2]) < 0.5:
+            # a side grasp, pitched or not, backs out level: rising, a pad that still touches
+            # rubs the object upwards and tips it
+            approach[2] = 0.0
+            approach /= np.linalg.norm(approach)
         io.open_gripper()
         yield from self.wait_gripper()
         self.held = None

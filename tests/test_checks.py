@@ -170,3 +170,35 @@ def test_the_arm_pressing_on_the_table_is_recorded_as_a_collision():
         hits = w.arm_collisions()
         assert hits and hits[0].startswith("half_arm_2_link on the table ("), hits
         assert w.arm_collisions(min_force=1e4) == []          # the most force seen, not a count
+
+
+def test_the_bottles_grip_band_is_felt_by_the_hand_not_seen_and_not_in_the_waters_way():
+    """The round band the pads hold (ObjectModel.grip_band) is solid for everything but the water,
+    which falls through it to the bottom, and the camera sees the bottle's wall, not the band."""
+    from instruct2act.worlds.objects import CATALOGUE
+
+    r, z0, z1 = CATALOGUE["bottle"].grip_band
+    with World("tabletop", seed=0, overrides={"objects": {"bowl": None, "box": None}}) as w:
+        b = w.objects["bottle"]
+        band = p.getNumJoints(b, physicsClientId=w.client) - 1
+        T = w.transform("bottle")
+        drop = w.particles[0]
+        inside = T[:3, 3] + [0.0, 0.0, (z0 + z1) / 2]          # in the middle of the solid band
+        p.resetBasePositionAndOrientation(drop, inside.tolist(), [0, 0, 0, 1], physicsClientId=w.client)
+        w.step(240)
+        assert p.getBasePositionAndOrientation(drop, physicsClientId=w.client)[0][2] < z0, "the water rests on the band"
+        # a sphere just outside the band's radius, and inside the wall's corners, is pushed out by it
+        ball = p.createMultiBody(0.01, p.createCollisionShape(p.GEOM_SPHERE, radius=0.004, physicsClientId=w.client),
+                                 basePosition=(T[:3, 3] + [r - 0.002, 0.0, 0.08]).tolist(), physicsClientId=w.client)
+        p.stepSimulation(physicsClientId=w.client)
+        touch = {c[4] for c in p.getContactPoints(bodyA=ball, bodyB=b, physicsClientId=w.client)}
+        assert band in touch, touch
+        p.removeBody(ball, physicsClientId=w.client)
+        eye, at = T[:3, 3] + [-0.3, 0.0, 0.15], T[:3, 3] + [0.0, 0.0, 0.1]
+        img = p.getCameraImage(160, 160, p.computeViewMatrix(eye.tolist(), at.tolist(), [0, 0, 1]),
+                               p.computeProjectionMatrixFOV(50, 1, 0.01, 2), renderer=p.ER_TINY_RENDERER,
+                               flags=p.ER_SEGMENTATION_MASK_OBJECT_AND_LINKINDEX, physicsClientId=w.client)
+        seg = np.asarray(img[4]).reshape(160, 160)
+        mine = (seg & ((1 << 24) - 1)) == b
+        assert mine.sum() > 500
+        assert not np.any(((seg[mine] >> 24) - 1) == band), "the band is drawn"

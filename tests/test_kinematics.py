@@ -104,6 +104,40 @@ def test_body_heights_bound_the_links_distance_to_the_table_as_pybullet_measures
         p.disconnect(client)
 
 
+def test_link_segments_give_the_forearm_and_wrist_distance_to_a_point_as_pybullet_measures_it(kin):
+    """A point beside a link's cylinder, off its ends: the segment's distance less the radius is
+    PyBullet's distance to that link (the bracelet's camera housing may only come nearer)."""
+    from instruct2act.worlds.kinematics import REACH_LINKS
+
+    rng = np.random.default_rng(2)
+    client = p.connect(p.DIRECT)
+    try:
+        body = p.loadURDF(str(urdf.URDF_PATH), useFixedBase=True, physicsClientId=client)
+        dot = p.createMultiBody(0, p.createCollisionShape(p.GEOM_SPHERE, radius=1e-4, physicsClientId=client),
+                                physicsClientId=client)
+        links = {p.getJointInfo(body, j, physicsClientId=client)[12].decode(): j
+                 for j in range(p.getNumJoints(body, physicsClientId=client))}
+        arm = [j for j in range(p.getNumJoints(body, physicsClientId=client))
+               if p.getJointInfo(body, j, physicsClientId=client)[1].decode() in urdf.ARM_JOINTS]
+        for q in [HOME, *random_q(kin, rng, 10)]:
+            for j, a in zip(arm, q):
+                p.resetJointState(body, j, a, physicsClientId=client)
+            a, b, radius = kin.link_segments(q)
+            for name, a_, b_, r in zip(REACH_LINKS, a, b, radius):
+                axis = (b_ - a_) / np.linalg.norm(b_ - a_)
+                side = np.cross(axis, rng.normal(size=3))
+                side /= np.linalg.norm(side)
+                point = a_ + rng.uniform(0.2, 0.8) * (b_ - a_) + side * (r + 0.03)
+                p.resetBasePositionAndOrientation(dot, point.tolist(), [0, 0, 0, 1], physicsClientId=client)
+                d = min(c[8] for c in p.getClosestPoints(body, dot, 1.0, linkIndexA=links[name],
+                                                         physicsClientId=client))
+                assert d <= 0.03 + 2e-3, (name, d)
+                if name != "bracelet_link":
+                    assert d >= 0.03 - 2e-3, (name, d)
+    finally:
+        p.disconnect(client)
+
+
 def test_flange_at_zero_angles(kin):
     T = kin.fk(np.zeros(7), "flange")
     np.testing.assert_allclose(T[:3, 3], [0.0, -0.02485, 1.187385], atol=1e-6)

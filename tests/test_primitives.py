@@ -131,6 +131,13 @@ def test_a_side_grasp_comes_in_from_a_side_clear_of_a_located_neighbour():
         assert out.status == Status.SUCCESS, out.failed
         assert w.held("bottle") and w.upright("glass")
         assert not touched, f"the hand touched the glass (links {sorted(set(touched))})"
+        # the pads hold the bottle by its round grip band, not on the corners of its 12-sided wall
+        import pybullet as p
+
+        band = p.getNumJoints(w.objects["bottle"], physicsClientId=w.client) - 1
+        pads = {c[3] for c in p.getContactPoints(bodyA=w.objects["bottle"], bodyB=w.robot.body,
+                                                 physicsClientId=w.client)}
+        assert pads == {band}, pads
 
 
 def test_a_top_grasp_turns_its_fingers_clear_of_an_unlocated_neighbour():
@@ -161,6 +168,47 @@ def test_fingers_clear_sees_what_stands_under_a_finger_and_not_the_object_itself
     assert not G.fingers_clear(T[0], finger_y, own_xy=(0.5, 0.0), own_radius=0.044)
     assert G.fingers_clear(T[1], finger_y, own_xy=(0.5, 0.0), own_radius=0.044)   # turned a quarter
     assert G.fingers_clear(T[0], finger_y - [0, 0, 0.04], own_xy=(0.5, 0.0), own_radius=0.044)  # below the tips
+
+
+def test_a_pitched_side_grasp_keeps_its_pads_upright_and_its_object_upright_on_any_heading():
+    import math
+
+    from instruct2act.worlds import grasping as G
+
+    pitch = math.radians(25)
+    R = G.side_on(np.array([0.6, 0.8]), pitch)
+    np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-12)
+    assert abs(R[2, 0]) < 1e-12                          # the pads close horizontally: their faces are upright
+    assert R[2, 2] == pytest.approx(-math.sin(pitch))    # the tool points 25 deg down
+    np.testing.assert_allclose(R[:2, 2] / np.linalg.norm(R[:2, 2]), [0.6, 0.8])
+    T_obj = G.object_pose(np.array([0.45, -0.15, 0.1]), 0.4, "bottle")
+    Tg = G.grasp_candidates("bottle", T_obj, np.eye(3))[0]
+    R_to = (np.linalg.inv(Tg) @ T_obj)[:3, :3]
+    for a in np.linspace(-math.pi, math.pi, 9):
+        h = np.array([math.cos(a), math.sin(a), 0.0])
+        Rh = G.heading_on(R_to, h)
+        assert (Rh @ R_to)[2, 2] == pytest.approx(1.0)   # the bottle stands upright as it was grasped
+        assert Rh[2, 2] == pytest.approx(Tg[2, 2])        # at the grasp's pitch
+        np.testing.assert_allclose(Rh[:2, 2] / np.linalg.norm(Rh[:2, 2]), h[:2], atol=1e-12)
+
+
+def test_clear_of_points_sees_a_point_at_the_forearm_and_not_one_beside_it():
+    from types import SimpleNamespace
+
+    from instruct2act.worlds.kinematics import HOME, Kinematics
+
+    kin = Kinematics()
+    leaf = B.Reach("bottle")
+    leaf.io = SimpleNamespace(kin=kin)
+    a, b, r = kin.link_segments(HOME)
+    mid = (a[1] + b[1]) / 2                               # the forearm's axis
+    away = np.cross(b[1] - a[1], [0.0, 0.0, 1.0])
+    away /= np.linalg.norm(away)
+    far = np.array([[5.0, 5.0, 5.0]])
+    assert leaf.clear_of_points(HOME, far)
+    assert not leaf.clear_of_points(HOME, np.vstack([far, mid]))
+    assert not leaf.clear_of_points(HOME, (mid + away * (r[1] + B.ARM_OBSTACLE_GAP - 0.003))[None])
+    assert leaf.clear_of_points(HOME, (mid + away * (r[1] + B.ARM_OBSTACLE_GAP + 0.1))[None])
 
 
 class _PressIntoTable(B._Leaf):

@@ -60,12 +60,24 @@ def top_down(closing: np.ndarray) -> np.ndarray:
     return np.column_stack([x, np.cross(z, x), z])
 
 
-def side_on(approach: np.ndarray) -> np.ndarray:
-    """Tool rotation pointing horizontally along ``approach``, pads closing horizontally, camera up."""
-    z = np.array([approach[0], approach[1], 0.0])
-    z /= np.linalg.norm(z)
-    x = np.cross([0.0, 0.0, 1.0], z)
+def side_on(approach: np.ndarray, pitch: float = 0.0) -> np.ndarray:
+    """Tool rotation heading along the horizontal ``approach``, pointing ``pitch`` rad below the
+    horizontal, pads closing horizontally, camera up: the pads' plane stays vertical, so they
+    land flat on an upright wall whatever the pitch."""
+    a = np.array([approach[0], approach[1], 0.0])
+    a /= np.linalg.norm(a)
+    z = math.cos(pitch) * a - math.sin(pitch) * np.array([0.0, 0.0, 1.0])
+    x = np.cross([0.0, 0.0, 1.0], a)
     return np.column_stack([x, np.cross(z, x), z])
+
+
+def heading_on(R_tool_obj: np.ndarray, h: np.ndarray) -> np.ndarray:
+    """The tool rotation heading along the horizontal ``h`` that holds an object grasped upright
+    (``R_tool_obj``: its rotation in the tool frame) upright still: the grasp's own rotation
+    turned about the vertical, so its pitch stays."""
+    R = R_tool_obj.T                     # the tool in a frame where the object stands upright
+    now = math.atan2(R[1, 2], R[0, 2])   # the tool axis's heading
+    return rotz(math.atan2(h[1], h[0]) - now) @ R
 
 
 def yaw_nearest(R: np.ndarray, R_now: np.ndarray) -> np.ndarray:
@@ -112,7 +124,7 @@ def grasp_candidates(name: str, T_obj: np.ndarray, R_now: np.ndarray) -> list[np
         for a in (tangent, -tangent, radial, (radial + tangent) / 1.414, (radial - tangent) / 1.414):
             ang = math.atan2(a[1], a[0])
             ang = yaw + step * round((ang - yaw) / step)
-            Rt = side_on(np.array([math.cos(ang), math.sin(ang)]))
+            Rt = side_on(np.array([math.cos(ang), math.sin(ang)]), math.radians(g.pitch))
             out.append(homogeneous(Rt, axis - Rt[:, 2] * PAD_OFFSET))
         return out
     closing = {"tangent": tangent, "object_x": R[:2, 0], "object_y": R[:2, 1]}[g.closing]

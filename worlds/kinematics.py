@@ -25,6 +25,10 @@ RETRACT = np.radians([0.0, -20.0, 180.0, -146.0, 0.0, -50.0, 90.0])
 # The arm's links whose bodies must stay clear of the surface the arm stands on: the upper
 # arm, the elbow and the forearm. The wrist and the gripper go down to the table by design.
 CLEARANCE_LINKS = ("half_arm_1_link", "half_arm_2_link", "forearm_link", "spherical_wrist_1_link")
+# The links that pass low over the table beside what the hand works on: checked against what the
+# camera saw standing there (the gripper, which touches things by design, is not)
+REACH_LINKS = ("half_arm_2_link", "forearm_link", "spherical_wrist_1_link", "spherical_wrist_2_link",
+               "bracelet_link")
 
 
 class Kinematics:
@@ -62,6 +66,7 @@ class Kinematics:
         self.finger_upper = float(hi[self._idx_q[7]])
         self._frame_ids: dict[str, int] = {}
         self.body_points = _cylinder_ends(self.urdf_path, CLEARANCE_LINKS)
+        self.reach_cylinders = _cylinder_ends(self.urdf_path, REACH_LINKS)
 
     # -- configuration --------------------------------------------------------------------------
     def to_pin(self, q, fingers=None) -> np.ndarray:
@@ -132,6 +137,18 @@ class Kinematics:
                 J.append(Jf[2] + r[1] * Jf[3] - r[0] * Jf[4])
         radii = np.array([rad for _, pts, rad in self.body_points for _ in pts])
         return np.array(z), radii, np.array(J)
+
+    def link_segments(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The :data:`REACH_LINKS`' collision cylinders at ``q`` as segments in the base frame:
+        their axes' ends (n, 3) and (n, 3) and their radii (n,)."""
+        x = self.to_pin(q)
+        pin.framesForwardKinematics(self.model, self.data, x)
+        a, b = [], []
+        for link, (p0, p1), _ in self.reach_cylinders:
+            M = self.data.oMf[self.frame_id(link)]
+            a.append(M.translation + M.rotation @ p0)
+            b.append(M.translation + M.rotation @ p1)
+        return np.array(a), np.array(b), np.array([r for *_, r in self.reach_cylinders])
 
     # -- inverse kinematics ---------------------------------------------------------------------
     def clip(self, q) -> np.ndarray:

@@ -63,6 +63,7 @@ class Grasp:
     absolute: bool = False
     force: float = 60.0       # N per finger (the 2F-85 gives 20-235)
     firm: bool = False        # press with ``force`` itself, not the finger drive's soft default
+    pitch: float = 0.0        # deg a side grasp's tool points below the horizontal
 
     @property
     def needs_yaw(self) -> bool:
@@ -89,6 +90,10 @@ class ObjectModel:
     # a compliant body's contact (stiffness N/m, damping N s/m); None: rigid. A rigid box squeezed
     # between rigid pads touches them at edges, and unequal edges tip it over in the grip
     compliance: tuple[float, float] | None = None
+    # (radius, z0, z1): a round, solid band the water does not touch, where the pads grip a hollow
+    # wall. Pads closed on a many-sided wall of thin boxes sit on its corners: under the shifting
+    # water it rolls towards its faces and the pads push through the 4 mm boxes
+    grip_band: tuple[float, float, float] | None = None
 
     @property
     def has_up(self) -> bool:
@@ -157,7 +162,9 @@ def _bottle() -> ObjectModel:
                        height=top, com=(0, 0, 0.07),
                        inner=Inner("cylinder", (b["r_in"], b["r_in"]), b["bottom"], top),
                        extra={"mouth": (0.0, 0.0, top), "neck_radius": b["neck_r_in"], "radius": r_out},
-                       grasp=Grasp("side", height=0.10, faces=12, force=150.0, firm=True))   # the water shifts as it pours
+                       grasp=Grasp("side", height=0.10, faces=12, force=80.0, firm=True, pitch=25.0),
+                       # round just outside the wall's corners (r_out / cos 15 deg), above the water at rest
+                       grip_band=(0.0335, 0.05, z_sh))
 
 
 def _glass() -> ObjectModel:
@@ -267,7 +274,7 @@ def _footprint(m: ObjectModel) -> float:
                     r = max(r, math.hypot(pos[0] + c * dx - s * dy, pos[1] + s * dx + c * dy))
         else:
             r = max(r, math.hypot(pos[0], pos[1]) + dims[0])
-    return r
+    return max(r, m.grip_band[0]) if m.grip_band else r
 
 
 FOOTPRINT: dict[str, float] = {name: _footprint(m) for name, m in CATALOGUE.items()}
@@ -302,6 +309,14 @@ def _shape_arrays(p, parts: tuple[Part, ...], com: tuple[float, float, float], c
 
 
 MAX_SHAPES_PER_LINK = 16      # PyBullet keeps at most 16 children in one link's compound shape
+# collision groups: a grip band (ObjectModel.grip_band) and the water pass through each other
+GROUP_BAND, GROUP_WATER = 1 << 3, 1 << 4
+
+
+def grip_band_link(name: str) -> int | None:
+    """The link of ``name``'s body that holds its grip band (the last one), or None."""
+    m = CATALOGUE[name]
+    return -(-len(m.parts) // MAX_SHAPES_PER_LINK) - 1 if m.grip_band else None
 
 
 def build_object(client: int, name: str, x: float, y: float, yaw: float) -> int:
@@ -315,8 +330,19 @@ def build_object(client: int, name: str, x: float, y: float, yaw: float) -> int:
     m = CATALOGUE[name]
     chunks = [m.parts[i:i + MAX_SHAPES_PER_LINK] for i in range(0, len(m.parts), MAX_SHAPES_PER_LINK)]
     shapes = [_shape_arrays(p, chunk, m.com, client) for chunk in chunks]
-    masses = [m.mass * len(chunk) / len(m.parts) for chunk in chunks]
-    extra = len(chunks) - 1
+    n = len(m.parts) + (1 if m.grip_band else 0)
+    masses = [m.mass * len(chunk) / n for chunk in chunks]
+    if m.grip_band:
+        r, z0, z1 = m.grip_band
+        band = p.createCollisionShape(p.GEOM_CYLINDER, radius=r, height=z1 - z0,
+                                      collisionFramePosition=[0, 0, (z0 + z1) / 2], physicsClientId=client)
+        # felt, not seen: the camera sees the wall. A link without a visual shape is drawn with its
+        # collision shape, so it gets a speck hidden in the bottom instead
+        speck = p.createVisualShape(p.GEOM_SPHERE, radius=0.0005, visualFramePosition=[0, 0, 0.001],
+                                    rgbaColor=list(m.colour), physicsClientId=client)
+        shapes.append((band, speck))
+        masses.append(m.mass / n)
+    extra = len(shapes) - 1
     body = p.createMultiBody(masses[0], shapes[0][0], shapes[0][1], basePosition=[x, y, 0.0],
                              baseOrientation=_yaw_quat(yaw), baseInertialFramePosition=list(m.com),
                              linkMasses=masses[1:], linkCollisionShapeIndices=[s[0] for s in shapes[1:]],
@@ -334,6 +360,8 @@ def build_object(client: int, name: str, x: float, y: float, yaw: float) -> int:
         p.changeDynamics(body, link, lateralFriction=m.friction, spinningFriction=0.001, rollingFriction=m.rolling,
                          restitution=0.0, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
                          physicsClientId=client, **soft)
+    if m.grip_band:
+        p.setCollisionFilterGroupMask(body, extra - 1, GROUP_BAND, ~GROUP_WATER, physicsClientId=client)
     return body
 
 
@@ -382,6 +410,7 @@ def particle(client: int, position, shapes: tuple[int, int], frozen: bool = Fals
                      restitution=0.0, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
                      ccdSweptSphereRadius=0.8 * r, contactStiffness=PARTICLE_STIFFNESS,
                      contactDamping=PARTICLE_DAMPING, physicsClientId=client)
+    p.setCollisionFilterGroupMask(b, -1, GROUP_WATER, ~GROUP_BAND, physicsClientId=client)
     return b
 
 

@@ -22,7 +22,7 @@ from .grasping import axis_angle as _axis_angle
 from .grasping import grasp_candidates, pregrasp
 from .grasping import homogeneous as _pose
 from .grasping import rotz as _rotz
-from .grasping import side_on, support_height, top_down  # noqa: F401 (re-exported)
+from .grasping import heading_on, side_on, support_height, top_down  # noqa: F401 (re-exported)
 from .errors import UnreachableError
 from .objects import CATALOGUE
 from .robot import RETRACT
@@ -385,7 +385,7 @@ class Oracle:
 
         def bottle_at(h: np.ndarray, s: float, theta_deg: float) -> np.ndarray:
             # upright as grasped with the tool side-on along h, then tipped about h, top towards s * (z x h)
-            R_b = _axis_angle(h, -s * math.radians(theta_deg)) @ side_on(h) @ T_obj[:3, :3]
+            R_b = _axis_angle(h, -s * math.radians(theta_deg)) @ heading_on(T_obj[:3, :3], h) @ T_obj[:3, :3]
             # the mouth just above the rim, set back against the way the water leaves it; while the
             # bottle still points up its body hangs below the mouth, so the mouth rides higher
             out = R_b[:2, 2] / max(np.linalg.norm(R_b[:2, 2]), 1e-9)
@@ -418,7 +418,7 @@ class Oracle:
         self.wait(hold_s)
         tip(tilts[::-1][1:], 2.0)
         # upright again, high, then down where it was picked from
-        R_up = side_on(h) @ T_obj[:3, :3]
+        R_up = heading_on(T_obj[:3, :3], h) @ T_obj[:3, :3]
         self.move_to(self.tool_for(_pose(R_up, [start[0], start[1], 0.16]), self.held_in_tool(o)))
         self.line(self.tool_for(_pose(R_up, [start[0], start[1], 0.006]), self.held_in_tool(o)), speed=0.08)
         self.release_and_back()
