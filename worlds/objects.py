@@ -43,8 +43,8 @@ class Inner:
 class Grasp:
     """How the parallel gripper takes an object (read by :mod:`.grasping`).
 
-    ``style``: ``"top"`` (tool straight down) or ``"side"`` (tool horizontal, at ``height``
-    on the body, the pads on two of its ``faces`` flat wall faces). ``height``: of the pads'
+    ``style``: ``"top"`` (tool straight down) or ``"side"`` (tool horizontal, or ``pitch``
+    degrees below it, at ``height`` on the body, the pads on two of its ``faces`` flat wall faces). ``height``: of the pads'
     centre above the object's bottom (``None``: 0.6 of its height). ``closing``: the direction
     the pads close along: ``"tangent"`` (across the robot's line of sight to the object:
     needs no yaw, for round things) or ``"object_x"`` / ``"object_y"`` (an axis of the object's
