@@ -296,20 +296,20 @@ class EnvironmentAnalyzer:
             for _ in range(max(1, int(round(settle_s / dt)))):
                 yield None
 
-        def look():
+        def view():
             # every view also maps what stands on the table (seen_points)
             frame = self.capture()
             self.remember_surroundings(frame)
-            return self.locate(o, frame, hint=hint)
+            return frame
 
         views = 1
-        hit = look()
+        hit = self.locate(o, view(), hint=hint)
         for q_goal in poses:
             if hit.found:
                 break
             yield from move(q_goal)
             views += 1
-            hit = look()
+            hit = self.locate(o, view(), hint=hint)
         if not hit.found:
             yield NotFound(o, f"{o} not found in the wrist camera view after scanning {views} views", views)
             return
@@ -322,9 +322,7 @@ class EnvironmentAnalyzer:
                 q_goal = None
             if q_goal is not None:
                 yield from move(q_goal)
-                frame = self.capture()
-                self.remember_surroundings(frame)
-                hit = self.look_again(o, hit, frame)
+                hit = self.look_again(o, hit, view())
         yield hit
 
     def scan(self, world, o: str, poses: Sequence[np.ndarray] | None = None,

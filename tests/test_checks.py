@@ -175,12 +175,12 @@ def test_the_arm_pressing_on_the_table_is_recorded_as_a_collision():
 def test_the_bottles_grip_band_is_felt_by_the_hand_not_seen_and_not_in_the_waters_way():
     """The round band the pads hold (ObjectModel.grip_band) is solid for everything but the water,
     which falls through it to the bottom, and the camera sees the bottle's wall, not the band."""
-    from instruct2act.worlds.objects import CATALOGUE
+    from instruct2act.worlds.objects import CATALOGUE, grip_band_link
 
     r, z0, z1 = CATALOGUE["bottle"].grip_band
     with World("tabletop", seed=0, overrides={"objects": {"bowl": None, "box": None}}) as w:
         b = w.objects["bottle"]
-        band = p.getNumJoints(b, physicsClientId=w.client) - 1
+        band = grip_band_link("bottle")
         T = w.transform("bottle")
         drop = w.particles[0]
         inside = T[:3, 3] + [0.0, 0.0, (z0 + z1) / 2]          # in the middle of the solid band

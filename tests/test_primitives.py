@@ -134,7 +134,9 @@ def test_a_side_grasp_comes_in_from_a_side_clear_of_a_located_neighbour():
         # the pads hold the bottle by its round grip band, not on the corners of its 12-sided wall
         import pybullet as p
 
-        band = p.getNumJoints(w.objects["bottle"], physicsClientId=w.client) - 1
+        from instruct2act.worlds.objects import grip_band_link
+
+        band = grip_band_link("bottle")
         pads = {c[3] for c in p.getContactPoints(bodyA=w.objects["bottle"], bodyB=w.robot.body,
                                                  physicsClientId=w.client)}
         assert pads == {band}, pads

@@ -44,8 +44,8 @@ class Grasp:
     """How the parallel gripper takes an object (read by :mod:`.grasping`).
 
     ``style``: ``"top"`` (tool straight down) or ``"side"`` (tool horizontal, or ``pitch``
-    degrees below it, at ``height`` on the body, the pads on two of its ``faces`` flat wall faces). ``height``: of the pads'
-    centre above the object's bottom (``None``: 0.6 of its height). ``closing``: the direction
+    degrees below it, at ``height`` on the body, the pads on two of its ``faces`` flat wall
+    faces). ``height``: of the pads' centre above the object's bottom (``None``: 0.6 of its height). ``closing``: the direction
     the pads close along: ``"tangent"`` (across the robot's line of sight to the object:
     needs no yaw, for round things) or ``"object_x"`` / ``"object_y"`` (an axis of the object's
     own frame: needs its yaw). ``point``: for long things, the grasp point in the object
@@ -361,7 +361,7 @@ def build_object(client: int, name: str, x: float, y: float, yaw: float) -> int:
                          restitution=0.0, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
                          physicsClientId=client, **soft)
     if m.grip_band:
-        p.setCollisionFilterGroupMask(body, extra - 1, GROUP_BAND, ~GROUP_WATER, physicsClientId=client)
+        p.setCollisionFilterGroupMask(body, grip_band_link(name), GROUP_BAND, ~GROUP_WATER, physicsClientId=client)
     return body
 
 
