@@ -6,7 +6,8 @@ ends the plan). Each template becomes::
     selector  template k
       sequence (memory)
         ask-user nodes        one per missing slot (``?``), before anything moves
-        locate(goal) ...      the goals, located before the grasp (the paper's order)
+        locate(goal) ...      the goals, located before the grasp (the paper's order); a pour's
+                              container is then surveyed around (``survey``), for the forearm's way
         retry x2: sequence    locate(source), reach, grasp: a missed grasp re-locates and tries again
         the remaining steps
       halt                    holds the arm and records the reason the sequence failed
@@ -187,7 +188,11 @@ def compile_plan(plan: list[str], registry, answers: Answers, world_objects) -> 
             i = GOAL_STEPS.get(n)
             if i is not None and len(a) > i and a[i] not in ("table", "person") and a[i] not in goals + [source]:
                 goals.append(a[i])
-        kids += [leaf(f"locate({g})") for g in goals]
+        poured_into = {a[1] for n, a in parsed if n == "tilt" and len(a) > 1}
+        for g in goals:
+            # a pour's forearm swings low around its container once the vessel blocks the camera:
+            # its surroundings are mapped first
+            kids += [leaf(f"locate({g})")] + ([leaf(f"survey({g})")] if g in poured_into else [])
         rest = list(steps)
         if source is not None and rest and parse_step(rest[0], "")[0] == "reach" and len(rest) > 1 \
                 and parse_step(rest[1], "")[0] == "grasp":

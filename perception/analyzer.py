@@ -101,6 +101,7 @@ class EnvironmentAnalyzer:
         self._mask_for: tuple[int, np.ndarray] | None = None  # (id of the frame, its robot mask)
         self._depth_for: tuple[int, np.ndarray] | None = None  # (id of the frame, its filtered depth)
         self._seen: dict[tuple[int, int, int], np.ndarray] = {}  # voxel -> a point seen standing there
+        self._looked_at: list[np.ndarray] = []  # (x, y) where each mapped view's optical axis met the table
 
     @classmethod
     def for_world(cls, world, backend: str = "yolo", conf: float = 0.5, weights=None,
@@ -158,7 +159,11 @@ class EnvironmentAnalyzer:
 
     def remember_surroundings(self, frame=None) -> None:
         """Add what stands on the table in the current (or given) frame to :meth:`seen_points`."""
+        frame = self.capture() if frame is None else frame
         pts = self.obstacle_points(frame)
+        T = frame.T_base_cam
+        if T[2, 2] < -1e-3:                      # the optical axis (+z) comes down to the table
+            self._looked_at.append(T[:2, 3] - T[2, 3] / T[2, 2] * T[:2, 2])
         keys, first = np.unique(np.floor(pts / SEEN_VOXEL).astype(np.int64), axis=0, return_index=True)
         for k, i in zip(map(tuple, keys), first):
             self._seen.setdefault(k, pts[i])
@@ -168,6 +173,10 @@ class EnvironmentAnalyzer:
         what the arm must keep clear of once a held object blocks the view. Things may have
         moved since (the held one has): a map, not a frame."""
         return np.array(list(self._seen.values())).reshape(-1, 3)
+
+    def looked_near(self, xy, radius: float) -> bool:
+        """Some view mapped by :meth:`remember_surroundings` looked at the table within ``radius`` of ``xy``."""
+        return any(np.linalg.norm(a - np.asarray(xy)[:2]) < radius for a in self._looked_at)
 
     # -- one frame ---------------------------------------------------------
     def choose(self, o: str, detections: Sequence[Detection], frame, hint: np.ndarray | None = None

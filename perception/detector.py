@@ -173,6 +173,20 @@ class YoloDetector:
             self.conf, self.iou, self.imgsz, self.device = conf, iou, imgsz, device
             if self.backend != "torch":       # the predictor loads on the first call: do it here, quietly
                 self.detect(np.zeros((*FRAME_SHAPE, 3), np.uint8))
+            if self.backend == "onnx":
+                self._one_thread(model_path)
+
+    def _one_thread(self, model_path: Path) -> None:
+        # ONNX Runtime's default pool spins a thread per core between runs: on two cores that
+        # doubles the detector's CPU time for no gain in latency (28 ms either way) and takes a
+        # core from the physics of a second trial running beside it
+        import onnxruntime as ort
+
+        so = ort.SessionOptions()
+        so.intra_op_num_threads = 1
+        so.add_session_config_entry("session.intra_op.allow_spinning", "0")
+        self.model.predictor.model.backend.session = ort.InferenceSession(
+            str(model_path), so, providers=["CPUExecutionProvider"])
 
     def detect(self, frame) -> list[Detection]:
         return self.detect_batch([frame])[0]

@@ -27,7 +27,7 @@ TEMPLATES: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
               ("wiped(table) >= 0.9",)),
     "stir": (("locate(spoon)", "locate(bowl)", "reach(spoon)", "grasp(spoon)", "lift(spoon)", "move(spoon, bowl)",
               "stir(bowl)", "release(spoon)", "retract()"), ("stirred(bowl) >= 2", "upright(bowl)")),
-    "pour": (("locate(bottle)", "locate(glass)", "reach(bottle)", "grasp(bottle)", "lift(bottle)",
+    "pour": (("locate(bottle)", "locate(glass)", "survey(glass)", "reach(bottle)", "grasp(bottle)", "lift(bottle)",
               "move(bottle, glass)", "tilt(bottle, glass)", "place(bottle, table)", "release(bottle)", "retract()"),
              ("poured(bottle, glass) >= 0.8", "upright(bottle)", "on(bottle, table)")),
 }

@@ -42,6 +42,9 @@ ARM_OBSTACLE_GAP = 0.015   # m the forearm and wrist keep from what the camera s
 # the start of the flow, passes over the rim, whose position is known to a centimetre
 POUR_ABOVE_RIM = 0.04
 POUR_HIGHER = 0.015        # m more, where the arm would meet a neighbour of the container at POUR_ABOVE_RIM
+# survey: the observation targets this near a pour's container are looked from, unless a view
+# already looked at the table this near them; the forearm swings ~40 cm around the container
+SURVEY_RADIUS, SURVEY_SEEN = 0.40, 0.10
 LOST_TRACK, LOST_TRACK_S = 0.05, 2.0   # m off the reference, s: the motion is stuck
 BLOCKED_S = 3.0            # s a motion whose reference is over may stay short of its goal, not closing in
 HAND_HALF_WIDTH = 0.07      # m: half the open hand's width across its way in, fingers and a margin
@@ -334,6 +337,40 @@ class Locate(_Leaf):
             q = observation_pose(self.io.kin, tuple(xy), q0=self.io.q)
         except UnreachableError:
             return
+        yield from self.track(JointMove(q, limits=self.io.limits, dt=self.io.dt))
+        for _ in range(int(0.25 / self.io.dt)):     # let the arm settle before the frame
+            self.io.hold()
+            yield
+
+
+class Survey(_Leaf):
+    NAME = "survey"
+    ARGS = (_obj(help="the object whose surroundings are mapped"),)
+    HELP = ("look over the table around o from the observation poses no view has looked from yet, "
+            "mapping what stands there: a pour swings the forearm low around its container after the "
+            "held vessel has blocked the camera")
+
+    def run(self):
+        from instruct2act.perception.analyzer import OBSERVATION_TARGETS, observation_pose
+
+        (o,) = self.values
+        xy = self.need_located(o).position[:2]
+        analyzer, start = self.io.analyzer, self.io.q.copy()
+        moved = False
+        for t in OBSERVATION_TARGETS:
+            if np.linalg.norm(np.subtract(t, xy)) > SURVEY_RADIUS or analyzer.looked_near(t, SURVEY_SEEN):
+                continue
+            try:
+                q = observation_pose(self.io.kin, t, q0=self.io.q)
+            except UnreachableError:
+                continue
+            yield from self.settled_at(q)
+            analyzer.remember_surroundings()
+            moved = True
+        if moved:       # back where the last view was, so what comes next sees what it would have
+            yield from self.settled_at(start)
+
+    def settled_at(self, q):
         yield from self.track(JointMove(q, limits=self.io.limits, dt=self.io.dt))
         for _ in range(int(0.25 / self.io.dt)):     # let the arm settle before the frame
             self.io.hold()

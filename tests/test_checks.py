@@ -55,40 +55,51 @@ def test_held_is_false_without_a_grasp(world):
     assert not any(world.held(n) for n in world.objects)
 
 
-def test_poured_counts_the_particles_inside(world):
-    w = world
-    glass, _ = w.pose("glass")
-    assert w.poured("bottle", "glass") == 0.0
-    for k, b in enumerate(w.particles[:12]):       # drop 12 of 30 into the glass
-        a = 2 * math.pi * k / 6
-        pos = glass + [0.012 * math.cos(a), 0.012 * math.sin(a), 0.03 + 0.012 * (k // 6)]
-        p.resetBasePositionAndOrientation(b, pos.tolist(), [0, 0, 0, 1], physicsClientId=w.client)
-    w.step(120)
-    assert w.poured("bottle", "glass") == pytest.approx(12 / 30)
-    assert w.check("poured(bottle, glass)") == pytest.approx(0.4)
-    assert w.check("poured(bottle, glass) >= 0.4") is True and w.check("poured(bottle, glass) > 0.5") is False
-    assert w.poured("bottle", "mug") == 0.0
+def test_poured_counts_the_particles_inside():
+    # a world of its own: its water has not come to rest yet, so its particles are bodies to move
+    with World("tabletop", seed=0) as w:
+        glass, _ = w.pose("glass")
+        assert w.poured("bottle", "glass") == 0.0
+        for k, b in enumerate(w.particles[:12]):       # drop 12 of 30 into the glass
+            a = 2 * math.pi * k / 6
+            pos = glass + [0.012 * math.cos(a), 0.012 * math.sin(a), 0.03 + 0.012 * (k // 6)]
+            p.resetBasePositionAndOrientation(b, pos.tolist(), [0, 0, 0, 1], physicsClientId=w.client)
+        w.step(120)
+        assert w.poured("bottle", "glass") == pytest.approx(12 / 30)
+        assert w.check("poured(bottle, glass)") == pytest.approx(0.4)
+        assert w.check("poured(bottle, glass) >= 0.4") is True and w.check("poured(bottle, glass) > 0.5") is False
+        assert w.poured("bottle", "mug") == 0.0
 
 
 def test_still_water_freezes_and_follows_its_bottle_once_the_bottle_moves():
-    from instruct2act.worlds.objects import CATALOGUE
+    from instruct2act.worlds.objects import PARTICLE_MASS
+
+    def mass():
+        return p.getDynamicsInfo(w.objects["bottle"], -1, physicsClientId=w.client)[0]
 
     with World("tabletop", seed=0) as w:
+        m_awake = mass()
         w.step(240)
         assert w.water_frozen                         # it came to rest in the untouched bottle
+        assert mass() == pytest.approx(m_awake + 30 * PARTICLE_MASS)    # its weight rides with the bottle
         rest = w.particle_positions().copy()
+        inside = w._local("bottle", rest)
         w.step(240)
         assert np.array_equal(w.particle_positions(), rest)
-        # the bottle is lifted 3 mm and let go: the water thaws, falls with it and stays in it
+        # the bottle, upright, lifted 3 mm, moved 4 cm and let go: the water stays frozen in it
         pos, quat = w.pose("bottle")
-        _put(w, "bottle", pos + [0.0, 0.0, 0.003], quat)
+        _put(w, "bottle", pos + [0.04, 0.0, 0.003], quat)
+        w.step(240)
+        assert w.water_frozen and w.upright("bottle")
+        assert np.allclose(w._local("bottle", w.particle_positions()), inside, atol=1e-4)
+        assert np.allclose(w.particle_positions()[:, 0] - rest[:, 0], 0.04, atol=2e-3)
+        # tipped 30 degrees, past where water moves in it: it thaws, moving with the bottle, in it
+        tipped = p.getQuaternionFromEuler([math.radians(30), 0, 0])
+        _put(w, "bottle", w.pose("bottle")[0] + [0.0, 0.0, 0.02], tipped)
         w.step(8)
-        assert not w.water_frozen
-        w.step(480)
+        assert not w.water_frozen and mass() == pytest.approx(m_awake)
         assert not np.array_equal(w.particle_positions(), rest)
-        xy = w.particle_positions()[:, :2] - w.pose("bottle")[0][:2]
-        assert np.all(np.linalg.norm(xy, axis=1) < CATALOGUE["bottle"].extra["radius"])
-        assert w.upright("bottle")
+        assert w.inside(w.particle_positions(), "bottle").all()
 
 
 def test_wiped_is_the_fraction_under_the_sponge(world):

@@ -142,6 +142,31 @@ def test_a_side_grasp_comes_in_from_a_side_clear_of_a_located_neighbour():
         assert pads == {band}, pads
 
 
+def test_a_survey_around_a_pours_container_maps_a_neighbour_the_locating_views_missed():
+    # bench leaves' pour, seed 2: the can stands 38 cm from the glass, where neither locate's
+    # views looked, and the pour's forearm swung over it; the tilt plans against this map
+    counts, joints = [], []
+
+    class CountNearCan(py_trees.behaviour.Behaviour):
+        def update(self):
+            pts = io.analyzer.seen_points()
+            counts.append(int(np.sum(np.linalg.norm(pts[:, :2] - can[:2], axis=1) < 0.05)))
+            joints.append(w.robot.q.copy())
+            return Status.SUCCESS
+
+    with World("tabletop", seed=2) as w:
+        can = w.pose("can")[0]                      # the test's knowledge, not the leaves'
+        io = RobotIO(w)
+        root = py_trees.composites.Sequence("plan", memory=True, children=[
+            B.Locate("bottle"), B.Locate("glass"), CountNearCan("before"), B.Survey("glass"), CountNearCan("after"),
+            B.Survey("glass"), CountNearCan("again")])
+        out = tick(root, w, io, timeout_s=60.0)
+        assert out.status == Status.SUCCESS, out.failed
+        assert counts[0] == 0 and counts[1] > 20, counts
+        # a second survey finds every target near the glass looked at already: the arm stays
+        assert np.allclose(joints[2], joints[1], atol=0.01)
+
+
 def test_a_top_grasp_turns_its_fingers_clear_of_an_unlocated_neighbour():
     # the bench's pick_up trial 8: the bowl stands 6 mm from the apple across the robot's line of
     # sight, where the tangent grasp's finger comes down; only the apple is located

@@ -404,7 +404,9 @@ def particle(client: int, position, shapes: tuple[int, int], frozen: bool = Fals
     col, vis = shapes
     if frozen:
         return p.createMultiBody(0.0, -1, vis, basePosition=list(position), physicsClientId=client)
-    b = p.createMultiBody(PARTICLE_MASS, col, vis, basePosition=list(position), physicsClientId=client)
+    # a plain rigid body, not a one-link multibody: Bullet solves rigid contacts far faster
+    b = p.createMultiBody(PARTICLE_MASS, col, vis, basePosition=list(position), useMaximalCoordinates=True,
+                          physicsClientId=client)
     # a falling particle moves more than a wall's thickness per step: sweep it (CCD) so it cannot tunnel
     p.changeDynamics(b, -1, lateralFriction=PARTICLE_FRICTION, rollingFriction=0.002, spinningFriction=0.001,
                      restitution=0.0, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,

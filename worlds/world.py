@@ -21,8 +21,8 @@ import re
 import numpy as np
 
 from .errors import WorldError
-from .objects import (CATALOGUE, build_dirt, build_hand, build_object, build_particles, build_table, particle,
-                      particle_shapes)
+from .objects import (CATALOGUE, PARTICLE_MASS, build_dirt, build_hand, build_object, build_particles, build_table,
+                      particle, particle_shapes)
 from .scene import OBJECT_NAMES, SceneSpec, load_scene
 
 # 15 sweeps left a firmly held spoon or bottle turning about the line between the pads under
@@ -50,6 +50,9 @@ PRESENT_SPEED = 0.005                # m/s: slower than this counts as still
 WATER_STILL_S = 0.5                  # s the water and what holds it must be still before it is frozen
 WATER_STILL_SPEED = 0.003            # m/s: a particle slower than this counts as still
 WATER_THAW_MOVE, WATER_THAW_TURN = 0.0003, 0.005   # m, rad: what holds frozen water moved this far: it thaws
+# water at rest in the bottle freezes in it when the bottle stands within WATER_FREEZE_TILT of
+# upright, and thaws past WATER_THAW_TILT, well before any water could reach the neck
+WATER_FREEZE_TILT, WATER_THAW_TILT = math.radians(10.0), math.radians(20.0)
 CHECKS = ("on", "upright", "held", "poured", "wiped", "stirred", "given")
 _ARITY = {"on": 2, "upright": 1, "held": 1, "poured": 2, "wiped": 1, "stirred": 1, "given": 1}
 _EXPR = re.compile(r"^\s*([a-z_]+)\s*\(\s*([^()]*?)\s*\)\s*(?:(>=|<=|>|<|==)\s*([-+0-9.eE]+)\s*)?$")
@@ -129,6 +132,7 @@ class World:
         self._water_frozen = False
         self._water_still = 0.0
         self._water_holders: dict[int, tuple] = {}     # body -> its pose when the water froze
+        self._water_vessel = None                       # (bottle, particles in its frame, its last pose)
         # the wrist depth is a sensor's: noise growing with distance, holes at edges (camera.DepthNoise)
         noise = DepthNoise(seed=self.seed) if depth_noise else None
         self.camera = WristCamera(c, self.robot, Intrinsics.gen3(*camera), noise=noise) if camera is not None else None
@@ -247,36 +251,92 @@ class World:
         return self._water_frozen
 
     def _water(self, robot_contacts) -> None:
-        """Freeze still water, thaw it when what holds it moves or the robot touches it.
+        """Freeze still water, thaw it when what holds it moves, tilts or the robot touches it.
 
         Frozen, each particle is replaced by its look alone (no mass, no collision) where it came
-        to rest; thawed, by a particle again, at rest. Bullet merges the islands of bodies whose
-        bounding boxes overlap, so without this the arm passing near an untouched bottle kept its
-        thirty particles awake, at more cost than the rest of the physics together."""
+        to rest; thawed, by a particle again, moving as it was. Bullet merges the islands of bodies
+        whose bounding boxes overlap, so without this the arm passing near an untouched bottle kept
+        its thirty particles awake, at more cost than the rest of the physics together.
+
+        Water at rest inside the bottle is frozen in the bottle's frame: it rides with the bottle,
+        carried or standing, its mass added to the bottle's, until the bottle tilts past
+        ``WATER_THAW_TILT``, where water starts to move in it. Water resting elsewhere (poured into
+        a glass, spilled) thaws as soon as anything it rests on moves or is touched."""
         p, c = self._p, self.client
         touched = {cp[2] for cp in robot_contacts}
         if self._water_frozen:
+            if self._water_vessel is not None:
+                self._carry_water()
+                return
             holders = self._water_holders
             # a woken island jiggles its bodies by micrometres: only a real move thaws the water
             if touched & set(holders) or any(self._shifted(b, pq) for b, pq in holders.items()):
-                self._swap_particles(frozen=False)
-                self._water_frozen, self._water_still = False, 0.0
+                self._thaw()
             return
-        bodies = set(self.particles)
-        busy = bool(touched & bodies) or any(
-            np.dot(v, v) > WATER_STILL_SPEED ** 2
-            for v in (np.asarray(p.getBaseVelocity(b, physicsClientId=c)[0]) for b in self.particles))
+        pos = self.particle_positions()
+        vel = np.array([p.getBaseVelocity(b, physicsClientId=c)[0] for b in self.particles])
+        vessel = self.objects.get("bottle")
+        in_vessel = vessel is not None and bool(self.inside(pos, "bottle").all())
+        if in_vessel:      # still means still in the bottle, which may be carried
+            (x, _), (v, w) = p.getBasePositionAndOrientation(vessel, physicsClientId=c), \
+                p.getBaseVelocity(vessel, physicsClientId=c)
+            vel = vel - (np.asarray(v) + np.cross(w, pos - np.asarray(x)))
+        busy = bool(touched & set(self.particles)) or bool((np.einsum("ij,ij->i", vel, vel) > WATER_STILL_SPEED ** 2).any())
         self._water_still = 0.0 if busy else self._water_still + BOOKKEEPING_EVERY * self.dt
         if self._water_still < WATER_STILL_S:
             return
+        if in_vessel and self._tilt(vessel) < WATER_FREEZE_TILT:
+            self._freeze_in(vessel, pos)
+            return
         holders = {cp[2] for b in self.particles for cp in p.getContactPoints(bodyA=b, physicsClientId=c)}
-        holders -= bodies | {self.table, self.floor}
+        holders -= set(self.particles) | {self.table, self.floor}
         if self.robot.body in holders or touched & holders:
             self._water_still = 0.0
             return
         self._swap_particles(frozen=True)
         self._water_frozen = True
         self._water_holders = {b: p.getBasePositionAndOrientation(b, physicsClientId=c) for b in holders}
+
+    def _tilt(self, body: int) -> float:
+        """Angle (rad) between ``body``'s +z and the vertical."""
+        quat = self._p.getBasePositionAndOrientation(body, physicsClientId=self.client)[1]
+        return math.acos(max(-1.0, min(1.0, _rot(quat)[2, 2])))
+
+    def _freeze_in(self, vessel: int, pos: np.ndarray) -> None:
+        p, c = self._p, self.client
+        x, quat = p.getBasePositionAndOrientation(vessel, physicsClientId=c)
+        self._swap_particles(frozen=True)
+        self._water_frozen = True
+        self._water_vessel = (vessel, (pos - np.asarray(x)) @ _rot(quat), (x, quat))
+        mass = p.getDynamicsInfo(vessel, -1, physicsClientId=c)[0]
+        p.changeDynamics(vessel, -1, mass=mass + PARTICLE_MASS * len(self.particles), physicsClientId=c)
+
+    def _carry_water(self) -> None:
+        """Frozen water in a vessel follows it; it thaws once the vessel tilts past ``WATER_THAW_TILT``."""
+        p, c = self._p, self.client
+        vessel, local, last = self._water_vessel
+        if not self._shifted(vessel, last):     # a woken island's micrometre jiggle is not a move
+            return
+        x, quat = p.getBasePositionAndOrientation(vessel, physicsClientId=c)
+        R = _rot(quat)
+        for b, q in zip(self.particles, local @ R.T + np.asarray(x)):
+            p.resetBasePositionAndOrientation(b, q.tolist(), [0, 0, 0, 1], physicsClientId=c)
+        self._water_vessel = (vessel, local, (x, quat))
+        if R[2, 2] < math.cos(WATER_THAW_TILT):
+            self._thaw()
+
+    def _thaw(self) -> None:
+        p, c = self._p, self.client
+        self._swap_particles(frozen=False)
+        if self._water_vessel is not None:     # the water moves on as the vessel moved it
+            vessel = self._water_vessel[0]
+            x = np.asarray(p.getBasePositionAndOrientation(vessel, physicsClientId=c)[0])
+            v, w = p.getBaseVelocity(vessel, physicsClientId=c)
+            for b, q in zip(self.particles, self.particle_positions()):
+                p.resetBaseVelocity(b, (np.asarray(v) + np.cross(w, q - x)).tolist(), physicsClientId=c)
+            mass = p.getDynamicsInfo(vessel, -1, physicsClientId=c)[0]
+            p.changeDynamics(vessel, -1, mass=mass - PARTICLE_MASS * len(self.particles), physicsClientId=c)
+        self._water_frozen, self._water_still, self._water_vessel = False, 0.0, None
 
     def _swap_particles(self, frozen: bool) -> None:
         pos = self.particle_positions()
