@@ -190,11 +190,29 @@ class _Leaf(Primitive):
         yield from self.track(CartesianTracker(self.io.kin, ref, rotation=_turning(T0[:3, :3], T_goal[:3, :3], duration),
                                                limits=self.io.limits, dt=self.io.dt), give_up_s=give_up_s)
 
-    def follow(self, t: np.ndarray, path: np.ndarray, rotation):
+    def follow(self, t: np.ndarray, path: np.ndarray, rotation, posture=None):
         """Track a precomputed tool path (positions at times ``t``) with ``rotation`` (a matrix or a
-        function of the path's time)."""
+        function of the path's time); ``posture``: joints to keep near (see :meth:`posture_along`)."""
         yield from self.track(CartesianTracker(self.io.kin, TrajectoryReference(t, path), rotation=rotation,
-                                               limits=self.io.limits, dt=self.io.dt))
+                                               limits=self.io.limits, dt=self.io.dt, posture=posture))
+
+    def posture_along(self, poses, every: int = 5):
+        """The joints of ``poses`` (one a control period) solved in turn from the arm's joints now,
+        as :meth:`reachable` checks them, as a function of the path's time; None where a pose has
+        no solution close to the last."""
+        q, qs = self.io.q, []
+        idx = list(range(0, len(poses), every)) + [len(poses) - 1]
+        for k in idx:
+            try:
+                q = self.io.kin.ik(poses[k][:3, 3], poses[k][:3, :3], q0=q, tol=1e-3, rot_tol=1e-2, restarts=0)
+            except UnreachableError:
+                return None
+            qs.append(q)
+        qs, tk = np.array(qs), np.array(idx, float) * self.io.dt
+
+        def at(tr: float) -> np.ndarray:
+            return np.array([np.interp(tr, tk, qs[:, j]) for j in range(7)])
+        return at
 
     def datrn_to(self, demo: str, T_goal: np.ndarray, speed: float = 0.12, retarget=None):
         """Fly the DATRN of ``demo`` from here to ``T_goal``; ``retarget()`` (called at camera rate)
@@ -738,7 +756,10 @@ class Tilt(_Leaf):
         path = np.array([T[:3, 3] for T in poses])
         rots = np.array([T[:3, :3] for T in poses])
 
-        yield from self.follow(t, path, lambda tr: rots[min(int(tr / io.dt), len(rots) - 1)])
+        # the joints as planned, on the way back too: the same poses the PD loop would otherwise
+        # reach with other joints (its wrist met an apple at 113 degrees on the way back)
+        yield from self.follow(t, path, lambda tr: rots[min(int(tr / io.dt), len(rots) - 1)],
+                               posture=self.posture_along(poses))
         if not io.something_between_pads():
             raise LeafFailed(f"the {o} slipped out of the gripper while pouring")
 

@@ -217,13 +217,19 @@ class CartesianTracker:
 
     ``rotation`` is the tool orientation to hold (3x3; default: the one at the first step)
     or a function of the reference time returning it (a tilt while pouring).
-    ``eps`` / ``eps_rot`` are the hold thresholds (m, rad).
+    ``eps`` / ``eps_rot`` are the hold thresholds (m, rad). ``posture``: a function of the
+    reference time returning joints (7,) to keep near, in the null space of the tool's motion;
+    with it, a turning ``rotation``'s own angular velocity is fed forward as the path's is.
     """
 
     def __init__(self, kin, reference: Reference, rotation: np.ndarray | None = None,
                  gains: PDGains = PDGains(), limits: Limits | None = None, dt: float = 1.0 / 240.0,
-                 eps: float = 0.002, eps_rot: float = 0.01, frame: str = "tool", damping: float = 0.02):
+                 eps: float = 0.002, eps_rot: float = 0.01, frame: str = "tool", damping: float = 0.02,
+                 posture=None, posture_gain: float = 10.0):
         self.kin, self.reference, self.gains = kin, reference, gains
+        # posture: a function of the reference time giving the joints a plan checked for this
+        # path; the arm is redundant, and without it the joints drift along the null space
+        self.posture, self.posture_gain = posture, posture_gain
         self.limits = Limits.gen3(kin=kin) if limits is None else limits
         self.dt, self.eps, self.eps_rot, self.frame, self.damping = dt, eps, eps_rot, frame, damping
         self.rotation = rotation if rotation is None or callable(rotation) else np.asarray(rotation, float)
@@ -269,12 +275,19 @@ class CartesianTracker:
         g = self.gains
         v = g.kp * e + g.kd * self._de + (v_ref if g.feedforward else 0.0)
         w = g.kr * er
+        if self.posture is not None and callable(self.rotation) and g.feedforward:
+            # the planned path's own turning too: without it the tool lags a quick turn by
+            # ~15 degrees, off the poses (and joints) the plan checked
+            w = w + rotation_error(self.rotation(tr + self.dt), r_ref) / self.dt
         nv, nw = np.linalg.norm(v), np.linalg.norm(w)
         if nv > self.limits.linear_speed:
             v *= self.limits.linear_speed / nv
         if nw > self.limits.angular_speed:
             w *= self.limits.angular_speed / nw
-        dq_wanted = dls(self.kin.jacobian(q, self.frame), np.concatenate([v, w]), self.damping)
+        J = self.kin.jacobian(q, self.frame)
+        dq_wanted = dls(J, np.concatenate([v, w]), self.damping)
+        if self.posture is not None:        # towards the planned joints, in the null space of the tool's motion
+            dq_wanted = dq_wanted + (np.eye(7) - np.linalg.pinv(J) @ J) @ (self.posture_gain * (self.posture(tr) - q))
         return self.limiter.limit(q, dq_wanted)
 
 

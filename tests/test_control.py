@@ -152,3 +152,44 @@ def test_limits_reject_speeds_beyond_the_gen3():
         Limits.gen3(linear_speed=0.8)
     with pytest.raises(ValueError, match="velocity_scale"):
         Limits.gen3(velocity_scale=1.5)
+
+
+def test_a_turning_path_with_its_planned_joints_is_tracked_on_them_without_lag(robot):
+    """A pour's tilt: the tool turns 60 degrees in 2 s while it moves. With the plan's joints as
+    the posture (and the turn fed forward) the arm stays on the poses and joints the plan
+    checked; without, it lags the turn and its redundant joints go their own way."""
+    from instruct2act.worlds.grasping import axis_angle
+
+    robot.reset(np.array(RETRACT))              # clear of the wrist singularity next to HOME
+    q0, T0 = robot.q.copy(), robot.frame_pose()
+    n = int(2.0 / DT)
+    s = np.linspace(0.0, 1.0, n)
+    s = 10 * s**3 - 15 * s**4 + 6 * s**5
+    t = np.arange(n) * DT
+    path = T0[:3, 3] + s[:, None] * np.array([0.0, 0.08, -0.04])
+    rots = np.array([axis_angle(np.array([0.0, 1.0, 0.0]), np.radians(45.0) * x) @ T0[:3, :3] for x in s])
+    planned, q = [], q0
+    for k in range(n):
+        q = robot.kin.ik(path[k], rots[k], q0=q, tol=1e-3, rot_tol=1e-2, restarts=0)
+        planned.append(q)
+    planned = np.array(planned)
+
+    def rotation(tr):
+        return rots[min(int(tr / DT), n - 1)]
+
+    def worst(posture):
+        robot.reset(q0)
+        tracker = CartesianTracker(robot.kin, TrajectoryReference(t, path), rotation=rotation, posture=posture)
+        lag, off = [], []
+
+        def look(k, tr):
+            if k < n:
+                lag.append(np.linalg.norm(rotation_error(rots[k], robot.frame_pose()[:3, :3])))
+                off.append(np.max(np.abs(robot.q - planned[k])))
+        _run(robot, tracker, max_s=3.0, on_tick=look)
+        return max(lag), max(off)
+
+    lag, off = worst(lambda tr: planned[min(int(tr / DT), n - 1)])
+    assert lag < np.radians(3.0) and off < 0.05, (np.degrees(lag), off)
+    lag_free, _ = worst(None)
+    assert lag_free > np.radians(6.0), np.degrees(lag_free)
