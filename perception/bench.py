@@ -31,7 +31,8 @@ per frame, the localisation figures, the empty-view false positives, and
 ``map50_at_conf``: box mAP50 of the detections the backend returns at its own
 threshold (0.25), matched to the labels by ultralytics' own matcher, the same for
 every backend. ``map50`` / ``map50_95`` are ultralytics' validation of the torch
-weights (the model card's figure). The processor and thread counts are recorded.
+weights (the model card's figure). The processor and thread counts are recorded; the
+ONNX Runtime session runs on one thread, as the detector always runs it.
 
 A PNG grid of example detections is written beside the JSON (or to ``--png``).
 """
@@ -338,7 +339,8 @@ def main(argv: list[str], prog: str) -> int:
         print(f"{key.ljust(width)}  {value:.4g}" if isinstance(value, float) else f"{key.ljust(width)}  {value}")
     cols = ("detect_ms_median", "detect_ms_p95", "map50_at_conf", "located", "loc_err_cm_median",
             "loc_err_cm_p95", "empty_false_positives", "distractor_false_positives")
-    print(f"\nbackends on {out['cpu']} ({out['torch_threads']} torch threads; each backend its runtime's default):")
+    print(f"\nbackends on {out['cpu']} ({out['torch_threads']} torch threads; onnx one thread, as the detector runs it; "
+          f"openvino its runtime's default):")
     print("  " + "backend".ljust(10) + "".join(c.rjust(len(c) + 2) for c in cols))
     for b, row in out["backends"].items():
         print("  " + b.ljust(10) + "".join((f"{row[c]:.4g}" if isinstance(row[c], float) else str(row[c]))

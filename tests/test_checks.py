@@ -72,16 +72,9 @@ def test_poured_counts_the_particles_inside():
 
 
 def test_still_water_freezes_and_follows_its_bottle_once_the_bottle_moves():
-    from instruct2act.worlds.objects import PARTICLE_MASS
-
-    def mass():
-        return p.getDynamicsInfo(w.objects["bottle"], -1, physicsClientId=w.client)[0]
-
     with World("tabletop", seed=0) as w:
-        m_awake = mass()
         w.step(240)
         assert w.water_frozen                         # it came to rest in the untouched bottle
-        assert mass() == pytest.approx(m_awake + 30 * PARTICLE_MASS)    # its weight rides with the bottle
         rest = w.particle_positions().copy()
         inside = w._local("bottle", rest)
         w.step(240)
@@ -91,13 +84,14 @@ def test_still_water_freezes_and_follows_its_bottle_once_the_bottle_moves():
         _put(w, "bottle", pos + [0.04, 0.0, 0.003], quat)
         w.step(240)
         assert w.water_frozen and w.upright("bottle")
-        assert np.allclose(w._local("bottle", w.particle_positions()), inside, atol=1e-4)
+        # (it follows every move beyond WATER_THAW_MOVE, 0.3 mm)
+        assert np.allclose(w._local("bottle", w.particle_positions()), inside, atol=5e-4)
         assert np.allclose(w.particle_positions()[:, 0] - rest[:, 0], 0.04, atol=2e-3)
         # tipped 30 degrees, past where water moves in it: it thaws, moving with the bottle, in it
         tipped = p.getQuaternionFromEuler([math.radians(30), 0, 0])
         _put(w, "bottle", w.pose("bottle")[0] + [0.0, 0.0, 0.02], tipped)
         w.step(8)
-        assert not w.water_frozen and mass() == pytest.approx(m_awake)
+        assert not w.water_frozen
         assert not np.array_equal(w.particle_positions(), rest)
         assert w.inside(w.particle_positions(), "bottle").all()
 

@@ -21,8 +21,8 @@ import re
 import numpy as np
 
 from .errors import WorldError
-from .objects import (CATALOGUE, PARTICLE_MASS, build_dirt, build_hand, build_object, build_particles, build_table,
-                      particle, particle_shapes)
+from .objects import (CATALOGUE, build_dirt, build_hand, build_object, build_particles, build_table, particle,
+                      particle_shapes)
 from .scene import OBJECT_NAMES, SceneSpec, load_scene
 
 # 15 sweeps left a firmly held spoon or bottle turning about the line between the pads under
@@ -251,7 +251,7 @@ class World:
         return self._water_frozen
 
     def _water(self, robot_contacts) -> None:
-        """Freeze still water, thaw it when what holds it moves, tilts or the robot touches it.
+        """Freeze still water; thaw it when what it rests in is disturbed (below).
 
         Frozen, each particle is replaced by its look alone (no mass, no collision) where it came
         to rest; thawed, by a particle again, moving as it was. Bullet merges the islands of bodies
@@ -259,8 +259,9 @@ class World:
         its thirty particles awake, at more cost than the rest of the physics together.
 
         Water at rest inside the bottle is frozen in the bottle's frame: it rides with the bottle,
-        carried or standing, its mass added to the bottle's, until the bottle tilts past
-        ``WATER_THAW_TILT``, where water starts to move in it. Water resting elsewhere (poured into
+        carried or standing, until the bottle tilts past ``WATER_THAW_TILT``, where water starts to
+        move in it. Frozen, it weighs nothing (15 g of the full bottle's 75 g): adding its mass to
+        the bottle's (``changeDynamics``) changed the outcome of unrelated oracle runs. Water resting elsewhere (poured into
         a glass, spilled) thaws as soon as anything it rests on moves or is touched."""
         p, c = self._p, self.client
         touched = {cp[2] for cp in robot_contacts}
@@ -308,8 +309,6 @@ class World:
         self._swap_particles(frozen=True)
         self._water_frozen = True
         self._water_vessel = (vessel, (pos - np.asarray(x)) @ _rot(quat), (x, quat))
-        mass = p.getDynamicsInfo(vessel, -1, physicsClientId=c)[0]
-        p.changeDynamics(vessel, -1, mass=mass + PARTICLE_MASS * len(self.particles), physicsClientId=c)
 
     def _carry_water(self) -> None:
         """Frozen water in a vessel follows it; it thaws once the vessel tilts past ``WATER_THAW_TILT``."""
@@ -334,8 +333,6 @@ class World:
             v, w = p.getBaseVelocity(vessel, physicsClientId=c)
             for b, q in zip(self.particles, self.particle_positions()):
                 p.resetBaseVelocity(b, (np.asarray(v) + np.cross(w, q - x)).tolist(), physicsClientId=c)
-            mass = p.getDynamicsInfo(vessel, -1, physicsClientId=c)[0]
-            p.changeDynamics(vessel, -1, mass=mass - PARTICLE_MASS * len(self.particles), physicsClientId=c)
         self._water_frozen, self._water_still, self._water_vessel = False, 0.0, None
 
     def _swap_particles(self, frozen: bool) -> None:
