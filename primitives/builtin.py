@@ -180,6 +180,13 @@ class _Leaf(Primitive):
             io.command_velocities(cmd)
             yield
 
+    def settled_at(self, q):
+        """A joint move to ``q``, then a quarter second held still: the arm settles before a frame."""
+        yield from self.track(JointMove(q, limits=self.io.limits, dt=self.io.dt))
+        for _ in range(int(0.25 / self.io.dt)):
+            self.io.hold()
+            yield
+
     def line_to(self, T_goal: np.ndarray, speed: float = 0.1, turn_speed: float = 0.8,
                 give_up_s: float | None = None):
         """A straight line to ``T_goal`` at about ``speed`` m/s, turning at most ``turn_speed`` rad/s."""
@@ -355,10 +362,7 @@ class Locate(_Leaf):
             q = observation_pose(self.io.kin, tuple(xy), q0=self.io.q)
         except UnreachableError:
             return
-        yield from self.track(JointMove(q, limits=self.io.limits, dt=self.io.dt))
-        for _ in range(int(0.25 / self.io.dt)):     # let the arm settle before the frame
-            self.io.hold()
-            yield
+        yield from self.settled_at(q)
 
 
 class Survey(_Leaf):
@@ -387,12 +391,6 @@ class Survey(_Leaf):
             moved = True
         if moved:       # back where the last view was, so what comes next sees what it would have
             yield from self.settled_at(start)
-
-    def settled_at(self, q):
-        yield from self.track(JointMove(q, limits=self.io.limits, dt=self.io.dt))
-        for _ in range(int(0.25 / self.io.dt)):     # let the arm settle before the frame
-            self.io.hold()
-            yield
 
 
 class Reach(_Leaf):
