@@ -29,7 +29,7 @@ from instruct2act.worlds.objects import CATALOGUE, FOOTPRINT
 from .base import Arg, Held, Primitive
 from .control import CartesianTracker, DatrnReference, JointMove, TrajectoryReference
 
-CAMERA_PERIOD = 0.1        # s between re-localisations while reaching (a 10 Hz wrist frame)
+CAMERA_PERIOD = 0.2        # s between re-localisations while reaching (a 5 Hz wrist frame)
 RELOCALISE_GATE = 0.03     # m: a re-localised estimate farther than this from the last is ignored
 CARRY_CLEARANCE = 0.10     # m the held object's bottom stays above its destination while carried
 PLACE_OVER = 0.03          # m: a held object this near above its place goes straight down

@@ -135,6 +135,24 @@ def test_stirred_counts_turns_inside_the_container(world):
     assert w.stirred("mug") == 0.0
 
 
+def test_a_tip_sliding_straight_across_the_bowls_axis_is_not_a_stir(world):
+    """A line through the axis sweeps half a turn of the tip's angle, of either sign: a
+    released spoon falling over in the bowl (bench stir seed 7) took half a turn off."""
+    w = world
+    bowl, _ = w.pose("bowl")
+    from instruct2act.worlds.objects import CATALOGUE
+
+    tip = np.array(CATALOGUE["spoon"].tip)
+    pitch = p.getQuaternionFromEuler([0, math.radians(50), 0])
+    R = np.array(p.getMatrixFromQuaternion(pitch)).reshape(3, 3)
+    before = w.stirred("bowl")        # the shared world may have been stirred already
+    for k in range(61):               # from 3 cm on one side to 3 cm on the other, past the axis 1 mm off
+        target = bowl + [0.03 - 0.001 * k, 0.001, 0.03]
+        _put(w, "spoon", target - R @ tip, pitch)
+        w.step(1)
+    assert w.stirred("bowl") == pytest.approx(before, abs=0.05)
+
+
 def test_an_object_dropped_in_the_zone_without_being_presented_is_not_taken(world):
     """The person takes only what the gripper held out still for half a second (the give
     tasks in test_feasibility.py and the give leaf show the taking); a drop falls."""

@@ -49,6 +49,9 @@ PRESENT_S = 0.5                      # s an object must be held out still in the
 PRESENT_SPEED = 0.005                # m/s: slower than this counts as still
 WATER_STILL_S = 0.5                  # s the water and what holds it must be still before it is frozen
 WATER_STILL_SPEED = 0.003            # m/s: a particle slower than this counts as still
+# m: nearer a container's axis the tip's angle about it is not counted; a tip sliding straight
+# across the axis (a released spoon falling over) sweeps half a turn of either sign
+STIR_AXIS_R = 0.01
 WATER_THAW_MOVE, WATER_THAW_TURN = 0.0003, 0.005   # m, rad: what holds frozen water moved this far: it thaws
 # water at rest in the bottle freezes in it when the bottle stands within WATER_FREEZE_TILT of
 # upright, and thaws past WATER_THAW_TILT, well before any water could reach the neck
@@ -372,7 +375,8 @@ class World:
             for tname, tp in tips.items():
                 local = (tp - T[:3, 3]) @ T[:3, :3]
                 key = (tname, cname)
-                if not (inner.z0 <= local[2] <= inner.z1 and local[0] ** 2 + local[1] ** 2 <= inner.half[0] ** 2):
+                r2 = local[0] ** 2 + local[1] ** 2
+                if not (inner.z0 <= local[2] <= inner.z1 and STIR_AXIS_R ** 2 <= r2 <= inner.half[0] ** 2):
                     self._last_angle.pop(key, None)
                     continue
                 a = math.atan2(local[1], local[0])
@@ -494,7 +498,8 @@ class World:
         return float(1.0 - self._dirt_left.mean()) if len(self.dirt) else 1.0
 
     def stirred(self, c: str) -> float:
-        """Net turns a tool's tip has made about ``c``'s axis while inside ``c``."""
+        """Net turns a tool's tip has made about ``c``'s axis while inside ``c`` (and more than
+        ``STIR_AXIS_R`` from the axis, where its angle means something)."""
         self._inner(c, "stirred")
         return abs(self._turns.get(c, 0.0)) / (2 * math.pi)
 
