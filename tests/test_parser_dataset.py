@@ -7,7 +7,7 @@ import pytest
 
 from instruct2act.parser.bench import dev_set_path
 from instruct2act.parser.data import generate as gen
-from instruct2act.parser.grammar import validate_plan
+from instruct2act.parser.grammar import TASKS, plan_to_frames, validate_plan
 from instruct2act.parser.research import holdouts
 
 DATA = Path(gen.__file__).resolve().parent
@@ -144,6 +144,21 @@ def test_mid_chain_politeness_keeps_every_clause_and_valid_plans():
     assert len(inner) > 30  # politeness inside the sentence, not only around it
     # a share of 0 draws nothing: the rows are those without the option
     assert [r["instruction"] for r in gen.generate_extra(300, seed=6, mid_polite=0.0)] == \
+        [r["instruction"] for r in plain]
+
+
+def test_the_chain_share_adds_chains_over_every_template_pair_and_changes_nothing_at_zero():
+    plain = gen.generate_extra(300, seed=8, struct=0.3)
+    chained = gen.generate_extra(300, seed=8, struct=0.3, chains=0.5)
+    for r in chained:
+        validate_plan(r["plan"], r["unsupported"])
+
+    def share(rows):
+        return sum(r["category"].startswith("chain") for r in rows) / len(rows)
+    assert share(chained) > share(plain) + 0.2
+    firsts = {plan_to_frames(r["plan"])[0].task for r in chained if r["category"] == "chain2"}
+    assert firsts == set(TASKS) - {"pick_up"}     # a pick-up leaves the object held: only last
+    assert [r["instruction"] for r in gen.generate_extra(300, seed=8, struct=0.3, chains=0.0)] == \
         [r["instruction"] for r in plain]
 
 

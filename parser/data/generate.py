@@ -136,6 +136,7 @@ class Ctx:
     only: frozenset = frozenset()  # phrasing families to use where a template has one
     select: bool = False  # with test: the selection material takes the test material's place
     struct: float = 0.0  # share of rows built with the structure material (extra rows only)
+    chains: float = 0.0  # share of further rows that are plain chains of two or three tasks (extra rows only)
     twin: bool = False  # set when a near-twin of a held-out item was used in the current row
 
     def pick(self, train: list, test: list | None = None, sel: list | None = None):
@@ -858,6 +859,9 @@ def sample(ctx: Ctx) -> dict:
     ctx.twin = False
     if ctx.struct and ctx.rng.random() < ctx.struct:
         return structure(ctx)
+    # drawn only when asked for, so the rows of a recipe without it stay the same
+    if ctx.chains and ctx.rng.random() < ctx.chains:
+        return chain(ctx, 2 if ctx.rng.random() < 0.65 else 3)
     u, acc = ctx.rng.random(), 0.0
     for cat, w in (MIX_B if ctx.broad else MIX):
         acc += w
@@ -941,7 +945,9 @@ def generate_extra(n: int, seed: int = 0, broad: bool = True, near_twins: bool =
     are (:func:`made_up_connective`); ``mid_polite``, of chain clauses with politeness of
     their own (:func:`mid_polite`); ``pseudo_wrap``, of requests wrapped in made-up chatter
     (:func:`made_up_wrapper`). ``struct``: the share of rows built with the structure
-    material (:func:`structure`). No row uses a near-twin of a held-out item
+    material (:func:`structure`); ``chains``, of further rows that are plain chains of two
+    or three tasks (the pairs of templates and phrasings a chain can join are many more
+    than the mix draws). No row uses a near-twin of a held-out item
     (``NEAR_TWINS``) unless ``near_twins`` (how models before that rule were trained)."""
     ctx = Ctx(random.Random(seed + 1000), False, broad=broad, struct=struct, **made_up)
     keep = (lambda row: True) if near_twins else (lambda row: not ctx.twin)

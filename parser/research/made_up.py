@@ -27,6 +27,9 @@ MADE_UP_OPTIONS = [
      "(a sentence before the request that names its object, afterthoughts that only describe an object, "
      "a second clause reusing the first one's verb, chains said in reverse with 'it' pointing back, lists "
      "of three), so the parser reads which words are a task and what 'it' points to"),
+    ("--chains", "chains", "C", "generated rows: this share of the rows not built with the structure "
+     "material are chains of two (65 %%) or three tasks, beyond the mix's own, so every template and "
+     "phrasing also follows every other ('wipe the table and then put the can on the tray')"),
 ]
 
 
