@@ -162,6 +162,24 @@ def test_the_chain_share_adds_chains_over_every_template_pair_and_changes_nothin
         [r["instruction"] for r in plain]
 
 
+def test_then_put_rows_are_a_task_and_a_put_of_another_object_and_nothing_at_zero():
+    plain = gen.generate_extra(300, seed=9, struct=0.3)
+    rows = gen.generate_extra(300, seed=9, struct=0.3, then_put=0.6)
+    puts = [r for r in rows if r["category"] == "chain2" and not r["family"].startswith(("backref", "ellipsis"))]
+    assert len(puts) > len([r for r in plain if r["category"] == "chain2"]) + 60
+    for r in rows:
+        validate_plan(r["plan"], r["unsupported"])
+    frames = [plan_to_frames(r["plan"]) for r in puts]
+    seconds = [f[1] for f in frames if f[1].task == "pick_place"]
+    assert len(seconds) > 100
+    # after a pour, the put moves something else: the same object would be the pour's own put
+    assert all(f[1].args["o"] != f[0].args["o"] for f in frames if f[0].task == "pour" and f[1].task == "pick_place")
+    said = [r for r in puts if "|" in r["family"] and r["family"].split("|")[1].split("/")[0] in gen.PUT_FAMILIES]
+    assert len(said) > 100
+    assert [r["instruction"] for r in gen.generate_extra(300, seed=9, struct=0.3, then_put=0.0)] == \
+        [r["instruction"] for r in plain]
+
+
 def _families(row):
     return set(re.split(r"[|/+]", row["family"]))
 

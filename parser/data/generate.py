@@ -137,6 +137,7 @@ class Ctx:
     select: bool = False  # with test: the selection material takes the test material's place
     struct: float = 0.0  # share of rows built with the structure material (extra rows only)
     chains: float = 0.0  # share of further rows that are plain chains of two or three tasks (extra rows only)
+    then_put: float = 0.0  # share of further rows: a task, then a put of an object of its own (extra rows only)
     twin: bool = False  # set when a near-twin of a held-out item was used in the current row
 
     def pick(self, train: list, test: list | None = None, sel: list | None = None):
@@ -558,12 +559,12 @@ def fill(pat: str, texts: dict[str, str]) -> str:
     return re.sub(r"\{([ABC])(:\w+)?\}", lambda m: texts[m.group(1)], pat)
 
 
-def chain(ctx: Ctx, n: int) -> dict:
+def chain(ctx: Ctx, n: int, tasks: tuple[str, ...] | None = None) -> dict:
     r = ctx.rng
-    while True:
+    while tasks is None:
         tasks = tuple(r.choice(list(FAMILIES) + ["pour_put", "pick_place", "give"]) for _ in range(n))
-        if chain_ok(tasks) and (n < 3 or len(set(tasks)) > 1):
-            break
+        if not (chain_ok(tasks) and (n < 3 or len(set(tasks)) > 1)):
+            tasks = None
     frames = [rand_frame(ctx, t) for t in tasks]
     for i in range(1, n):  # "pour from o ..., then put o on d" is the pour-then-put template
         while (frames[i - 1].task in ("pour", "pour_put") and frames[i].task == "pick_place"
@@ -627,6 +628,23 @@ def chain(ctx: Ctx, n: int) -> dict:
         fam = "|".join(p[1] for p in parts) + "|" + name
     text, tag = style(ctx, text)
     return _row(ctx, text, frames, f"chain{n}", fam + "/" + tag)
+
+
+# the pick-and-place phrasings that say the verb "put", "place" or "set" (a pour's own put uses them too)
+PUT_FAMILIES = frozenset({"put", "pickput", "set", "front_b"})
+
+
+def _then_put(ctx: Ctx) -> dict:
+    """A task, then a pick-and-place said with put / place / set ("wipe the table and then put
+    the can on the tray", "pour the milk into the bowl and put the apple on the plate"): the
+    put is a task of its own, not the first one's (a pour's own put moves what it poured)."""
+    r = ctx.rng
+    first = r.choice(["clean", "stir", "give", "pour", "pour", "pick_place"])
+    only, ctx.only = ctx.only, PUT_FAMILIES
+    try:
+        return chain(ctx, 2, (first, "pick_place"))
+    finally:
+        ctx.only = only
 
 
 def missing(ctx: Ctx) -> dict:
@@ -862,6 +880,8 @@ def sample(ctx: Ctx) -> dict:
     # drawn only when asked for, so the rows of a recipe without it stay the same
     if ctx.chains and ctx.rng.random() < ctx.chains:
         return chain(ctx, 2 if ctx.rng.random() < 0.65 else 3)
+    if ctx.then_put and ctx.rng.random() < ctx.then_put:
+        return _then_put(ctx)
     u, acc = ctx.rng.random(), 0.0
     for cat, w in (MIX_B if ctx.broad else MIX):
         acc += w
@@ -947,7 +967,8 @@ def generate_extra(n: int, seed: int = 0, broad: bool = True, near_twins: bool =
     (:func:`made_up_wrapper`). ``struct``: the share of rows built with the structure
     material (:func:`structure`); ``chains``, of further rows that are plain chains of two
     or three tasks (the pairs of templates and phrasings a chain can join are many more
-    than the mix draws). No row uses a near-twin of a held-out item
+    than the mix draws); ``then_put``, of further rows that are a task and then a put of
+    another object (:func:`_then_put`). No row uses a near-twin of a held-out item
     (``NEAR_TWINS``) unless ``near_twins`` (how models before that rule were trained)."""
     ctx = Ctx(random.Random(seed + 1000), False, broad=broad, struct=struct, **made_up)
     keep = (lambda row: True) if near_twins else (lambda row: not ctx.twin)

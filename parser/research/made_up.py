@@ -30,6 +30,9 @@ MADE_UP_OPTIONS = [
     ("--chains", "chains", "C", "generated rows: this share of the rows not built with the structure "
      "material are chains of two (65 %%) or three tasks, beyond the mix's own, so every template and "
      "phrasing also follows every other ('wipe the table and then put the can on the tray')"),
+    ("--then-put", "then_put", "T", "generated rows: this share of the rows not built with the structure "
+     "material are a task and then a put, place or set of another object ('pour the milk into the bowl "
+     "and put the apple on the plate'), so a put after a task is read as a task of its own"),
 ]
 
 
