@@ -37,6 +37,9 @@ SOLVER_ITERATIONS = 50
 CONTROL_STEPS = 4
 UPRIGHT_TOL = math.radians(15.0)     # tilt of an object's +z from vertical that still counts as upright
 WIPE_HEIGHT = 0.006                  # the sponge's bottom within this of the table top counts as touching it
+# m: nearer a container's axis the tip's angle about it is not counted; a tip sliding straight
+# across the axis (a released spoon falling over) sweeps half a turn of either sign
+STIR_AXIS_R = 0.01
 BOOKKEEPING_EVERY = 4                # the dirt, stirring and person bookkeeping runs at 60 Hz
 # the arm's own links (shoulder to bracelet, not the gripper, whose work is touching things)
 # pressing on anything with more than this is a collision: a real Gen3 would stop on it
@@ -49,9 +52,6 @@ PRESENT_S = 0.5                      # s an object must be held out still in the
 PRESENT_SPEED = 0.005                # m/s: slower than this counts as still
 WATER_STILL_S = 0.5                  # s the water and what holds it must be still before it is frozen
 WATER_STILL_SPEED = 0.003            # m/s: a particle slower than this counts as still
-# m: nearer a container's axis the tip's angle about it is not counted; a tip sliding straight
-# across the axis (a released spoon falling over) sweeps half a turn of either sign
-STIR_AXIS_R = 0.01
 WATER_THAW_MOVE, WATER_THAW_TURN = 0.0003, 0.005   # m, rad: what holds frozen water moved this far: it thaws
 # water at rest in the bottle freezes in it when the bottle stands within WATER_FREEZE_TILT of
 # upright, and thaws past WATER_THAW_TILT, well before any water could reach the neck
