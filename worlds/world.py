@@ -264,8 +264,9 @@ class World:
         Water at rest inside the bottle is frozen in the bottle's frame: it rides with the bottle,
         carried or standing, until the bottle tilts past ``WATER_THAW_TILT``, where water starts to
         move in it. Frozen, it weighs nothing (15 g of the full bottle's 75 g): adding its mass to
-        the bottle's (``changeDynamics``) changed the outcome of unrelated oracle runs. Water resting elsewhere (poured into
-        a glass, spilled) thaws as soon as anything it rests on moves or is touched."""
+        the bottle's (``changeDynamics``) changed the outcome of unrelated oracle runs. Water
+        resting elsewhere (poured into a glass, spilled) thaws as soon as anything it rests on
+        moves or is touched."""
         p, c = self._p, self.client
         touched = {cp[2] for cp in robot_contacts}
         if self._water_frozen:
@@ -285,7 +286,8 @@ class World:
             (x, _), (v, w) = p.getBasePositionAndOrientation(vessel, physicsClientId=c), \
                 p.getBaseVelocity(vessel, physicsClientId=c)
             vel = vel - (np.asarray(v) + np.cross(w, pos - np.asarray(x)))
-        busy = bool(touched & set(self.particles)) or bool((np.einsum("ij,ij->i", vel, vel) > WATER_STILL_SPEED ** 2).any())
+        fast = np.einsum("ij,ij->i", vel, vel) > WATER_STILL_SPEED ** 2
+        busy = bool(touched & set(self.particles)) or bool(fast.any())
         self._water_still = 0.0 if busy else self._water_still + BOOKKEEPING_EVERY * self.dt
         if self._water_still < WATER_STILL_S:
             return
