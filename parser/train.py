@@ -135,28 +135,37 @@ def _batches(rng: np.random.Generator, lengths: np.ndarray, batch: int, bucket: 
 def fit(arch: str, emb: dict, rows: dict, d: int, seed: int = 0, epochs: int = 300,
         lr: float = 1e-4, batch: int = 64, patience: int = 5, min_delta: float = 1e-6,
         progress: bool = True, bf16: bool | None = None, max_minutes: float | None = None,
-        on_improve=None, bucket: bool = False, embedder_path=None, ft_lr: float = FT_LR, **cfg_kw):
+        on_improve=None, bucket: bool = False, embedder_path=None, ft_lr: float = FT_LR, init=None,
+        **cfg_kw):
     """Train one architecture; returns (model, history, train seconds).
 
     ``bf16``: mixed precision (bf16 matrix products, fp32 weights and losses), about three
     times faster on CPUs with AMX / AVX-512 bf16; ``None`` uses it only where this processor
     supports it (``precision.resolve("auto")``). ``bucket``: batches of similar length
     (see ``_batches``). ``i2a_frames_ft`` starts its top layers from ``embedder_path``'s
-    weights and trains them at ``ft_lr``."""
+    weights and trains them at ``ft_lr``. ``init``: a trained checkpoint of the same network to
+    continue from (its configuration is kept; ``cfg_kw`` is then ignored)."""
     import torch
     from tqdm import tqdm
 
-    from instruct2act.parser.model import ParserConfig, build, collate
+    from instruct2act.parser.model import ParserConfig, build, collate, load_checkpoint
     from instruct2act.parser.precision import resolve
 
     if bf16 is None:
         bf16 = resolve("auto") == "bf16"
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
-    model = build(ParserConfig(arch=NETWORK.get(arch, arch), d=d, **cfg_kw))
+    if init is not None:
+        model, _ = load_checkpoint(init)
+        if model.cfg.arch != NETWORK.get(arch, arch) or model.cfg.d != d:
+            raise DataError(f"--init {init}: a {model.cfg.arch} network of width {model.cfg.d}, "
+                            f"not {NETWORK.get(arch, arch)} of width {d}")
+    else:
+        model = build(ParserConfig(arch=NETWORK.get(arch, arch), d=d, **cfg_kw))
     groups = [{"params": [p for n, p in model.named_parameters() if not n.startswith("top.")], "lr": lr}]
     if getattr(model, "top_layers", 0):
-        model.init_from_embedder(embedder_path)
+        if init is None:
+            model.init_from_embedder(embedder_path)
         groups.append({"params": list(model.top.parameters()), "lr": ft_lr})
     opt = torch.optim.Adam(groups)
     sched = torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=0.5, patience=2, min_lr=1e-6)
@@ -281,12 +290,23 @@ def main(argv: list[str], prog: str) -> int:
                     help=f"i2a_frames_ft: how many of the embedder's last layers train with it (default {FT_LAYERS})")
     ap.add_argument("--ft-lr", type=float, default=FT_LR,
                     help=f"i2a_frames_ft: Adam rate of those layers (default {FT_LR:g})")
+    ap.add_argument("--init", default=None, metavar="MODEL",
+                    help="continue training from this trained model of --out (or a .pt path) instead of "
+                         "fresh weights: its network and width are kept; the new rows, schedule and "
+                         "rates are this run's (one --arch only)")
     ap.add_argument("--no-progress", action="store_true")
     args = ap.parse_args(argv)
     if args.epochs < 1:
         raise DataError(f"--epochs must be at least 1 (got {args.epochs})")
     if args.name is not None and len(args.arch) != 1:
         raise DataError("--name names one model: give exactly one --arch with it")
+    init = None
+    if args.init is not None:
+        if len(args.arch) != 1:
+            raise DataError("--init continues one model: give exactly one --arch with it")
+        init = Path(args.init) if args.init.endswith(".pt") else args.out / f"{args.init}.pt"
+        if not init.exists():
+            raise DataError(f"--init {args.init}: no checkpoint {init}")
     if args.ft_layers < 1:
         raise DataError(f"--ft-layers must be at least 1 (got {args.ft_layers})")
     extra_n = max([args.extra if args.extra is not None else EXTRA.get(a, 0) for a in args.arch])
@@ -350,7 +370,7 @@ def main(argv: list[str], prog: str) -> int:
                                 on_improve=save_partial, seed=args.seed, epochs=args.epochs,
                                 lr=lr, batch=args.batch, progress=not args.no_progress,
                                 bf16=precision == "bf16", bucket=arch in BUCKET,
-                                embedder_path=embedder.path, ft_lr=args.ft_lr,
+                                embedder_path=embedder.path, ft_lr=args.ft_lr, init=init,
                                 **({"lex_drop": args.lex_drop} if args.lex_drop else {}),
                                 **(ft_config(embedder, args.ft_layers)
                                    if NETWORK.get(arch, arch) == "i2a_frames_ft" else {}))
@@ -364,6 +384,7 @@ def main(argv: list[str], prog: str) -> int:
                 "batch": args.batch, "precision": precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
                 "bucketed": arch in BUCKET, "threads": args.threads, "arch": arch,
                 "lex_drop": args.lex_drop or 0.0, "near_twins": args.keep_near_twins,
+                **({"init": init.stem} if init is not None else {}),
                 **{dest: share if n_extra else 0.0 for dest, share in made_up_record(args).items()},
                 **({"ft_layers": args.ft_layers, "ft_lr": args.ft_lr} if NETWORK.get(arch, arch) == "i2a_frames_ft" else {})}
         save_checkpoint(model, args.out / f"{name}.pt", meta)

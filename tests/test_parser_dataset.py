@@ -180,6 +180,20 @@ def test_then_put_rows_are_a_task_and_a_put_of_another_object_and_nothing_at_zer
         [r["instruction"] for r in plain]
 
 
+
+def test_then_put_without_pour_never_follows_a_pour_and_draws_nothing_at_zero():
+    plain = gen.generate_extra(300, seed=9, struct=0.3)
+    rows = gen.generate_extra(300, seed=9, struct=0.3, then_put_np=0.6)
+    frames = [plan_to_frames(r["plan"]) for r in rows if r["category"] == "chain2"]
+    firsts = [f[0].task for f in frames if f[1].task == "pick_place"]
+    assert len(firsts) > 100 and {"clean", "stir", "give", "pick_place"} <= set(firsts)
+    # the mix's own chains may start with a pour; the added rows never do
+    n_pour = sum(1 for f in frames if f[0].task == "pour" and f[1].task == "pick_place")
+    plain_frames = [plan_to_frames(r["plan"]) for r in plain if r["category"] == "chain2"]
+    assert n_pour <= sum(1 for f in plain_frames if f[0].task == "pour" and f[1].task == "pick_place")
+    assert [r["instruction"] for r in gen.generate_extra(300, seed=9, struct=0.3, then_put_np=0.0)] == \
+        [r["instruction"] for r in plain]
+
 def _families(row):
     return set(re.split(r"[|/+]", row["family"]))
 

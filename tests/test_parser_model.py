@@ -539,3 +539,26 @@ def test_fp32_training_path_trains_on_every_processor(tmp_path, monkeypatch, cap
                      str(tmp_path), "--no-progress", "--precision", "bf16"])
     err = capsys.readouterr().err
     assert code == 2 and err.count("\n") == 1 and "--precision bf16: not available" in err
+
+
+def test_train_init_continues_from_a_trained_checkpoint(tmp_path):
+    from instruct2act.parser import train
+
+    args = ["--arch", "i2a_frames_ft", "--extra", "0", "--epochs", "1", "--limit", "48",
+            "--out", str(tmp_path), "--no-progress", "--threads", "1"]
+    assert train.main(args + ["--name", "first"], "train parser") == 0
+    # a vanishing rate leaves the continued model where it started; the default rate moves it
+    assert train.main(args + ["--name", "same", "--init", "first", "--lr", "1e-12", "--ft-lr", "1e-12"],
+                      "train parser") == 0
+    assert train.main(args + ["--name", "moved", "--init", "first"], "train parser") == 0
+    first, _ = load_checkpoint(tmp_path / "first.pt")
+    same, meta = load_checkpoint(tmp_path / "same.pt")
+    moved, _ = load_checkpoint(tmp_path / "moved.pt")
+    assert meta["init"] == "first" and same.cfg == first.cfg
+    a, b, c = first.state_dict(), same.state_dict(), moved.state_dict()
+    assert all(torch.allclose(a[k], b[k], atol=1e-6) for k in a)
+    assert any(not torch.allclose(a[k], c[k], atol=1e-4) for k in a)
+    with pytest.raises(train.DataError, match="no checkpoint"):
+        train.main(args + ["--name", "x", "--init", "nope"], "train parser")
+    with pytest.raises(train.DataError, match="not i2a_frames_ft"):
+        train.main(args + ["--name", "x", "--init", str(WEIGHTS / "lstm.pt")], "train parser")

@@ -138,6 +138,7 @@ class Ctx:
     struct: float = 0.0  # share of rows built with the structure material (extra rows only)
     chains: float = 0.0  # share of further rows that are plain chains of two or three tasks (extra rows only)
     then_put: float = 0.0  # share of further rows: a task, then a put of an object of its own (extra rows only)
+    then_put_np: float = 0.0  # the same, never after a pour (extra rows only)
     twin: bool = False  # set when a near-twin of a held-out item was used in the current row
 
     def pick(self, train: list, test: list | None = None, sel: list | None = None):
@@ -634,12 +635,14 @@ def chain(ctx: Ctx, n: int, tasks: tuple[str, ...] | None = None) -> dict:
 PUT_FAMILIES = frozenset({"put", "pickput", "set", "front_b"})
 
 
-def _then_put(ctx: Ctx) -> dict:
+def _then_put(ctx: Ctx, pour: bool = True) -> dict:
     """A task, then a pick-and-place said with put / place / set ("wipe the table and then put
     the can on the tray", "pour the milk into the bowl and put the apple on the plate"): the
-    put is a task of its own, not the first one's (a pour's own put moves what it poured)."""
+    put is a task of its own, not the first one's (a pour's own put moves what it poured).
+    ``pour=False``: never after a pour, whose own put says the same words."""
     r = ctx.rng
-    first = r.choice(["clean", "stir", "give", "pour", "pour", "pick_place"])
+    first = r.choice(["clean", "stir", "give", "pour", "pour", "pick_place"] if pour
+                     else ["clean", "stir", "give", "pick_place"])
     only, ctx.only = ctx.only, PUT_FAMILIES
     try:
         return chain(ctx, 2, (first, "pick_place"))
@@ -882,6 +885,8 @@ def sample(ctx: Ctx) -> dict:
         return chain(ctx, 2 if ctx.rng.random() < 0.65 else 3)
     if ctx.then_put and ctx.rng.random() < ctx.then_put:
         return _then_put(ctx)
+    if ctx.then_put_np and ctx.rng.random() < ctx.then_put_np:
+        return _then_put(ctx, pour=False)
     u, acc = ctx.rng.random(), 0.0
     for cat, w in (MIX_B if ctx.broad else MIX):
         acc += w
@@ -968,8 +973,9 @@ def generate_extra(n: int, seed: int = 0, broad: bool = True, near_twins: bool =
     material (:func:`structure`); ``chains``, of further rows that are plain chains of two
     or three tasks (the pairs of templates and phrasings a chain can join are many more
     than the mix draws); ``then_put``, of further rows that are a task and then a put of
-    another object (:func:`_then_put`). No row uses a near-twin of a held-out item
-    (``NEAR_TWINS``) unless ``near_twins`` (how models before that rule were trained)."""
+    another object (:func:`_then_put`); ``then_put_np``, the same never after a pour. No row
+    uses a near-twin of a held-out item (``NEAR_TWINS``) unless ``near_twins`` (how models
+    before that rule were trained)."""
     ctx = Ctx(random.Random(seed + 1000), False, broad=broad, struct=struct, **made_up)
     keep = (lambda row: True) if near_twins else (lambda row: not ctx.twin)
     return draw_new(n, lambda: sample(ctx), split_sentences(seed), "extra", "extra", keep, digits=5)

@@ -33,6 +33,9 @@ MADE_UP_OPTIONS = [
     ("--then-put", "then_put", "T", "generated rows: this share of the rows not built with the structure "
      "material are a task and then a put, place or set of another object ('pour the milk into the bowl "
      "and put the apple on the plate'), so a put after a task is read as a task of its own"),
+    ("--then-put-no-pour", "then_put_np", "T", "generated rows: as --then-put, but never after a pour, "
+     "whose own put says the same words ('pour X into Y then put it on Z' is one task): a wipe, stir, "
+     "give or pick-and-place and then a put, place or set of another object"),
 ]
 
 
