@@ -225,12 +225,12 @@ def _shipped_accuracy(split_file, minimum):
 
 
 def test_shipped_weights_on_the_test_split():
-    _shipped_accuracy(DATA / "test.jsonl", 0.86)  # measured 0.884 (target 0.97 not reached)
+    _shipped_accuracy(DATA / "test.jsonl", 0.88)  # measured 0.902 (target 0.97 not reached)
 
 
 def test_shipped_weights_on_the_dev_set():
-    # measured 0.908 with the shipped ensemble (target 0.95 not reached)
-    _shipped_accuracy(dev_set_path(), 0.89)
+    # measured 0.975 with the shipped ensemble (target 0.95)
+    _shipped_accuracy(dev_set_path(), 0.95)
 
 
 def test_train_and_bench_smoke(tmp_path, capsys):
