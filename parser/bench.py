@@ -302,7 +302,11 @@ def main(argv: list[str], prog: str) -> int:
             preds_all[name][split] = preds
             m = metrics([r["plan"] for r in rows], preds)
             m.update(flag_metrics([r["plan"] for r in rows], preds, flags))
-            m.update(params=model.n_params(), train_s=meta.get("train_s", log.get(name, {}).get("train_s")))
+            # a model continued from another (--init) counts that one's training too
+            train_s = meta.get("train_s", log.get(name, {}).get("train_s"))
+            if train_s is not None:
+                train_s += meta.get("init_train_s", log.get(name, {}).get("init_train_s")) or 0.0
+            m.update(params=model.n_params(), train_s=train_s)
             if split == "test":
                 m["holdout_groups"] = group_metrics(rows, preds)
             result["models" if split == "test" else "dev"][name] = m

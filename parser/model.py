@@ -559,7 +559,7 @@ def load_checkpoint(path) -> tuple[nn.Module, dict]:
         if len(embedders) != 1:
             raise InputError(f"{path}: members were trained with different embedders {sorted(map(str, embedders))}")
         meta = {**spec.get("meta", {}), "embedder": embedders.pop(), "members": spec["members"],
-                "train_s": sum(m.get("train_s") or 0.0 for _, m in loaded)}
+                "train_s": sum((m.get("train_s") or 0.0) + (m.get("init_train_s") or 0.0) for _, m in loaded)}
         return FramesEnsemble([m for m, _ in loaded], spec["members"]).eval(), meta
     ck = torch.load(path, map_location="cpu", weights_only=True)
     if ck["actions"] != list(ACTIONS) or ck["values"] != list(VALUES):

@@ -57,6 +57,15 @@ def write_train_log(folder: Path, log: dict) -> None:
     (Path(folder) / TRAIN_LOG).write_text(json.dumps(log, indent=1))
 
 
+def init_seconds(path: Path) -> float:
+    """The training seconds behind a checkpoint a run continues from (its own and those of
+    the checkpoints it continued), so a continued model's cost is reported whole."""
+    from instruct2act.parser.model import load_checkpoint
+
+    meta = load_checkpoint(path)[1]
+    return round((meta.get("train_s") or 0.0) + (meta.get("init_train_s") or 0.0), 1)
+
+
 def load_jsonl(path: Path) -> list[dict]:
     if not path.exists():
         raise DataError(f"{path}: no such file (regenerate with python -m instruct2act.parser.data.generate)")
@@ -384,7 +393,7 @@ def main(argv: list[str], prog: str) -> int:
                 "batch": args.batch, "precision": precision, "n_train": len(a_rows["train"]), "n_extra": n_extra,
                 "bucketed": arch in BUCKET, "threads": args.threads, "arch": arch,
                 "lex_drop": args.lex_drop or 0.0, "near_twins": args.keep_near_twins,
-                **({"init": init.stem} if init is not None else {}),
+                **({"init": init.stem, "init_train_s": init_seconds(init)} if init is not None else {}),
                 **{dest: share if n_extra else 0.0 for dest, share in made_up_record(args).items()},
                 **({"ft_layers": args.ft_layers, "ft_lr": args.ft_lr} if NETWORK.get(arch, arch) == "i2a_frames_ft" else {})}
         save_checkpoint(model, args.out / f"{name}.pt", meta)

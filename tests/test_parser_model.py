@@ -555,6 +555,7 @@ def test_train_init_continues_from_a_trained_checkpoint(tmp_path):
     same, meta = load_checkpoint(tmp_path / "same.pt")
     moved, _ = load_checkpoint(tmp_path / "moved.pt")
     assert meta["init"] == "first" and same.cfg == first.cfg
+    assert meta["init_train_s"] == round(load_checkpoint(tmp_path / "first.pt")[1]["train_s"], 1)
     a, b, c = first.state_dict(), same.state_dict(), moved.state_dict()
     assert all(torch.allclose(a[k], b[k], atol=1e-6) for k in a)
     assert any(not torch.allclose(a[k], c[k], atol=1e-4) for k in a)
