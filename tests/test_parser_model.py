@@ -225,7 +225,7 @@ def _shipped_accuracy(split_file, minimum):
 
 
 def test_shipped_weights_on_the_test_split():
-    _shipped_accuracy(DATA / "test.jsonl", 0.88)  # measured 0.902 (target 0.97 not reached)
+    _shipped_accuracy(DATA / "test.jsonl", 0.89)  # measured 0.912 (target 0.97 not reached)
 
 
 def test_shipped_weights_on_the_dev_set():
