@@ -271,7 +271,7 @@ def main(argv: list[str], prog: str) -> int:
     from instruct2act.parser.embedder import Embedder, encode_cached
     from instruct2act.parser.errors import InputError
     from instruct2act.parser.inference import default_model
-    from instruct2act.parser.model import load_checkpoint, model_names, top_layers, weights_file
+    from instruct2act.parser.model import load_checkpoint, model_names, top_layers, train_seconds, weights_file
 
     torch.set_num_threads(args.threads)
     names = args.models or model_names(args.weights)
@@ -303,10 +303,8 @@ def main(argv: list[str], prog: str) -> int:
             m = metrics([r["plan"] for r in rows], preds)
             m.update(flag_metrics([r["plan"] for r in rows], preds, flags))
             # a model continued from another (--init) counts that one's training too
-            train_s = meta.get("train_s", log.get(name, {}).get("train_s"))
-            if train_s is not None:
-                train_s += meta.get("init_train_s", log.get(name, {}).get("init_train_s")) or 0.0
-            m.update(params=model.n_params(), train_s=train_s)
+            logged = {**log.get(name, {}), **meta}
+            m.update(params=model.n_params(), train_s=train_seconds(logged) if "train_s" in logged else None)
             if split == "test":
                 m["holdout_groups"] = group_metrics(rows, preds)
             result["models" if split == "test" else "dev"][name] = m

@@ -549,6 +549,11 @@ def save_checkpoint(model: nn.Module, path, meta: dict) -> None:
                 "values": list(VALUES), "meta": meta}, path)
 
 
+def train_seconds(meta: dict) -> float:
+    """A model's whole training time: its own run and that of the model it continued (--init)."""
+    return (meta.get("train_s") or 0.0) + (meta.get("init_train_s") or 0.0)
+
+
 def load_checkpoint(path) -> tuple[nn.Module, dict]:
     """A checkpoint (``.pt``) or an ensemble manifest (``.ens.json``) -> (model in eval mode, meta)."""
     path = Path(path)
@@ -559,7 +564,7 @@ def load_checkpoint(path) -> tuple[nn.Module, dict]:
         if len(embedders) != 1:
             raise InputError(f"{path}: members were trained with different embedders {sorted(map(str, embedders))}")
         meta = {**spec.get("meta", {}), "embedder": embedders.pop(), "members": spec["members"],
-                "train_s": sum((m.get("train_s") or 0.0) + (m.get("init_train_s") or 0.0) for _, m in loaded)}
+                "train_s": sum(train_seconds(m) for _, m in loaded)}
         return FramesEnsemble([m for m, _ in loaded], spec["members"]).eval(), meta
     ck = torch.load(path, map_location="cpu", weights_only=True)
     if ck["actions"] != list(ACTIONS) or ck["values"] != list(VALUES):

@@ -60,10 +60,9 @@ def write_train_log(folder: Path, log: dict) -> None:
 def init_seconds(path: Path) -> float:
     """The training seconds behind a checkpoint a run continues from (its own and those of
     the checkpoints it continued), so a continued model's cost is reported whole."""
-    from instruct2act.parser.model import load_checkpoint
+    from instruct2act.parser.model import load_checkpoint, train_seconds
 
-    meta = load_checkpoint(path)[1]
-    return round((meta.get("train_s") or 0.0) + (meta.get("init_train_s") or 0.0), 1)
+    return round(train_seconds(load_checkpoint(path)[1]), 1)
 
 
 def load_jsonl(path: Path) -> list[dict]:
