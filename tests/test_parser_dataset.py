@@ -194,6 +194,24 @@ def test_then_put_without_pour_never_follows_a_pour_and_draws_nothing_at_zero():
     assert [r["instruction"] for r in gen.generate_extra(300, seed=9, struct=0.3, then_put_np=0.0)] == \
         [r["instruction"] for r in plain]
 
+def test_short_chains_hold_two_or_three_tasks_in_few_plain_words_and_draw_nothing_at_zero():
+    plain = gen.generate_extra(300, seed=9, struct=0.3)
+    rows = gen.generate_extra(300, seed=9, struct=0.3, short=0.6)
+
+    def short_chains(rs):
+        return [r for r in rs if len(r["instruction"].split()) <= {"chain2": 12, "chain3": 17}.get(r["category"], 0)]
+    added = short_chains(rows)
+    assert len(added) > len(short_chains(plain)) + 80
+    # terse: no politeness or chatter around them
+    plain_added = [r for r in added if r["family"].endswith("/plain")]
+    assert len(plain_added) > 0.9 * len(added)
+    polite = tuple(w.strip(" ,").lower() for w in gen.POLITE_PRE + gen.POLITE_PRE_B + gen.RAMBLE_B)
+    assert not [r for r in plain_added if r["instruction"].lower().startswith(polite)]
+    assert {len(plan_to_frames(r["plan"])) for r in added} == {2, 3}
+    assert [r["instruction"] for r in gen.generate_extra(300, seed=9, struct=0.3, short=0.0)] == \
+        [r["instruction"] for r in plain]
+
+
 def _families(row):
     return set(re.split(r"[|/+]", row["family"]))
 

@@ -139,6 +139,8 @@ class Ctx:
     chains: float = 0.0  # share of further rows that are plain chains of two or three tasks (extra rows only)
     then_put: float = 0.0  # share of further rows: a task, then a put of an object of its own (extra rows only)
     then_put_np: float = 0.0  # the same, never after a pour (extra rows only)
+    short: float = 0.0  # share of further rows: chains said tersely, "the" and a noun (extra rows only)
+    plain: bool = False  # set while a terse row is drawn: bare mentions, no politeness, no noise
     twin: bool = False  # set when a near-twin of a held-out item was used in the current row
 
     def pick(self, train: list, test: list | None = None, sel: list | None = None):
@@ -167,6 +169,8 @@ def mention(ctx: Ctx, obj: str, bare: bool = False, det: bool = True) -> str:
     r = ctx.rng
     if obj == "table":
         return "the " + r.choice(TABLE_NAMES)
+    if ctx.plain and not bare:
+        return "the " + r.choice(NOUNS[obj][:3])
     noun = r.choice(NOUNS[obj])
     if bare:
         return noun
@@ -474,6 +478,8 @@ def said_last(pat: str, clauses: str) -> str:
 def style(ctx: Ctx, text: str, form_ok: bool = True) -> tuple[str, str]:
     """Wrap a clause in politeness / rambling / terse style and surface noise."""
     r = ctx.rng
+    if ctx.plain:
+        return text, "plain"
     u = r.random()
     tag = "plain"
     # a request wrapper ("could you ...") only fits a clause that starts with a verb
@@ -648,6 +654,23 @@ def _then_put(ctx: Ctx, pour: bool = True) -> dict:
         return chain(ctx, 2, (first, "pick_place"))
     finally:
         ctx.only = only
+
+
+def _short_chain(ctx: Ctx) -> dict:
+    """A chain of two (80 %) or three tasks said tersely ("wipe the table then put the can on
+    the tray"): each object "the" and one of its three commonest nouns, no politeness, no
+    noise, at most 12 words (17 for three). Few sentences of ten words hold two tasks in the mix,
+    so a short one was read as one."""
+    n = 2 if ctx.rng.random() < 0.8 else 3
+    ctx.plain = True
+    try:
+        for _ in range(50):  # the short phrasings and connectives: at most 12 words a pair, 17 three
+            row = chain(ctx, n)
+            if len(row["instruction"].split()) <= (12 if n == 2 else 17):
+                break
+        return row
+    finally:
+        ctx.plain = False
 
 
 def missing(ctx: Ctx) -> dict:
@@ -860,7 +883,7 @@ def structure(ctx: Ctx) -> dict:
 
 def _row(ctx: Ctx, text: str, frames: list[Frame], category: str, family: str,
          unsupported: bool = False) -> dict:
-    text = surface_form(ctx.rng, text, ctx.broad)
+    text = surface_form(ctx.rng, text, ctx.broad and not ctx.plain)
     return {"category": category, "family": family, "instruction": text,
             "plan": chain_steps(frames), "unsupported": unsupported}
 
@@ -887,6 +910,8 @@ def sample(ctx: Ctx) -> dict:
         return _then_put(ctx)
     if ctx.then_put_np and ctx.rng.random() < ctx.then_put_np:
         return _then_put(ctx, pour=False)
+    if ctx.short and ctx.rng.random() < ctx.short:
+        return _short_chain(ctx)
     u, acc = ctx.rng.random(), 0.0
     for cat, w in (MIX_B if ctx.broad else MIX):
         acc += w
@@ -973,7 +998,8 @@ def generate_extra(n: int, seed: int = 0, broad: bool = True, near_twins: bool =
     material (:func:`structure`); ``chains``, of further rows that are plain chains of two
     or three tasks (the pairs of templates and phrasings a chain can join are many more
     than the mix draws); ``then_put``, of further rows that are a task and then a put of
-    another object (:func:`_then_put`); ``then_put_np``, the same never after a pour. No row
+    another object (:func:`_then_put`); ``then_put_np``, the same never after a pour; ``short``,
+    of further rows that are chains said tersely (:func:`_short_chain`). No row
     uses a near-twin of a held-out item (``NEAR_TWINS``) unless ``near_twins`` (how models
     before that rule were trained)."""
     ctx = Ctx(random.Random(seed + 1000), False, broad=broad, struct=struct, **made_up)

@@ -36,6 +36,10 @@ MADE_UP_OPTIONS = [
     ("--then-put-no-pour", "then_put_np", "T", "generated rows: as --then-put, but never after a pour, "
      "whose own put says the same words ('pour X into Y then put it on Z' is one task): a wipe, stir, "
      "give or pick-and-place and then a put, place or set of another object"),
+    ("--short-chains", "short", "S", "generated rows: this share of the rows not built with the structure "
+     "material are chains of two (80 %%) or three tasks said tersely, each object 'the' and a common noun, "
+     "no politeness or noise ('wipe the table then put the can on the tray'), so a short sentence can "
+     "hold two tasks"),
 ]
 
 
