@@ -212,6 +212,35 @@ def test_short_chains_hold_two_or_three_tasks_in_few_plain_words_and_draw_nothin
         [r["instruction"] for r in plain]
 
 
+def test_contrast_pairs_differ_only_in_what_the_second_clause_acts_on_and_draw_nothing_at_zero():
+    plain = gen.generate_extra(300, seed=9, struct=0.3)
+    rows = gen.generate_extra(300, seed=9, struct=0.3, contrast=0.6)
+    pairs, i = [], 0
+    while i < len(rows) - 1:  # a pair's rows come one after the other
+        if rows[i]["family"].startswith("contrast") and rows[i + 1]["family"].startswith("contrast"):
+            pairs.append((rows[i], rows[i + 1]))
+            i += 2
+        else:
+            i += 1
+    assert len(pairs) > 40
+    kinds = [frozenset((a["category"], b["category"])) for a, b in pairs]
+    one_two, two_none = frozenset(("pour_put", "chain2")), frozenset(("chain2", "unsupported"))
+    # (a pair whose first row repeats an earlier sentence loses it: the rare odd pairing)
+    assert sum(k in (one_two, two_none) for k in kinds) > 0.9 * len(pairs)
+    assert kinds.count(one_two) > 10 and kinds.count(two_none) > 10
+    alike = 0
+    for (a, b), k in zip(pairs, kinds):
+        if k == one_two:
+            n = sorted(len(plan_to_frames(r["plan"])) for r in (a, b))
+            assert n == [1, 2]
+        # the same first clause and link (a typo may fall elsewhere in one of them)
+        wa, wb = (re.sub(r"[^a-z ]", "", r["instruction"].lower()).split() for r in (a, b))
+        alike += next((j for j, (x, y) in enumerate(zip(wa, wb)) if x != y), 0) >= 3
+    assert alike > 0.8 * len(pairs)
+    assert [r["instruction"] for r in gen.generate_extra(300, seed=9, struct=0.3, contrast=0.0)] == \
+        [r["instruction"] for r in plain]
+
+
 def _families(row):
     return set(re.split(r"[|/+]", row["family"]))
 

@@ -141,6 +141,8 @@ class Ctx:
     then_put_np: float = 0.0  # the same, never after a pour (extra rows only)
     short: float = 0.0  # share of further rows: chains said tersely, "the" and a noun (extra rows only)
     plain: bool = False  # set while a terse row is drawn: bare mentions, no politeness, no noise
+    contrast: float = 0.0  # share of further rows drawn as minimal pairs (extra rows only)
+    pending: list = field(default_factory=list)  # the second row of a pair, drawn next
     twin: bool = False  # set when a near-twin of a held-out item was used in the current row
 
     def pick(self, train: list, test: list | None = None, sel: list | None = None):
@@ -673,6 +675,58 @@ def _short_chain(ctx: Ctx) -> dict:
         ctx.plain = False
 
 
+WIPE_OOD = [x for x in OOD + OOD_B if x.split(" ")[0] in ("wipe", "clean", "wash")]
+
+
+def _contrast(ctx: Ctx) -> dict:
+    """A minimal pair, drawn as two rows one after the other: the same words but for what the
+    second clause acts on. After a pour, "put it (or the bottle) on the tray" is the pour's
+    own put, one task, and "put the can on the tray" a task of its own; after a wipe, "put
+    the can on the tray" is a task, and "wipe the tray" none the robot has (the empty plan).
+    Both readings were confused: the put of another object read as the pour's, the put after
+    a wipe dropped."""
+    r = ctx.rng
+    link = r.choice(broad(ctx, PUT_LINK, PUT_LINK_B))
+    ctx.twin |= link in TWIN_LINKS
+    _, _, ppats = ctx.family(broad(ctx, PUT_AFTER, PUT_AFTER_B))
+    put = r.choice(ppats)
+    if r.random() < 0.6:
+        f = rand_frame(ctx, "pour_put")
+        while not frame_ok(Frame("pour", {"o": f.args["o"], "c": f.args["c"]})):
+            f = rand_frame(ctx, "pour_put")
+        o, c, d = f.args["o"], f.args["c"], f.args["d"]
+        ta, fa = clause(ctx, Frame("pour", {"o": o, "c": c}))
+        named = any(re.search(rf"\b{re.escape(n)}\b", ta) for n in NOUNS[o])
+        same = r.choice(["it", "it", "the " + r.choice(NOUNS[o][:3])]) if named else \
+            "the " + r.choice(NOUNS[o][:3])
+        other = r.choice([x for x in NOUNS if x not in (o, c, d)])
+        where = in_d(ctx, d)
+        one = conj(put.format(o2=same, in_d=where), "imp")
+        two = conj(put.format(o2=mention(ctx, other), in_d=where), "imp")
+        rows = [(one, [f], "pour_put", f"contrast/{fa}+put"),
+                (two, [Frame("pour", {"o": o, "c": c}), Frame("pick_place", {"o": other, "d": d})],
+                 "chain2", f"contrast/{fa}|put")]
+    else:
+        ta, fa = clause(ctx, Frame("clean", {"t": "sponge"}))
+        ood = r.choice(WIPE_OOD)
+        other = rand_frame(ctx, "pick_place")
+        d = ood.split(" ")[-1]
+        if d in ON and d != "table":  # where it can, the put goes where the wipe would have
+            same = Frame("pick_place", {"o": other.args["o"] if other.args["o"] != d else "can", "d": d})
+            other = same if frame_ok(same) else other
+        two = conj(put.format(o2=mention(ctx, other.args["o"]), in_d=in_d(ctx, other.args["d"])), "imp")
+        rows = [(two, [Frame("clean", {"t": "sponge"}), other], "chain2", f"contrast/{fa}|put"),
+                (ood, [], "unsupported", f"contrast/partial/{fa}")]
+    r.shuffle(rows)
+    out, state = [], r.getstate()
+    for second, frames, cat, fam in rows:
+        r.setstate(state)  # both rows get the same politeness, chatter and noise draws
+        text, tag = style(ctx, ta + link + second)
+        out.append(_row(ctx, text, frames, cat, f"{fam}/{tag}", unsupported=not frames))
+    ctx.pending.append(out[1])
+    return out[0]
+
+
 def missing(ctx: Ctx) -> dict:
     r = ctx.rng
     task = r.choice(["pick_place", "pick_place", "pour", "give", "pick_up", "stir", "pick_place"])
@@ -900,6 +954,8 @@ MIX_B = [("pick_up", 0.06), ("pick_place", 0.12), ("pour", 0.08), ("pour_put", 0
 
 
 def sample(ctx: Ctx) -> dict:
+    if ctx.pending:  # the second row of a minimal pair (its near-twin mark is the pair's)
+        return ctx.pending.pop()
     ctx.twin = False
     if ctx.struct and ctx.rng.random() < ctx.struct:
         return structure(ctx)
@@ -912,6 +968,8 @@ def sample(ctx: Ctx) -> dict:
         return _then_put(ctx, pour=False)
     if ctx.short and ctx.rng.random() < ctx.short:
         return _short_chain(ctx)
+    if ctx.contrast and ctx.rng.random() < ctx.contrast:
+        return _contrast(ctx)
     u, acc = ctx.rng.random(), 0.0
     for cat, w in (MIX_B if ctx.broad else MIX):
         acc += w
@@ -999,7 +1057,8 @@ def generate_extra(n: int, seed: int = 0, broad: bool = True, near_twins: bool =
     or three tasks (the pairs of templates and phrasings a chain can join are many more
     than the mix draws); ``then_put``, of further rows that are a task and then a put of
     another object (:func:`_then_put`); ``then_put_np``, the same never after a pour; ``short``,
-    of further rows that are chains said tersely (:func:`_short_chain`). No row
+    of further rows that are chains said tersely (:func:`_short_chain`); ``contrast``, of
+    further rows drawn as minimal pairs (:func:`_contrast`). No row
     uses a near-twin of a held-out item (``NEAR_TWINS``) unless ``near_twins`` (how models
     before that rule were trained)."""
     ctx = Ctx(random.Random(seed + 1000), False, broad=broad, struct=struct, **made_up)

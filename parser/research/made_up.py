@@ -40,6 +40,10 @@ MADE_UP_OPTIONS = [
      "material are chains of two (80 %%) or three tasks said tersely, each object 'the' and a common noun, "
      "no politeness or noise ('wipe the table then put the can on the tray'), so a short sentence can "
      "hold two tasks"),
+    ("--contrast-pairs", "contrast", "P", "generated rows: this share of the rows not built with the structure "
+     "material are drawn as minimal pairs, two rows alike but for what the second clause acts on: "
+     "'pour X into Y then put it on Z' (one task) and '... then put the can on Z' (two); 'wipe the table "
+     "then put the can on the tray' (two) and '... then wipe the tray' (unsupported)"),
 ]
 
 
