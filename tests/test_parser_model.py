@@ -1,5 +1,6 @@
 """The Instruct2Act network, its baselines, the constrained decoder, training and the shipped weights."""
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -231,6 +232,19 @@ def test_shipped_weights_on_the_test_split():
 def test_shipped_weights_on_the_dev_set():
     # measured 0.975 with the shipped ensemble (target 0.95)
     _shipped_accuracy(dev_set_path(), 0.95)
+
+
+def test_plain_chains_probe_is_valid_and_runs_on_the_shipped_default(capsys):
+    from instruct2act.parser.research import plain_chains
+
+    probe = plain_chains.rows()
+    assert len(probe) == len({s for _, s, _ in probe}) == 552
+    for _, _, plan in probe:
+        validate_plan(plan)
+    assert plain_chains.main(["--show", "1", "--threads", "1"]) == 0
+    out = capsys.readouterr().out
+    share = float(re.search(r": ([\d.]+) % of 552 exact", out).group(1))
+    assert share >= 85.0, out  # a diagnostic, not a target: measured 89.3 % (np2_ens)
 
 
 def test_train_and_bench_smoke(tmp_path, capsys):
