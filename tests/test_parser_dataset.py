@@ -213,30 +213,29 @@ def test_short_chains_hold_two_or_three_tasks_in_few_plain_words_and_draw_nothin
 
 
 def test_contrast_pairs_differ_only_in_what_the_second_clause_acts_on_and_draw_nothing_at_zero():
-    plain = gen.generate_extra(300, seed=9, struct=0.3)
+    import random
+
+    ctx = gen.Ctx(random.Random(9), False, broad=True)
+    pour, wipe, alike = [], [], 0
+    for _ in range(200):
+        group = [gen._contrast(ctx)] + ctx.pending[::-1]  # the rows drawn next
+        ctx.pending.clear()
+        cats = {r["category"] for r in group}
+        (pour if "pour_put" in cats else wipe).append(group)
+        # the same first clause and link: the rows agree in their first words (but for a typo)
+        words = [re.sub(r"[^a-z ]", "", r["instruction"].lower()).split()[:3] for r in group]
+        alike += all(w == words[0] for w in words)
+    assert len(pour) > 60 and len(wipe) > 40 and alike > 0.8 * 200
+    for g in pour:  # the pour's own put: one task; a put of another object: two
+        assert sorted(len(plan_to_frames(r["plan"])) for r in g) == [1, 2]
+        assert {r["category"] for r in g} == {"pour_put", "chain2"}
+    for g in wipe:  # the wipe of a dish: unsupported; the other rows: the wipe and a task
+        assert sorted(bool(r["plan"]) for r in g) == [False] + [True] * (len(g) - 1)
+        assert all(plan_to_frames(r["plan"])[0].task == "clean" for r in g if r["plan"])
+    assert {len(g) for g in wipe} == {2, 3}
     rows = gen.generate_extra(300, seed=9, struct=0.3, contrast=0.6)
-    pairs, i = [], 0
-    while i < len(rows) - 1:  # a pair's rows come one after the other
-        if rows[i]["family"].startswith("contrast") and rows[i + 1]["family"].startswith("contrast"):
-            pairs.append((rows[i], rows[i + 1]))
-            i += 2
-        else:
-            i += 1
-    assert len(pairs) > 40
-    kinds = [frozenset((a["category"], b["category"])) for a, b in pairs]
-    one_two, two_none = frozenset(("pour_put", "chain2")), frozenset(("chain2", "unsupported"))
-    # (a pair whose first row repeats an earlier sentence loses it: the rare odd pairing)
-    assert sum(k in (one_two, two_none) for k in kinds) > 0.9 * len(pairs)
-    assert kinds.count(one_two) > 10 and kinds.count(two_none) > 10
-    alike = 0
-    for (a, b), k in zip(pairs, kinds):
-        if k == one_two:
-            n = sorted(len(plan_to_frames(r["plan"])) for r in (a, b))
-            assert n == [1, 2]
-        # the same first clause and link (a typo may fall elsewhere in one of them)
-        wa, wb = (re.sub(r"[^a-z ]", "", r["instruction"].lower()).split() for r in (a, b))
-        alike += next((j for j, (x, y) in enumerate(zip(wa, wb)) if x != y), 0) >= 3
-    assert alike > 0.8 * len(pairs)
+    assert sum(r["family"].startswith("contrast") for r in rows) > 100
+    plain = gen.generate_extra(300, seed=9, struct=0.3)
     assert [r["instruction"] for r in gen.generate_extra(300, seed=9, struct=0.3, contrast=0.0)] == \
         [r["instruction"] for r in plain]
 

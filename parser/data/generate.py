@@ -679,12 +679,13 @@ WIPE_OOD = [x for x in OOD + OOD_B if x.split(" ")[0] in ("wipe", "clean", "wash
 
 
 def _contrast(ctx: Ctx) -> dict:
-    """A minimal pair, drawn as two rows one after the other: the same words but for what the
+    """A minimal pair, drawn as rows one after the other: the same words but for what the
     second clause acts on. After a pour, "put it (or the bottle) on the tray" is the pour's
     own put, one task, and "put the can on the tray" a task of its own; after a wipe, "put
-    the can on the tray" is a task, and "wipe the tray" none the robot has (the empty plan).
-    Both readings were confused: the put of another object read as the pour's, the put after
-    a wipe dropped."""
+    the can on the tray" is a task, "wipe the tray" none the robot has (the empty plan), and
+    where the wiped thing is an object, a third row acts on it ("hand me the tray"). Both
+    readings were confused: the put of another object read as the pour's, the put after a
+    wipe dropped."""
     r = ctx.rng
     link = r.choice(broad(ctx, PUT_LINK, PUT_LINK_B))
     ctx.twin |= link in TWIN_LINKS
@@ -709,21 +710,31 @@ def _contrast(ctx: Ctx) -> dict:
     else:
         ta, fa = clause(ctx, Frame("clean", {"t": "sponge"}))
         ood = r.choice(WIPE_OOD)
+        wipe = Frame("clean", {"t": "sponge"})
         other = rand_frame(ctx, "pick_place")
         d = ood.split(" ")[-1]
         if d in ON and d != "table":  # where it can, the put goes where the wipe would have
             same = Frame("pick_place", {"o": other.args["o"] if other.args["o"] != d else "can", "d": d})
             other = same if frame_ok(same) else other
         two = conj(put.format(o2=mention(ctx, other.args["o"]), in_d=in_d(ctx, other.args["d"])), "imp")
-        rows = [(two, [Frame("clean", {"t": "sponge"}), other], "chain2", f"contrast/{fa}|put"),
+        rows = [(two, [wipe, other], "chain2", f"contrast/{fa}|put"),
                 (ood, [], "unsupported", f"contrast/partial/{fa}")]
+        # and a task on the very thing the unsupported wipe names ("..., then hand me the
+        # tray"), so the wipe of a dish, not the dish, is what the robot cannot do
+        acts = [Frame("give", {"o": d})] if d in NOUNS else []
+        acts += [Frame("stir", {"t": "spoon", "c": d})] if d in ("bowl", "mug", "glass") else []
+        acts = [f for f in acts if frame_ok(f)]
+        if acts:
+            f = r.choice(acts)
+            tb, fb = clause(ctx, f)
+            rows.append((tb, [wipe, f], "chain2", f"contrast/{fa}|{fb}"))
     r.shuffle(rows)
     out, state = [], r.getstate()
     for second, frames, cat, fam in rows:
-        r.setstate(state)  # both rows get the same politeness, chatter and noise draws
+        r.setstate(state)  # the rows get the same politeness, chatter and noise draws
         text, tag = style(ctx, ta + link + second)
         out.append(_row(ctx, text, frames, cat, f"{fam}/{tag}", unsupported=not frames))
-    ctx.pending.append(out[1])
+    ctx.pending.extend(out[:0:-1])  # drawn next, in order
     return out[0]
 
 
