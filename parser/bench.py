@@ -195,9 +195,11 @@ def error_table(rows: list[dict], preds: list[list[str]]) -> dict[str, dict[str,
     return out
 
 
-def evaluate(model, embedded, rows, flags: list | None = None) -> list[list[str]]:
+def evaluate(model, embedded, rows, flags: list | None = None, embedder=None) -> list[list[str]]:
     """The model's plans for ``rows``; with ``flags``, also appends whether each plan is one
-    `instruct2act parse` marks uncertain."""
+    `instruct2act parse` marks uncertain. With ``embedder``, the clause check runs as in
+    `instruct2act parse` (:mod:`instruct2act.parser.clauses`)."""
+    from instruct2act.parser.clauses import check
     from instruct2act.parser.inference import is_uncertain, precheck
     from instruct2act.parser.model import collate
 
@@ -205,7 +207,10 @@ def evaluate(model, embedded, rows, flags: list | None = None) -> list[list[str]
     preds = []
     for b in range(0, len(rows), 128):
         idx = list(range(b, min(b + 128, len(rows))))
-        for i, d in zip(idx, model.plans(collate(E, toks, idx))):
+        decoded = model.plans(collate(E, toks, idx))
+        if embedder is not None:
+            decoded = check(model, embedder, [rows[i]["instruction"] for i in idx], decoded)
+        for i, d in zip(idx, decoded):
             # the same input checks as `instruct2act parse`
             refused = precheck(rows[i]["instruction"]) is not None
             preds.append([] if refused else d.plan)
@@ -263,6 +268,9 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--out", type=Path, default=Path("runs/bench-parser"), help="folder for the PNG")
     ap.add_argument("--limit", type=int, default=None, help="first N rows of each set (smoke runs)")
     ap.add_argument("--no-timing", action="store_true", help="skip the latency and start-up figures")
+    ap.add_argument("--no-clause-check", action="store_true",
+                    help="score the models' whole-sentence readings alone, without the clause check "
+                    "that `instruct2act parse` applies to every model (instruct2act.parser.clauses)")
     ap.add_argument("--threads", type=int, default=2)
     args = ap.parse_args(argv)
 
@@ -283,7 +291,8 @@ def main(argv: list[str], prog: str) -> int:
         sets = {k: v[:args.limit] for k, v in sets.items()}
     log = read_train_log(args.weights)
     embedders: dict[str, Embedder] = {}
-    result = {"test_set": str(args.data / "test.jsonl"), "dev_set": str(dev), "models": {}, "dev": {}}
+    result = {"test_set": str(args.data / "test.jsonl"), "dev_set": str(dev), "models": {}, "dev": {},
+              "clause_check": not args.no_clause_check}
     preds_all: dict[str, dict[str, list]] = {}
     for name in names:
         path = weights_file(name, args.weights)
@@ -298,7 +307,7 @@ def main(argv: list[str], prog: str) -> int:
         for split, rows in sets.items():
             emb = encode_cached(e, [r["instruction"] for r in rows], tag=f"bench-{split}", top=top_layers(model))
             flags: list[bool] = []
-            preds = evaluate(model, emb, rows, flags)
+            preds = evaluate(model, emb, rows, flags, embedder=None if args.no_clause_check else e)
             preds_all[name][split] = preds
             m = metrics([r["plan"] for r in rows], preds)
             m.update(flag_metrics([r["plan"] for r in rows], preds, flags))

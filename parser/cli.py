@@ -25,6 +25,10 @@ def parse_main(argv: list[str], prog: str) -> int:
                          "is also uncertain when its members disagree")
     ap.add_argument("--threads", type=int, default=None, metavar="N",
                     help="CPU threads for the networks (default: 2, or 1 on a one-core machine)")
+    ap.add_argument("--no-clause-check", action="store_true",
+                    help="keep the model's whole-sentence reading; by default a chain said plainly "
+                         "('wipe the table then put the can on the tray') whose reading holds fewer "
+                         "tasks than its clauses is read clause by clause")
     args = ap.parse_args(argv)
     if args.threads is not None and args.threads < 1:
         raise InputError(f"--threads must be at least 1 (got {args.threads})")
@@ -47,7 +51,8 @@ def parse_main(argv: list[str], prog: str) -> int:
     from instruct2act.parser.inference import UNCERTAIN_BELOW, Parser
 
     parser = Parser(args.model, args.embedder, threads=args.threads,
-                    threshold=UNCERTAIN_BELOW if args.threshold is None else args.threshold)
+                    threshold=UNCERTAIN_BELOW if args.threshold is None else args.threshold,
+                    clause_check=not args.no_clause_check)
     for r in parser.parse_many(texts):
         if args.json:
             print(json.dumps(r.to_json()))

@@ -7,7 +7,9 @@
 
 A plan is ``uncertain`` when one of its steps is less likely than the threshold or, for an
 ensemble, when its members decoded alone give different plans (``members_agree`` False);
-the executive asks the person to confirm such a plan instead of guessing.
+the executive asks the person to confirm such a plan instead of guessing. A chain said
+plainly whose whole reading holds fewer tasks than its clauses is read clause by clause
+(:mod:`instruct2act.parser.clauses`; ``clause_check=False`` turns that off).
 
 Input the models cannot read is answered before they run: no words (punctuation only)
 and non-Latin script are ``unsupported`` with a ``reason``; text longer than the
@@ -87,7 +89,7 @@ class Parser:
     """The embedder plus one trained model; ``parse`` / ``parse_many`` give :class:`ParseResult`."""
 
     def __init__(self, model: str | Path | None = None, embedder: str | None = None,
-                 threads: int | None = None, threshold: float = UNCERTAIN_BELOW):
+                 threads: int | None = None, threshold: float = UNCERTAIN_BELOW, clause_check: bool = True):
         import torch
 
         from instruct2act.parser.embedder import DEFAULT, Embedder, EmbedderError
@@ -109,12 +111,14 @@ class Parser:
                                 f"{self.embedder.name!r}; train matching weights with: instruct2act "
                                 f"train parser --embedder {embedder} --out DIR")
         self.threshold = threshold
+        self.clause_check = clause_check  # see instruct2act.parser.clauses
 
     def parse(self, text: str) -> ParseResult:
         return self.parse_many([text])[0]
 
     def parse_many(self, texts: list[str], batch_size: int = 64) -> list[ParseResult]:
         """Plans for many instructions; embeds and runs the model in batches, keeps the order."""
+        from instruct2act.parser.clauses import check
         from instruct2act.parser.model import collate
 
         out: list[ParseResult | None] = [None] * len(texts)
@@ -135,7 +139,10 @@ class Parser:
             idx = todo[b:b + batch_size]
             t0 = time.perf_counter()
             E, toks = self.embedder.encode([texts[i] for i in idx], batch_size=batch_size, top=self.top)
-            for i, d in zip(idx, self.model.plans(collate(E, toks))):
+            decoded = self.model.plans(collate(E, toks))
+            if self.clause_check:
+                decoded = check(self.model, self.embedder, [texts[i] for i in idx], decoded)
+            for i, d in zip(idx, decoded):
                 out[i] = ParseResult(texts[i], d.plan, not d.plan, confidence=plan_confidence(d),
                                      step_confidence=d.step_confidence,
                                      uncertain=is_uncertain(d, self.threshold), members_agree=d.agree,

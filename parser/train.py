@@ -382,7 +382,7 @@ def main(argv: list[str], prog: str) -> int:
                                 **({"lex_drop": args.lex_drop} if args.lex_drop else {}),
                                 **(ft_config(embedder, args.ft_layers)
                                    if NETWORK.get(arch, arch) == "i2a_frames_ft" else {}))
-        scores = {**exact_scores(model, emb["val"], rows["val"], "val"),
+        scores = {**exact_scores(model, emb["val"], rows["val"], "val", embedder),
                   **selection_score(model, embedder, args.data, args.limit)}
         nll = frame_nll(model, emb["val"], rows["val"])
         meta = {"embedder": embedder.name, **accuracies(scores),
@@ -432,13 +432,14 @@ def frame_nll(model, embedded, rows: list[dict]) -> float | None:
     return total / len(rows)
 
 
-def exact_scores(model, embedded, rows: list[dict], split: str) -> dict:
+def exact_scores(model, embedded, rows: list[dict], split: str, embedder=None) -> dict:
     """``{split}_exact_plan_accuracy`` and ``{split}_correct``, a '0'/'1' per row (the plan
     right or not), which :func:`~instruct2act.parser.research.default_rule.choose_default`
-    compares models on row by row."""
+    compares models on row by row. With ``embedder``, the plans are `parse`'s, clause check
+    included."""
     from instruct2act.parser.bench import evaluate
 
-    ok = [p == r["plan"] for p, r in zip(evaluate(model, embedded, rows), rows)]
+    ok = [p == r["plan"] for p, r in zip(evaluate(model, embedded, rows, embedder=embedder), rows)]
     return {f"{split}_exact_plan_accuracy": round(sum(ok) / max(1, len(ok)), 4),
             f"{split}_correct": "".join("1" if o else "0" for o in ok)}
 
@@ -457,7 +458,7 @@ def selection_score(model, embedder, data: Path, limit: int | None = None) -> di
         return {}
     rows = load_jsonl(path)[:limit]
     emb = embed_splits(embedder, {"select": rows}, top_layers(model), progress=False)["select"]
-    return exact_scores(model, emb, rows, "select")
+    return exact_scores(model, emb, rows, "select", embedder)
 
 
 def build_ensemble(args) -> int:
@@ -481,7 +482,8 @@ def build_ensemble(args) -> int:
     rows = load_jsonl(args.data / "val.jsonl")[:args.limit]
     embedder = Embedder(None if meta["embedder"] == "all-MiniLM-L6-v2" else meta["embedder"])
     emb = embed_splits(embedder, {"val": rows}, top_layers(model))
-    scores = {**exact_scores(model, emb["val"], rows, "val"), **selection_score(model, embedder, args.data, args.limit)}
+    scores = {**exact_scores(model, emb["val"], rows, "val", embedder),
+              **selection_score(model, embedder, args.data, args.limit)}
     log = read_train_log(args.out)
     info = {"embedder": meta["embedder"], **accuracies(scores),
             "val_nll": round(frame_nll(model, emb["val"], rows), 5),

@@ -95,7 +95,7 @@ def rescore(args) -> int:
             embedders[key] = Embedder(None if key == "all-MiniLM-L6-v2" else key)
         embedder = embedders[key]
         emb = embed_splits(embedder, {"val": rows}, top_layers(model), progress=False)["val"]
-        val = exact_scores(model, emb, rows, "val")
+        val = exact_scores(model, emb, rows, "val", embedder)
         nll = frame_nll(model, emb, rows)
         entry = log.setdefault(name, {k: v for k, v in meta.items() if k != "partial"})
         entry.update({**val, **({"val_nll": round(nll, 5)} if nll is not None else {}),

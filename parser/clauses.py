@@ -1,0 +1,94 @@
+"""The clause check: a chain said plainly is read clause by clause when the whole-sentence
+reading holds fewer tasks than it has clauses.
+
+The models read a short chain ("wipe the table then put the can on the tray") as one task
+more often than a long one: in their generated training material few sentences of ten
+words hold two tasks. Where the words split at a forward connective the models were trained
+with ("then", "and then", "after that", "and"; never a test split's held-out one) into two or three
+clauses, none pointing back ("it", "that one", "too": the whole sentence is needed there),
+and the whole reading holds fewer tasks than that, each clause is parsed alone. If every
+clause is then one sure task (confidence at least ``SURE``, an ensemble's members agreeing,
+no slot left `?`) and the tasks make a chain of the grammar, that chain is the plan. A pour
+followed by a put of the poured vessel is the grammar's pour-then-put, as a whole reading
+would give it. Everything else keeps the whole reading.
+"""
+from __future__ import annotations
+
+import re
+
+from instruct2act.parser.grammar import MISSING, Frame, chain_ok, chain_steps, frame_ok
+
+SURE = 0.9   # a clause read alone counts only when its least likely step is at least this likely
+
+# "A, then B", "A and then B", "A. then B", "A then B", "A, and after that B", "A, after that B", "A and B"
+# (a list, "the can on the tray and the apple in the bowl", has no clause a sure task alone)
+SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:then(?:\s+after\s+that)?|after\s+that)\s+|,?\s+and\s+", re.I)
+BACKREF = re.compile(r"\b(it|its|them|they|that|this|these|those|there|one|ones|same|too|also|"
+                     r"other|another|both|either|again|well|first|before|after|once|until|while)\b", re.I)
+
+
+def split(text: str) -> list[str] | None:
+    """The clauses of a chain said in order, or None when the words do not split cleanly."""
+    parts = [p.strip(" ,.;!?") for p in SPLIT.split(text.strip())]
+    if not 2 <= len(parts) <= 3 or any(len(p.split()) < 2 for p in parts):
+        return None
+    if any(BACKREF.search(p) for p in parts[1:]) or re.search(r"\b(before|after|once|until|while)\b", parts[0], re.I):
+        return None   # a clause pointing back, or a first clause said as a condition
+    return parts
+
+
+def wanted(text: str, whole) -> list[str] | None:
+    """The clauses to read alone for ``text`` whose whole reading decoded to ``whole``."""
+    parts = split(text)
+    return parts if parts and len(whole.frames) < len(parts) else None
+
+
+def _sure(d) -> Frame | None:
+    from instruct2act.parser.inference import plan_confidence
+
+    if len(d.frames) != 1 or not d.agree or plan_confidence(d) < SURE:
+        return None
+    f = d.frames[0]
+    return None if MISSING in f.args.values() else f
+
+
+def combine(whole, parts: list) -> tuple[list[Frame], list[str], float] | None:
+    """The chain of the clauses read alone (decoded ``parts``), or None to keep ``whole``."""
+    frames: list[Frame] = []
+    for d in parts:
+        f = _sure(d)
+        if f is None:
+            return None
+        prev = frames[-1] if frames else None
+        if prev and prev.task == "pour" and f.task == "pick_place" and f.args["o"] == prev.args["o"]:
+            merged = Frame("pour_put", {**prev.args, "d": f.args["d"]})
+            if frame_ok(merged):   # "pour the bottle ..., then put the bottle on the tray": one template
+                frames[-1] = merged
+                continue
+        frames.append(f)
+    if len(frames) <= len(whole.frames) or not chain_ok(tuple(f.task for f in frames)):
+        return None
+    from instruct2act.parser.inference import plan_confidence
+
+    return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)
+
+
+def check(model, embedder, texts: list[str], decoded: list) -> list:
+    """``decoded`` (the whole readings of ``texts``) with the clause check applied."""
+    from instruct2act.parser.decode import Decoded
+    from instruct2act.parser.model import collate, top_layers
+
+    asks = [(i, p) for i, (t, d) in enumerate(zip(texts, decoded)) if d is not None and (p := wanted(t, d))]
+    if not asks:
+        return decoded
+    flat = [c for _, p in asks for c in p]
+    E, toks = embedder.encode(flat, top=top_layers(model))
+    parts = model.plans(collate(E, toks))
+    out, k = list(decoded), 0
+    for i, p in asks:
+        got = combine(decoded[i], parts[k:k + len(p)])
+        k += len(p)
+        if got:
+            frames, plan, conf = got
+            out[i] = Decoded(frames, plan, [conf] * len(plan), conf, True)
+    return out

@@ -1,0 +1,81 @@
+"""The clause check (instruct2act.parser.clauses): when a chain said plainly is read clause by clause."""
+import pytest
+
+from instruct2act.parser.clauses import combine, split
+from instruct2act.parser.decode import Decoded
+from instruct2act.parser.grammar import Frame, chain_steps
+
+WIPE = Frame("clean", {"t": "sponge"})
+PUT = Frame("pick_place", {"o": "can", "d": "tray"})
+
+
+def read(*frames, conf=0.99, agree=True):
+    plan = chain_steps(list(frames))
+    return Decoded(list(frames), plan, [conf] * len(plan), conf, agree)
+
+
+@pytest.mark.parametrize("text, parts", [
+    ("wipe the table then put the can on the tray", ["wipe the table", "put the can on the tray"]),
+    ("Wipe the table, and then put the can on the tray.", ["Wipe the table", "put the can on the tray"]),
+    ("wipe the table. then after that put the can on the tray", ["wipe the table", "put the can on the tray"]),
+    ("wipe the desk and stir the bowl", ["wipe the desk", "stir the bowl"]),
+    ("first wipe the table, then stir the tea, then give me the cup",
+     ["first wipe the table", "stir the tea", "give me the cup"]),
+])
+def test_split_at_the_trained_forward_connectives(text, parts):
+    assert split(text) == parts
+
+
+@pytest.mark.parametrize("text", [
+    "put the can on the tray",                                # one clause
+    "pour water into the mug then stir it",                   # "it" points back
+    "put the can in the box, then the apple too",             # ellipsis
+    "put the can in the box and the other one in the bowl",   # "the other one"
+    "once you've wiped the table then stir the tea",          # a condition first
+    "stir the tea and then give me the mug and then wipe the table and then pick up the can",  # four
+    "wipe the table and then, when you can, stir it",         # a back-reference after politeness
+])
+def test_no_split_where_the_whole_sentence_is_needed(text):
+    assert split(text) is None
+
+
+def test_sure_clauses_make_the_chain_the_whole_reading_dropped_a_task_of():
+    frames, plan, conf = combine(read(WIPE), [read(WIPE), read(PUT)])
+    assert frames == [WIPE, PUT] and plan == chain_steps([WIPE, PUT]) and conf == 0.99
+    assert combine(read(), [read(WIPE), read(PUT)])[0] == [WIPE, PUT]   # read as unsupported
+
+
+def test_the_whole_reading_stays_unless_every_clause_is_one_sure_task():
+    assert combine(read(WIPE, PUT), [read(WIPE), read(PUT)]) is None          # nothing dropped
+    assert combine(read(WIPE), [read(WIPE), read(PUT, conf=0.6)]) is None     # unsure
+    assert combine(read(WIPE), [read(WIPE), read(PUT, agree=False)]) is None  # members disagree
+    assert combine(read(WIPE), [read(WIPE), read()]) is None                  # unsupported clause
+    assert combine(read(WIPE), [read(WIPE), read(PUT, WIPE)]) is None         # two tasks in one clause
+    missing = Frame("pick_place", {"o": "?", "d": "tray"})
+    assert combine(read(WIPE), [read(WIPE), read(missing)]) is None           # a slot left "?"
+    # a pick-up keeps the object in the gripper: only last in a chain
+    assert combine(read(), [read(Frame("pick_up", {"o": "apple"})), read(PUT)]) is None
+
+
+def test_a_put_of_the_poured_vessel_is_the_pour_then_put_template():
+    pour = Frame("pour", {"o": "bottle", "c": "glass"})
+    same = Frame("pick_place", {"o": "bottle", "d": "tray"})
+    assert combine(read(), [read(pour), read(same)])[0] == [Frame("pour_put", {"o": "bottle", "c": "glass", "d": "tray"})]
+    # the pour-then-put template as the whole reading: one task, nothing dropped
+    assert combine(read(Frame("pour_put", {"o": "bottle", "c": "glass", "d": "tray"})), [read(pour), read(same)]) is None
+    # a put of another object after a pour is a task of its own
+    assert combine(read(Frame("pour_put", {"o": "bottle", "c": "glass", "d": "tray"})),
+                   [read(pour), read(PUT)])[0] == [pour, PUT]
+
+
+def test_the_shipped_parser_reads_a_plain_chain_clause_by_clause():
+    from instruct2act.parser.inference import Parser
+
+    p = Parser(threads=1)
+    text = "wipe the table and then put the can on the tray"
+    assert p.parse(text).plan == chain_steps([WIPE, PUT])
+    # back-references and lists are left to the whole reading
+    off = Parser(threads=1, clause_check=False)
+    for text in ["pour water into the mug then stir it", "give me the cup and the spoon",
+                 "put the can on the tray and the apple in the bowl"]:
+        assert p.parse(text).plan == off.parse(text).plan, text
