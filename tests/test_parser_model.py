@@ -241,10 +241,11 @@ def test_plain_chains_probe_is_valid_and_runs_on_the_shipped_default(capsys):
     assert len(probe) == len({s for _, s, _ in probe}) == 552
     for _, _, plan in probe:
         validate_plan(plan)
+    assert plain_chains.main(["--show", "1", "--threads", "1", "--no-clause-check"]) == 0
     assert plain_chains.main(["--show", "1", "--threads", "1"]) == 0
-    out = capsys.readouterr().out
-    share = float(re.search(r": ([\d.]+) % of 552 exact", out).group(1))
-    assert share >= 85.0, out  # a diagnostic, not a target: measured 89.3 % (np2_ens)
+    whole, checked = (float(x) for x in re.findall(r": ([\d.]+) % of 552 exact", capsys.readouterr().out))
+    # a diagnostic, not a target: the default's whole readings 91.3 %, with the clause check 100 %
+    assert whole >= 85.0 and checked >= 98.0 and checked >= whole
 
 
 def test_train_and_bench_smoke(tmp_path, capsys):

@@ -5,7 +5,8 @@ phrasings each, joined by "then", "and then", ", then" and "and": 552 sentences 
 "wipe the table then put the can on the tray". Hand-written here, not drawn by the generator
 and not a split: a diagnostic of one weakness (short sentences that hold two tasks read as
 one), never used to choose the default. Prints the exact-plan share overall and by the first
-task, and the first wrong plans.
+task, and the first wrong plans; ``--no-clause-check`` scores the whole-sentence readings alone
+(the clause check, :mod:`instruct2act.parser.clauses`, reads these clause by clause).
 """
 from __future__ import annotations
 
@@ -65,10 +66,11 @@ def main(argv: list[str] | None = None) -> int:
                     "(default: the default model)")
     ap.add_argument("--show", type=int, default=5, help="wrong plans to print per model")
     ap.add_argument("--threads", type=int, default=None)
+    ap.add_argument("--no-clause-check", action="store_true", help="the models' whole-sentence readings alone")
     args = ap.parse_args(argv)
     probe = rows()
     for m in args.models or [None]:
-        parser = Parser(model=m, threads=args.threads)
+        parser = Parser(model=m, threads=args.threads, clause_check=not args.no_clause_check)
         exact, by, wrong = score(parser, probe)
         print(f"{parser.name}: {100 * exact:.1f} % of {len(probe)} exact; first task: "
               + ", ".join(f"{k} {100 * v:.0f} %" for k, v in by.items()))
