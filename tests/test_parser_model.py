@@ -226,11 +226,11 @@ def _shipped_accuracy(split_file, minimum):
 
 
 def test_shipped_weights_on_the_test_split():
-    _shipped_accuracy(DATA / "test.jsonl", 0.89)  # measured 0.912 (target 0.97 not reached)
+    _shipped_accuracy(DATA / "test.jsonl", 0.89)  # measured 0.912 (0.916 in parse, clause check included; target 0.97)
 
 
 def test_shipped_weights_on_the_dev_set():
-    # measured 0.975 with the shipped ensemble (target 0.95)
+    # measured 0.975 with the shipped ensemble (0.983 in parse, clause check included; target 0.95)
     _shipped_accuracy(dev_set_path(), 0.95)
 
 
