@@ -142,7 +142,7 @@ class Ctx:
     short: float = 0.0  # share of further rows: chains said tersely, "the" and a noun (extra rows only)
     plain: bool = False  # set while a terse row is drawn: bare mentions, no politeness, no noise
     contrast: float = 0.0  # share of further rows drawn as minimal pairs (extra rows only)
-    pending: list = field(default_factory=list)  # the second row of a pair, drawn next
+    pending: list = field(default_factory=list)  # the further rows of a minimal pair, drawn next
     twin: bool = False  # set when a near-twin of a held-out item was used in the current row
 
     def pick(self, train: list, test: list | None = None, sel: list | None = None):
@@ -965,7 +965,7 @@ MIX_B = [("pick_up", 0.06), ("pick_place", 0.12), ("pour", 0.08), ("pour_put", 0
 
 
 def sample(ctx: Ctx) -> dict:
-    if ctx.pending:  # the second row of a minimal pair (its near-twin mark is the pair's)
+    if ctx.pending:  # the further rows of a minimal pair (their near-twin mark is the pair's)
         return ctx.pending.pop()
     ctx.twin = False
     if ctx.struct and ctx.rng.random() < ctx.struct:
