@@ -43,7 +43,8 @@ MADE_UP_OPTIONS = [
     ("--contrast-pairs", "contrast", "P", "generated rows: this share of the rows not built with the structure "
      "material are drawn as minimal pairs, two rows alike but for what the second clause acts on: "
      "'pour X into Y then put it on Z' (one task) and '... then put the can on Z' (two); 'wipe the table "
-     "then put the can on the tray' (two) and '... then wipe the tray' (unsupported)"),
+     "then put the can on the tray' (two), '... then wipe the tray' (unsupported) and '... then hand me the "
+     "tray' (two)"),
 ]
 
 
