@@ -272,6 +272,11 @@ def test_train_and_bench_smoke(tmp_path, capsys):
     # the error table counts every wrong plan of the default once
     wrong = 12 - round(12 * res["models"][res["default_model"]]["exact_plan_accuracy"])
     assert sum(n for cats in res["errors"]["test"].values() for n in cats.values()) == wrong
+    assert res["clause_check"] is True
+    assert bench.main(["--weights", str(tmp_path), "--limit", "12", "--no-timing", "--json", str(out),
+                       "--out", str(tmp_path), "--threads", "1", "--models", "lstm", "--no-clause-check"],
+                      "bench parser") == 0
+    assert json.loads(out.read_text())["clause_check"] is False
 
 
 def test_error_kinds_name_what_is_wrong_with_a_plan():
