@@ -17,14 +17,16 @@ from __future__ import annotations
 import re
 
 from instruct2act.parser.grammar import MISSING, Frame, chain_ok, chain_steps, frame_ok
+from instruct2act.parser.inference import plan_confidence
 
 SURE = 0.9   # a clause read alone counts only when its least likely step is at least this likely
 
 # "A, then B", "A and then B", "A. then B", "A then B", "A, and after that B", "A, after that B", "A and B"
 # (a list, "the can on the tray and the apple in the bowl", has no clause a sure task alone)
 SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:then(?:\s+after\s+that)?|after\s+that)\s+|,?\s+and\s+", re.I)
+CONDITION = re.compile(r"\b(before|after|once|until|while)\b", re.I)
 BACKREF = re.compile(r"\b(it|its|them|they|that|this|these|those|there|one|ones|same|too|also|"
-                     r"other|another|both|either|again|well|first|before|after|once|until|while)\b", re.I)
+                     r"other|another|both|either|again|well|first)\b|" + CONDITION.pattern, re.I)
 
 
 def split(text: str) -> list[str] | None:
@@ -32,7 +34,7 @@ def split(text: str) -> list[str] | None:
     parts = [p.strip(" ,.;!?") for p in SPLIT.split(text.strip())]
     if not 2 <= len(parts) <= 3 or any(len(p.split()) < 2 for p in parts):
         return None
-    if any(BACKREF.search(p) for p in parts[1:]) or re.search(r"\b(before|after|once|until|while)\b", parts[0], re.I):
+    if any(BACKREF.search(p) for p in parts[1:]) or CONDITION.search(parts[0]):
         return None   # a clause pointing back, or a first clause said as a condition
     return parts
 
@@ -44,8 +46,6 @@ def wanted(text: str, whole) -> list[str] | None:
 
 
 def _sure(d) -> Frame | None:
-    from instruct2act.parser.inference import plan_confidence
-
     if len(d.frames) != 1 or not d.agree or plan_confidence(d) < SURE:
         return None
     f = d.frames[0]
@@ -68,8 +68,6 @@ def combine(whole, parts: list) -> tuple[list[Frame], list[str], float] | None:
         frames.append(f)
     if len(frames) <= len(whole.frames) or not chain_ok(tuple(f.task for f in frames)):
         return None
-    from instruct2act.parser.inference import plan_confidence
-
     return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)
 
 
@@ -78,7 +76,7 @@ def check(model, embedder, texts: list[str], decoded: list) -> list:
     from instruct2act.parser.decode import Decoded
     from instruct2act.parser.model import collate, top_layers
 
-    asks = [(i, p) for i, (t, d) in enumerate(zip(texts, decoded)) if d is not None and (p := wanted(t, d))]
+    asks = [(i, p) for i, (t, d) in enumerate(zip(texts, decoded)) if (p := wanted(t, d))]
     if not asks:
         return decoded
     flat = [c for _, p in asks for c in p]
