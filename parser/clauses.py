@@ -5,18 +5,20 @@ The models read a short chain ("wipe the table then put the can on the tray") as
 more often than a long one: in their generated training material few sentences of ten
 words hold two tasks. Where the words split at a forward connective the models were trained
 with ("then", "and then", "after that", "and"; never a test split's held-out one) into two or three
-clauses, none pointing back ("it", "that one", "too": the whole sentence is needed there),
+clauses, none after the first pointing back ("it", "that one", "too": the whole sentence is
+needed there; "that" before a noun, as in "put that cup on the tray", only picks an object),
 and the whole reading holds fewer tasks than that, each clause is parsed alone. If every
 clause is then one sure task (confidence at least ``SURE``, an ensemble's members agreeing,
-no slot left `?`) and the tasks make a chain of the grammar, that chain is the plan. A pour
-followed by a put of the poured vessel is the grammar's pour-then-put, as a whole reading
-would give it. Everything else keeps the whole reading.
+no slot left `?` but in the first clause, which has nothing before it to point to) and the
+tasks make a chain of the grammar, that chain is the plan, in the grammar's own form
+(:func:`~instruct2act.parser.grammar.canonical`: a pour and a put of the poured vessel are
+one pour-then-put). Everything else keeps the whole reading.
 """
 from __future__ import annotations
 
 import re
 
-from instruct2act.parser.grammar import MISSING, Frame, chain_ok, chain_steps, frame_ok
+from instruct2act.parser.grammar import MISSING, Frame, canonical, chain_ok, chain_steps
 from instruct2act.parser.inference import plan_confidence
 
 SURE = 0.9   # a clause read alone counts only when its least likely step is at least this likely
@@ -25,8 +27,20 @@ SURE = 0.9   # a clause read alone counts only when its least likely step is at 
 # (a list, "the can on the tray and the apple in the bowl", has no clause a sure task alone)
 SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:then(?:\s+after\s+that)?|after\s+that)\s+|,?\s+and\s+", re.I)
 CONDITION = re.compile(r"\b(before|after|once|until|while)\b", re.I)
-BACKREF = re.compile(r"\b(it|its|them|they|that|this|these|those|there|one|ones|same|too|also|"
+BACKREF = re.compile(r"\b(it|its|them|they|there|one|ones|same|too|also|"
                      r"other|another|both|either|again|well|first)\b|" + CONDITION.pattern, re.I)
+# a demonstrative points back unless a noun follows it: "that one", "put that on the tray", "that"
+DEMONSTRATIVE = re.compile(r"\b(?:that|this|these|those)\b(?:\s+([a-z'-]+))?", re.I)
+NOT_A_NOUN = frozenset("""one ones thing stuff a an the and or then now too as so if when of to for with
+    from in into on onto over up down away back off out here there across through by at again
+    please is was i you""".split())
+
+
+def points_back(clause: str) -> bool:
+    """Whether ``clause`` refers to something said before it (so it cannot be read alone)."""
+    if BACKREF.search(clause):
+        return True
+    return any(not m.group(1) or m.group(1).lower() in NOT_A_NOUN for m in DEMONSTRATIVE.finditer(clause))
 
 
 def split(text: str) -> list[str] | None:
@@ -34,7 +48,7 @@ def split(text: str) -> list[str] | None:
     parts = [p.strip(" ,.;!?") for p in SPLIT.split(text.strip())]
     if not 2 <= len(parts) <= 3 or any(len(p.split()) < 2 for p in parts):
         return None
-    if any(BACKREF.search(p) for p in parts[1:]) or CONDITION.search(parts[0]):
+    if any(points_back(p) for p in parts[1:]) or CONDITION.search(parts[0]):
         return None   # a clause pointing back, or a first clause said as a condition
     return parts
 
@@ -45,27 +59,19 @@ def wanted(text: str, whole) -> list[str] | None:
     return parts if parts and len(whole.frames) < len(parts) else None
 
 
-def _sure(d) -> Frame | None:
+def _sure(d, first: bool) -> Frame | None:
     if len(d.frames) != 1 or not d.agree or plan_confidence(d) < SURE:
         return None
     f = d.frames[0]
-    return None if MISSING in f.args.values() else f
+    return None if MISSING in f.args.values() and not first else f
 
 
 def combine(whole, parts: list) -> tuple[list[Frame], list[str], float] | None:
     """The chain of the clauses read alone (decoded ``parts``), or None to keep ``whole``."""
-    frames: list[Frame] = []
-    for d in parts:
-        f = _sure(d)
-        if f is None:
-            return None
-        prev = frames[-1] if frames else None
-        if prev and prev.task == "pour" and f.task == "pick_place" and f.args["o"] == prev.args["o"]:
-            merged = Frame("pour_put", {**prev.args, "d": f.args["d"]})
-            if frame_ok(merged):   # "pour the bottle ..., then put the bottle on the tray": one template
-                frames[-1] = merged
-                continue
-        frames.append(f)
+    frames = [_sure(d, i == 0) for i, d in enumerate(parts)]
+    if None in frames:
+        return None
+    frames, _ = canonical(frames)   # "pour the bottle ..., then put the bottle on the tray": one template
     if len(frames) <= len(whole.frames) or not chain_ok(tuple(f.task for f in frames)):
         return None
     return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)

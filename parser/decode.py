@@ -17,7 +17,7 @@ from functools import lru_cache
 import numpy as np
 
 from instruct2act.parser.grammar import (ACTIONS, MAX_STEPS, TASKS, TEMPLATES, VALUES, Frame,
-                                         chain_steps, frame_ok, skeletons, slot_values)
+                                         canonical, chain_steps, frame_ok, skeletons, slot_values)
 
 END = len(ACTIONS)
 NONE = len(VALUES)
@@ -150,6 +150,8 @@ def decode_frames(type_logp: np.ndarray, slot_logp: np.ndarray, top_k: int = 8) 
             fconf.append(float(np.exp(type_logp[f, TASKS.index(task)] + score[c])))
         results.append((total, frames, fconf))
     total, frames, fconf = max(results, key=lambda r: r[0])
+    frames, held = canonical(frames)
+    fconf = [min(fconf[i] for i in h) for h in held]
     conf = [c for f, c in zip(frames, fconf) for _ in f.steps()]
     sc = np.array([r[0] for r in results])
     return Decoded(frames, chain_steps(frames), conf, float(1.0 / np.exp(sc - total).sum()))

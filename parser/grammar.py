@@ -130,6 +130,30 @@ def frame_ok(frame: Frame) -> bool:
     return False
 
 
+def canonical(frames: list[Frame]) -> tuple[list[Frame], list[list[int]]]:
+    """A chain in the grammar's own form, and for each template which input frames it holds.
+
+    A pour followed by a put of the poured vessel is one template (plans.md): the pour-then-put,
+    or with the table as the put's place the plain pour, whose ``place(o, table)`` already puts
+    the vessel back. The decoders read such words as two frames now and then; the generated
+    material never says them as a chain (but where the pour's container is ``?``)."""
+    out: list[Frame] = []
+    held: list[list[int]] = []
+    for i, f in enumerate(frames):
+        prev = out[-1] if out else None
+        if prev and prev.task == "pour" and f.task == "pick_place" and MISSING not in prev.args.values() \
+                and f.args.get("o") == prev.args.get("o"):
+            merged = Frame("pour_put", {**prev.args, "d": f.args.get("d", MISSING)})
+            if f.args.get("d") == "table" or frame_ok(merged):
+                if f.args.get("d") != "table":
+                    out[-1] = merged
+                held[-1].append(i)
+                continue
+        out.append(f)
+        held.append([i])
+    return out, held
+
+
 def chain_ok(tasks: tuple[str, ...]) -> bool:
     """At most three templates; pick-up (object left in the gripper) only last."""
     return 0 < len(tasks) <= MAX_CHAIN and all(t != "pick_up" for t in tasks[:-1])

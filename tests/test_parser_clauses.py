@@ -21,6 +21,9 @@ def read(*frames, conf=0.99, agree=True):
     ("wipe the desk and stir the bowl", ["wipe the desk", "stir the bowl"]),
     ("first wipe the table, then stir the tea, then give me the cup",
      ["first wipe the table", "stir the tea", "give me the cup"]),
+    # "that" before a noun only picks an object
+    ("pour the milk into the mug and then put that enamel cup on the desk",
+     ["pour the milk into the mug", "put that enamel cup on the desk"]),
 ])
 def test_split_at_the_trained_forward_connectives(text, parts):
     assert split(text) == parts
@@ -34,6 +37,9 @@ def test_split_at_the_trained_forward_connectives(text, parts):
     "once you've wiped the table then stir the tea",          # a condition first
     "stir the tea and then give me the mug and then wipe the table and then pick up the can",  # four
     "wipe the table and then, when you can, stir it",         # a back-reference after politeness
+    "wipe the table then pass me that",                       # "that" alone
+    "wipe the table then put that on the tray",               # "that" before a preposition
+    "wipe the table and then hand me this one",               # "this one"
 ])
 def test_no_split_where_the_whole_sentence_is_needed(text):
     assert split(text) is None
@@ -52,7 +58,9 @@ def test_the_whole_reading_stays_unless_every_clause_is_one_sure_task():
     assert combine(read(WIPE), [read(WIPE), read()]) is None                  # unsupported clause
     assert combine(read(WIPE), [read(WIPE), read(PUT, WIPE)]) is None         # two tasks in one clause
     missing = Frame("pick_place", {"o": "?", "d": "tray"})
-    assert combine(read(WIPE), [read(WIPE), read(missing)]) is None           # a slot left "?"
+    assert combine(read(WIPE), [read(WIPE), read(missing)]) is None           # a later slot left "?"
+    # the first clause has nothing before it to point to: its "?" is the request's own
+    assert combine(read(missing), [read(missing), read(WIPE)])[0] == [missing, WIPE]
     # a pick-up keeps the object in the gripper: only last in a chain
     assert combine(read(), [read(Frame("pick_up", {"o": "apple"})), read(PUT)]) is None
 
@@ -66,6 +74,8 @@ def test_a_put_of_the_poured_vessel_is_the_pour_then_put_template():
     # a put of another object after a pour is a task of its own
     assert combine(read(Frame("pour_put", {"o": "bottle", "c": "glass", "d": "tray"})),
                    [read(pour), read(PUT)])[0] == [pour, PUT]
+    # a put of it back on the table is the pour's own place: one task, as the whole reading has it
+    assert combine(read(pour), [read(pour), read(Frame("pick_place", {"o": "bottle", "d": "table"}))]) is None
 
 
 def test_the_shipped_parser_reads_a_plain_chain_clause_by_clause():

@@ -4,7 +4,7 @@ import json
 import pytest
 
 from instruct2act.parser.bench import dev_set_path
-from instruct2act.parser.grammar import (Frame, PlanError, chain_steps, parse_step, skeletons,
+from instruct2act.parser.grammar import (Frame, PlanError, canonical, chain_steps, parse_step, skeletons,
                                          validate_plan)
 
 DEV = dev_set_path()
@@ -31,6 +31,32 @@ def test_pour_then_put_is_one_template_and_pour_puts_back_on_the_table():
     put = Frame("pour_put", {"o": "bottle", "c": "mug", "d": "tray"}).steps()
     assert put[5:7] == ["move(bottle, tray)", "place(bottle, tray)"] and len(put) == 9
     assert [f.task for f in validate_plan(put)] == ["pour_put"]
+
+
+def test_a_pour_and_a_put_of_the_poured_vessel_are_one_template():
+    pour = Frame("pour", {"o": "bottle", "c": "mug"})
+    wipe = Frame("clean", {"t": "sponge"})
+    put = lambda o, d: Frame("pick_place", {"o": o, "d": d})  # noqa: E731
+    pour_put = Frame("pour_put", {"o": "bottle", "c": "mug", "d": "tray"})
+    assert canonical([pour, put("bottle", "tray")]) == ([pour_put], [[0, 1]])
+    assert canonical([wipe, pour, put("bottle", "table")]) == ([wipe, pour], [[0], [1, 2]])   # puts back
+    # a put of another object, or after a pour into a container not named, is a task of its own
+    assert canonical([pour, put("can", "tray")]) == ([pour, put("can", "tray")], [[0], [1]])
+    unnamed = Frame("pour", {"o": "bottle", "c": "?"})
+    assert canonical([unnamed, put("bottle", "tray")])[0] == [unnamed, put("bottle", "tray")]
+    # the decoder gives the canonical form
+    import numpy as np
+
+    from instruct2act.parser.decode import decode_frames
+    from instruct2act.parser.grammar import TASKS, VALUES
+    from instruct2act.parser.model import SLOTS
+    t = np.full((3, len(TASKS) + 1), -9.0)
+    t[0, TASKS.index("pour")] = t[1, TASKS.index("pick_place")] = t[2, len(TASKS)] = 0.0
+    s = np.full((3, len(SLOTS), len(VALUES)), -9.0)
+    for f, slot, v in [(0, "o", "bottle"), (0, "c", "mug"), (1, "o", "bottle"), (1, "d", "tray")]:
+        s[f, SLOTS.index(slot), VALUES.index(v)] = 0.0
+    d = decode_frames(t, s)
+    assert d.frames == [pour_put] and d.plan == pour_put.steps() and len(d.step_confidence) == 9
 
 
 def test_chain_round_trip_and_rules():
