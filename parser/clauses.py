@@ -29,7 +29,8 @@ SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:then(?:\s+after\s+that)?|a
 CONDITION = re.compile(r"\b(before|after|once|until|while)\b", re.I)
 BACKREF = re.compile(r"\b(it|its|them|they|there|one|ones|same|too|also|"
                      r"other|another|both|either|again|well|first)\b|" + CONDITION.pattern, re.I)
-# a demonstrative points back unless a noun follows it: "that one", "put that on the tray", "that"
+# a demonstrative points back unless a noun follows it ("that one", "put that on the tray", "pass me that";
+# not "put that cup on the tray")
 DEMONSTRATIVE = re.compile(r"\b(?:that|this|these|those)\b(?:\s+([a-z'-]+))?", re.I)
 NOT_A_NOUN = frozenset("""one ones thing stuff a an the and or then now too as so if when of to for with
     from in into on onto over up down away back off out here there across through by at again
