@@ -4,13 +4,15 @@ reading holds fewer tasks than it has clauses.
 The models read a short chain ("wipe the table then put the can on the tray") as one task
 more often than a long one: in their generated training material few sentences of ten
 words hold two tasks. Where the words split at a forward connective the models were trained
-with ("then", "and then", "after that", "and"; never a test split's held-out one) into two or three
-clauses, none after the first pointing back ("it", "that one", "too": the whole sentence is
-needed there; "that" before a noun, as in "put that cup on the tray", only picks an object),
-and the whole reading holds fewer tasks than that, each clause is parsed alone. If every
-clause is then one sure task (confidence at least ``SURE``, an ensemble's members agreeing,
-no slot left `?` but in the first clause, which has nothing before it to point to) and the
-tasks make a chain of the grammar, that chain is the plan, in the grammar's own form
+with ("then", "and then", "after that", "and"; never a test split's held-out one; a list of
+three, "A, B and then C", also at its commas) into two or three clauses, none after the first
+pointing back but by "it" ("that one", "too", "the other": the whole sentence is needed there;
+"that" before a noun, as in "put that cup on the tray", only picks an object), and the whole
+reading holds fewer tasks than that, each clause is parsed alone. If every clause is then one
+sure task (confidence at least ``SURE``, an ensemble's members agreeing, no slot left `?` but
+in the first clause, which has nothing before it to point to, or where a later clause's "it"
+is the container stirred or poured into just before, ``IT_AFTER``) and the tasks make a chain
+of the grammar, that chain is the plan, in the grammar's own form
 (:func:`~instruct2act.parser.grammar.canonical`: a pour and a put of the poured vessel are
 one pour-then-put). Everything else keeps the whole reading.
 """
@@ -18,7 +20,7 @@ from __future__ import annotations
 
 import re
 
-from instruct2act.parser.grammar import MISSING, Frame, canonical, chain_ok, chain_steps
+from instruct2act.parser.grammar import MISSING, Frame, canonical, chain_ok, chain_steps, frame_ok
 from instruct2act.parser.inference import plan_confidence
 
 SURE = 0.9   # a clause read alone counts only when its least likely step is at least this likely
@@ -44,34 +46,78 @@ def points_back(clause: str) -> bool:
     return any(not m.group(1) or m.group(1).lower() in NOT_A_NOUN for m in DEMONSTRATIVE.finditer(clause))
 
 
-def split(text: str) -> list[str] | None:
-    """The clauses of a chain said in order, or None when the words do not split cleanly."""
-    parts = [p.strip(" ,.;!?") for p in SPLIT.split(text.strip())]
+IT = re.compile(r"\bit\b", re.I)
+# what "it" in the next clause is, by the templates before and after: the container stirred
+# ("stir the mug, then hand it to me"), the one poured into when it is stirred next ("pour water
+# into the glass, stir it, then give it to me"), the vessel poured when it is put next (the
+# pour-then-put template); elsewhere the generated material reads a later "it" as `?` (the robot
+# asks: "pour the bottle into the glass, then give it to me" may mean either), so the whole
+# reading stays
+IT_AFTER = {("stir", task): "c" for task in ("pick_place", "give", "pour", "stir")}
+IT_AFTER |= {("pour", "stir"): "c", ("pour", "pick_place"): "o"}
+
+
+def it_only(clause: str) -> bool:
+    """Whether ``clause`` points back by "it" and by nothing else."""
+    return bool(IT.search(clause)) and not points_back(IT.sub(" ", clause))
+
+
+def _clauses(parts: list[str]) -> list[str] | None:
+    parts = [p.strip(" ,.;!?") for p in parts]
     if not 2 <= len(parts) <= 3 or any(len(p.split()) < 2 for p in parts):
         return None
-    if any(points_back(p) for p in parts[1:]) or CONDITION.search(parts[0]):
-        return None   # a clause pointing back, or a first clause said as a condition
+    if any(points_back(p) and not it_only(p) for p in parts[1:]) or CONDITION.search(parts[0]):
+        return None   # a clause pointing back (other than by "it"), or a first clause said as a condition
     return parts
 
 
-def wanted(text: str, whole) -> list[str] | None:
-    """The clauses to read alone for ``text`` whose whole reading decoded to ``whole``."""
-    parts = split(text)
-    return parts if parts and len(whole.frames) < len(parts) else None
+def split(text: str) -> list[str] | None:
+    """The clauses of a chain said in order, or None when the words do not split cleanly."""
+    return _clauses(SPLIT.split(text.strip()))
 
 
-def _sure(d, first: bool) -> Frame | None:
+def splits(text: str) -> list[list[str]]:
+    """The ways to read ``text`` as clauses, most clauses first: a list of three, "A, B and then C",
+    split at its commas too; then :func:`split`'s."""
+    out = []
+    base = SPLIT.split(text.strip())
+    listed = _clauses([q for p in base for q in p.split(", ")])
+    if listed and len(listed) == 3 and len(base) == 2:
+        out.append(listed)
+    if (plain := _clauses(base)) is not None:
+        out.append(plain)
+    return out
+
+
+def wanted(text: str, whole) -> list[list[str]]:
+    """The readings as clauses to try for ``text``, whose whole reading decoded to ``whole``."""
+    return [p for p in splits(text) if len(whole.frames) < len(p)]
+
+
+def _sure(d, prev: Frame | None, text: str | None) -> Frame | None:
+    """The one sure task of a clause read alone, its "it" resolved from ``prev``, the frame before."""
     if len(d.frames) != 1 or not d.agree or plan_confidence(d) < SURE:
         return None
     f = d.frames[0]
-    return None if MISSING in f.args.values() and not first else f
-
-
-def combine(whole, parts: list) -> tuple[list[Frame], list[str], float] | None:
-    """The chain of the clauses read alone (decoded ``parts``), or None to keep ``whole``."""
-    frames = [_sure(d, i == 0) for i, d in enumerate(parts)]
-    if None in frames:
+    if prev is None:
+        return f   # a first clause has nothing before it to point to: its `?` is the request's own
+    said_it = bool(text) and it_only(text)
+    if MISSING not in f.args.values():
+        return None if said_it else f   # "it" read alone as a named object is a guess
+    slots = [k for k, v in f.args.items() if v == MISSING]
+    if len(slots) != 1 or not said_it or (prev.task, f.task) not in IT_AFTER:
         return None
+    g = Frame(f.task, {**f.args, slots[0]: prev.args[IT_AFTER[prev.task, f.task]]})
+    return g if frame_ok(g) and MISSING not in g.args.values() else None
+
+
+def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Frame], list[str], float] | None:
+    """The chain of the clauses read alone (decoded ``parts``, said as ``texts``), or None to keep ``whole``."""
+    frames: list[Frame | None] = []
+    for i, d in enumerate(parts):
+        frames.append(_sure(d, frames[-1] if frames else None, texts[i] if texts else None))
+        if frames[-1] is None:
+            return None
     frames, _ = canonical(frames)   # "pour the bottle ..., then put the bottle on the tray": one template
     if len(frames) <= len(whole.frames) or not chain_ok(tuple(f.task for f in frames)):
         return None
@@ -83,17 +129,17 @@ def check(model, embedder, texts: list[str], decoded: list) -> list:
     from instruct2act.parser.decode import Decoded
     from instruct2act.parser.model import collate, top_layers
 
-    asks = [(i, p) for i, (t, d) in enumerate(zip(texts, decoded)) if (p := wanted(t, d))]
+    asks = [(i, ways) for i, (t, d) in enumerate(zip(texts, decoded)) if (ways := wanted(t, d))]
     if not asks:
         return decoded
-    flat = [c for _, p in asks for c in p]
+    flat = sorted({c for _, ways in asks for p in ways for c in p})
     E, toks = embedder.encode(flat, top=top_layers(model))
-    parts = model.plans(collate(E, toks))
-    out, k = list(decoded), 0
-    for i, p in asks:
-        got = combine(decoded[i], parts[k:k + len(p)])
-        k += len(p)
-        if got:
-            frames, plan, conf = got
-            out[i] = Decoded(frames, plan, [conf] * len(plan), conf, True)
+    read = dict(zip(flat, model.plans(collate(E, toks))))
+    out = list(decoded)
+    for i, ways in asks:
+        for p in ways:   # the first way whose clauses make a chain
+            if got := combine(decoded[i], [read[c] for c in p], p):
+                frames, plan, conf = got
+                out[i] = Decoded(frames, plan, [conf] * len(plan), conf, True)
+                break
     return out

@@ -8,11 +8,16 @@ name already in the local Hugging Face cache. For each instruction it returns
   paper's input, tiled to the plan length by the models;
 - the token features ``(T, 2d)``: last-layer states beside the input word-piece
   embeddings, the memory the argument pointer reads objects from.
+
+Fused informal forms ("gimme", "lemme", "wanna") are read as the words they stand for
+(:func:`informal`): the vocabulary splits them into pieces that mean nothing ("gimme the
+can" was read as out of domain).
 """
 from __future__ import annotations
 
 import hashlib
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +25,16 @@ import numpy as np
 from instruct2act.parser.errors import EmbedderError
 
 DEFAULT = "all-MiniLM-L6-v2"
+
+# spoken forms fused into one word, and what they stand for (none occurs in the generated material)
+FUSED = {"gimme": "give me", "gimmie": "give me", "lemme": "let me", "wanna": "want to",
+         "gonna": "going to", "gotta": "got to", "hafta": "have to", "outta": "out of"}
+_FUSED = re.compile(r"\b(" + "|".join(FUSED) + r")\b", re.I)
+
+
+def informal(text: str) -> str:
+    """``text`` with its fused informal forms written out: "gimme the can" -> "give me the can"."""
+    return _FUSED.sub(lambda m: FUSED[m.group(1).lower()], text)
 
 
 def _offline() -> None:
@@ -202,7 +217,7 @@ class Embedder:
         with torch.inference_mode():
             for i in range(0, len(texts), batch_size):
                 idx = order[i:i + batch_size]
-                out, static, attn, *mid = self._forward([texts[k] for k in idx], top)  # (B, T, d) each
+                out, static, attn, *mid = self._forward([informal(texts[k]) for k in idx], top)  # (B, T, d) each
                 m = attn.unsqueeze(-1).float()
                 e = torch.nn.functional.normalize((out * m).sum(1) / m.sum(1).clamp(min=1.0), dim=-1)
                 # static: which word piece, before context

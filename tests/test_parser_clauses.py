@@ -1,7 +1,7 @@
 """The clause check (instruct2act.parser.clauses): when a chain said plainly is read clause by clause."""
 import pytest
 
-from instruct2act.parser.clauses import combine, split
+from instruct2act.parser.clauses import combine, split, splits
 from instruct2act.parser.decode import Decoded
 from instruct2act.parser.grammar import Frame, chain_steps
 
@@ -31,12 +31,12 @@ def test_split_at_the_trained_forward_connectives(text, parts):
 
 @pytest.mark.parametrize("text", [
     "put the can on the tray",                                # one clause
-    "pour water into the mug then stir it",                   # "it" points back
     "put the can in the box, then the apple too",             # ellipsis
     "put the can in the box and the other one in the bowl",   # "the other one"
     "once you've wiped the table then stir the tea",          # a condition first
     "stir the tea and then give me the mug and then wipe the table and then pick up the can",  # four
-    "wipe the table and then, when you can, stir it",         # a back-reference after politeness
+    "wipe the table and then, when you can, stir that",       # a back-reference after politeness
+    "pour water into the mug then stir it too",               # "it" and another back-reference
     "wipe the table then pass me that",                       # "that" alone
     "wipe the table then put that on the tray",               # "that" before a preposition
     "wipe the table and then hand me this one",               # "this one"
@@ -89,3 +89,38 @@ def test_the_shipped_parser_reads_a_plain_chain_clause_by_clause():
     for text in ["pour water into the mug then stir it", "give me the cup and the spoon",
                  "put the can on the tray and the apple in the bowl"]:
         assert p.parse(text).plan == off.parse(text).plan, text
+
+
+def test_a_list_of_three_is_also_read_split_at_its_commas():
+    text = "pour the water into the glass, stir it, then give it to me"
+    assert splits(text) == [["pour the water into the glass", "stir it", "give it to me"],
+                            ["pour the water into the glass, stir it", "give it to me"]]
+    assert split("pour water into the mug then stir it") == ["pour water into the mug", "stir it"]   # "it" alone
+
+
+POUR = Frame("pour", {"o": "bottle", "c": "glass"})
+
+
+def test_it_is_the_container_stirred_or_poured_into():
+    stir_it, give_it = Frame("stir", {"t": "spoon", "c": "?"}), Frame("give", {"o": "?"})
+    texts = ["pour the water into the glass", "stir it", "give it to me"]
+    frames, _, _ = combine(read(POUR, Frame("give", {"o": "glass"})), [read(POUR), read(stir_it), read(give_it)], texts)
+    assert frames == [POUR, Frame("stir", {"t": "spoon", "c": "glass"}), Frame("give", {"o": "glass"})]
+    # after a pour, a put of "it" moves the vessel poured: the pour-then-put template, one task
+    put_it = Frame("pick_place", {"o": "?", "d": "tray"})
+    assert combine(read(POUR), [read(POUR), read(put_it)], ["pour the water into the glass", "put it on the tray"]) is None
+    # elsewhere "it" stays `?` (the robot asks), so the whole reading stays
+    assert combine(read(PUT), [read(PUT), read(give_it)], ["put the can on the tray", "hand it to me"]) is None
+    assert combine(read(POUR), [read(POUR), read(give_it)], ["pour the water into the glass", "give it to me"]) is None
+    # "it" read alone as a named object is a guess; a `?` where no "it" was said is not "it"
+    assert combine(read(POUR), [read(POUR), read(Frame("stir", {"t": "spoon", "c": "mug"}))],
+                   ["pour the water into the glass", "stir it"]) is None
+    assert combine(read(POUR), [read(POUR), read(stir_it)], ["pour the water into the glass", "stir the tea"]) is None
+
+
+def test_the_shipped_parser_reads_a_list_of_three_pointing_back():
+    from instruct2act.parser.inference import Parser
+
+    glass = Frame("stir", {"t": "spoon", "c": "glass"})
+    plan = Parser(threads=1).parse("pour the water into the glass, stir it, then give it to me").plan
+    assert plan == chain_steps([POUR, glass, Frame("give", {"o": "glass"})])

@@ -9,7 +9,7 @@ import torch
 
 from instruct2act.parser.bench import dev_set_path
 from instruct2act.parser.decode import decode
-from instruct2act.parser.grammar import validate_plan
+from instruct2act.parser.grammar import Frame, validate_plan
 from instruct2act.parser.model import (ARCHS, ENSEMBLE_SUFFIX, Instruct2Act, ParserConfig, build, collate,
                                        load_checkpoint, model_names, save_checkpoint, weights_file,
                                        write_ensemble)
@@ -226,7 +226,7 @@ def _shipped_accuracy(split_file, minimum):
 
 
 def test_shipped_weights_on_the_test_split():
-    _shipped_accuracy(DATA / "test.jsonl", 0.89)  # measured 0.912 (0.916 in parse, clause check included; target 0.97)
+    _shipped_accuracy(DATA / "test.jsonl", 0.89)  # measured 0.911 (0.914 in parse, clause check included; target 0.97)
 
 
 def test_shipped_weights_on_the_dev_set():
@@ -244,8 +244,17 @@ def test_plain_chains_probe_is_valid_and_runs_on_the_shipped_default(capsys):
     assert plain_chains.main(["--show", "1", "--threads", "1", "--no-clause-check"]) == 0
     assert plain_chains.main(["--show", "1", "--threads", "1"]) == 0
     whole, checked = (float(x) for x in re.findall(r": ([\d.]+) % of 552 exact", capsys.readouterr().out))
-    # a diagnostic, not a target: the default's whole readings 91.3 %, with the clause check 100 %
+    # a diagnostic, not a target: the default's whole readings 90.8 %, with the clause check 100 %
     assert whole >= 85.0 and checked >= 98.0 and checked >= whole
+    it = plain_chains.it_rows()
+    assert len(it) == len({s for _, s, _ in it}) == 88
+    for _, _, plan in it:
+        validate_plan(plan)
+    assert plain_chains.main(["--it", "--show", "0", "--threads", "1", "--no-clause-check"]) == 0
+    assert plain_chains.main(["--it", "--show", "0", "--threads", "1"]) == 0
+    whole, checked = (float(x) for x in re.findall(r": ([\d.]+) % of 88 exact", capsys.readouterr().out))
+    # the whole readings drop a task of a third of them (64.8 %); with "it" resolved, 100 %
+    assert checked >= 95.0 and checked > whole
 
 
 def test_train_and_bench_smoke(tmp_path, capsys):
@@ -331,6 +340,16 @@ def test_train_named_members_and_ensemble_smoke(tmp_path, capsys):
         train.main(["--ensemble", "bad", "f0", "nope", "--out", str(tmp_path)], "train parser")
     with pytest.raises(train.DataError, match="exactly one --arch"):
         train.main(["--arch", "lstm", "bilstm", "--name", "x", "--out", str(tmp_path)], "train parser")
+
+
+def test_fused_informal_forms_are_read_as_the_words_they_stand_for():
+    from instruct2act.parser.embedder import informal
+    from instruct2act.parser.inference import Parser
+
+    assert informal("Gimme the can, lemme see") == "give me the can, let me see"
+    assert informal("the gimmel and the lemmey stay") == "the gimmel and the lemmey stay"   # whole words only
+    give = Frame("give", {"o": "can"}).steps()
+    assert Parser(threads=1).parse("gimme the can").plan == give   # was out of domain: "gi ##mme"
 
 
 def test_fast_encoder_matches_transformers():

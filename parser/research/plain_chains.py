@@ -7,6 +7,10 @@ and not a split: a diagnostic of one weakness (short sentences that hold two tas
 one), never used to choose the default. Prints the exact-plan share overall and by the first
 task, and the first wrong plans; ``--no-clause-check`` scores the whole-sentence readings alone
 (the clause check, :mod:`instruct2act.parser.clauses`, reads these clause by clause).
+
+``--it``: 88 chains of two and three tasks whose later clauses say "it" for the container
+stirred or poured into ("pour the water into the glass, stir it, then give it to me"; "wipe
+the table, stir the bowl, then give it to me"), which the whole readings shorten by a task.
 """
 from __future__ import annotations
 
@@ -46,6 +50,43 @@ def rows() -> list[tuple[str, str, list[str]]]:
     return out
 
 
+# chains whose later clauses say "it" for the container stirred or poured into (the clause check
+# resolves it, ``clauses.IT_AFTER``): "pour the water into the glass, stir it, then give it to me"
+IT_FIRST = {"pour": [("pour the water into the glass", Frame("pour", {"o": "bottle", "c": "glass"})),
+                     ("pour some milk into the bowl", Frame("pour", {"o": "bottle", "c": "bowl"})),
+                     ("fill the mug with juice", Frame("pour", {"o": "bottle", "c": "mug"}))],
+            "stir": [("stir the tea in the mug", Frame("stir", {"t": "spoon", "c": "mug"})),
+                     ("stir the bowl", Frame("stir", {"t": "spoon", "c": "bowl"}))]}
+IT_LATER = {"stir": ["stir it"], "give": ["give it to me", "hand it to me"], "pick_place": ["put it on the tray"]}
+LINKS3 = [(", ", ", then "), (", ", " and then "), (" then ", " then "), (", then ", ", then ")]
+
+
+def _it(task: str, c: str) -> Frame:
+    return {"stir": Frame("stir", {"t": "spoon", "c": c}), "give": Frame("give", {"o": c}),
+            "pick_place": Frame("pick_place", {"o": c, "d": "tray"})}[task]
+
+
+def it_rows() -> list[tuple[str, str, list[str]]]:
+    """(first task, sentence, plan): two and three tasks, the later ones on "it"."""
+    out = []
+    for first, clauses in IT_FIRST.items():
+        # after a pour, a put of "it" is the pour-then-put template and a give of "it" may mean
+        # either vessel (the parser asks): left out
+        nexts = ["stir"] if first == "pour" else ["give", "pick_place"]
+        for (ta, fa), task in itertools.product(clauses, nexts):
+            fb = _it(task, fa.args["c"])
+            for tb, link in itertools.product(IT_LATER[task], LINKS):
+                out.append((first, ta + link + tb, chain_steps([fa, fb])))
+    for (ta, fa), last in itertools.product(IT_FIRST["pour"], ["give", "pick_place"]):
+        c = fa.args["c"]
+        for tc, (l1, l2) in itertools.product(IT_LATER[last], LINKS3):
+            out.append(("pour", ta + l1 + "stir it" + l2 + tc, chain_steps([fa, _it("stir", c), _it(last, c)])))
+    wipe = Frame("clean", {"t": "sponge"})
+    for (tb, fb), tc, (l1, l2) in itertools.product(IT_FIRST["stir"], IT_LATER["give"], LINKS3):
+        out.append(("clean", "wipe the table" + l1 + tb + l2 + tc, chain_steps([wipe, fb, _it("give", fb.args["c"])])))
+    return out
+
+
 def score(parser, probe: list[tuple[str, str, list[str]]]) -> tuple[float, dict[str, float], list]:
     """Exact-plan share, the share by first task, and the (sentence, plan) of the wrong ones."""
     res = parser.parse_many([s for _, s, _ in probe])
@@ -67,8 +108,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--show", type=int, default=5, help="wrong plans to print per model")
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--no-clause-check", action="store_true", help="the models' whole-sentence readings alone")
+    ap.add_argument("--it", action="store_true", help="the chains whose later clauses say \"it\" for the container "
+                    "stirred or poured into (\"pour the water into the glass, stir it, then give it to me\")")
     args = ap.parse_args(argv)
-    probe = rows()
+    probe = it_rows() if args.it else rows()
     for m in args.models or [None]:
         parser = Parser(model=m, threads=args.threads, clause_check=not args.no_clause_check)
         exact, by, wrong = score(parser, probe)
