@@ -142,11 +142,10 @@ def canonical(frames: list[Frame]) -> tuple[list[Frame], list[list[int]]]:
     for i, f in enumerate(frames):
         prev = out[-1] if out else None
         if prev and prev.task == "pour" and f.task == "pick_place" and MISSING not in prev.args.values() \
-                and f.args.get("o") == prev.args.get("o"):
-            merged = Frame("pour_put", {**prev.args, "d": f.args.get("d", MISSING)})
-            if f.args.get("d") == "table" or frame_ok(merged):
-                if f.args.get("d") != "table":
-                    out[-1] = merged
+                and f.args["o"] == prev.args["o"]:
+            merged = Frame("pour_put", {**prev.args, "d": f.args["d"]})
+            if f.args["d"] == "table" or frame_ok(merged):
+                out[-1] = prev if f.args["d"] == "table" else merged
                 held[-1].append(i)
                 continue
         out.append(f)
