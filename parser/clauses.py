@@ -27,7 +27,15 @@ SURE = 0.9   # a clause read alone counts only when its least likely step is at 
 
 # "A, then B", "A and then B", "A. then B", "A then B", "A, and after that B", "A, after that B", "A and B"
 # (a list, "the can on the tray and the apple in the bowl", has no clause a sure task alone)
-SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:then(?:\s+after\s+that)?|after\s+that)\s+|,?\s+and\s+", re.I)
+SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:then(?:\s+after\s+that)?|after\s+that)\s+|,?\s+and\s+"
+                   r"|\s*[,.;]\s*(?=(?:once|when|after|with)(?:\s+\S+){0,2}\s+(?:done|finished|through)\b)", re.I)
+# a later clause that starts by saying the one before is finished ("once you're done, B", "and when
+# that's finished, B", "with that done, B") is B said in order: the lead is dropped before reading
+DONE = re.compile(r"^(?:and\s+)?(?:once|when|after|with|as\s+soon\s+as)\s+"
+                  r"(?:you(?:'re|'ve|\s+are|\s+have)\s+(?:done|finished|through)(?:\s+with\s+(?:that|it|this))?"
+                  r"|you(?:'ve|\s+have)\s+done\s+(?:that|this|it)"
+                  r"|(?:that|this|it|everything)(?:'s|\s+is|\s+has\s+been)?\s+(?:done|finished|over)"
+                  r"|(?:done|finished))\s*[,;]?\s*(?:then\s+)?", re.I)
 CONDITION = re.compile(r"\b(before|after|once|until|while)\b", re.I)
 BACKREF = re.compile(r"\b(it|its|them|they|there|one|ones|same|too|also|"
                      r"other|another|both|either|again|well|first)\b|" + CONDITION.pattern, re.I)
@@ -62,13 +70,43 @@ def it_only(clause: str) -> bool:
     return bool(IT.search(clause)) and not points_back(IT.sub(" ", clause))
 
 
+# a later clause that only names another object for the clause before's verb: "hand me the pen,
+# then the apple (too)", "..., same with the glass"; "the other one" is the same kind again
+ELIDED = re.compile(r"^(?:(?:and|then|also|now|next|plus)\s+)*(?:(?:do\s+)?(?:the\s+)?same\s+(?:with|for)\s+|do\s+)?"
+                    r"(?P<np>(?:the|a|an|my|your|his|her|their|our|this|that|these|those|some|another)"
+                    r"(?:\s+[a-z'-]+){0,3}?)(?:\s+(?:too|as\s+well|also|please))*$", re.I)
+NOT_IN_NP = frozenset("""in into on onto to from with by near next beside behind under over off out
+    up down and or then is are goes go it them""".split())
+OTHER = re.compile(r"\b(?:other|another)\b", re.I)
+
+
+def elided(clause: str) -> str | None:
+    """The object said by a clause that has no verb of its own ("then the apple too": "the apple"), else None."""
+    m = ELIDED.match(clause.strip(" ,.;!?"))
+    if not m or not m.group("np").split()[1:] and not OTHER.search(m.group("np")):
+        return None
+    np = m.group("np")
+    return None if set(np.lower().split()) & NOT_IN_NP else np
+
+
+# which slot an elided clause fills, by the template it repeats (the generated material's ellipsis)
+ELLIPSIS_SLOT = {"pick_place": "o", "give": "o", "pick_up": "o", "stir": "c", "pour": "c"}
+
+
 def _clauses(parts: list[str]) -> list[str] | None:
     parts = [p.strip(" ,.;!?") for p in parts]
+    parts = parts[:1] + [DONE.sub("", p, count=1) for p in parts[1:]]
     if not 2 <= len(parts) <= 3 or any(len(p.split()) < 2 for p in parts):
         return None
-    if any(points_back(p) and not it_only(p) for p in parts[1:]) or CONDITION.search(parts[0]):
-        return None   # a clause pointing back (other than by "it"), or a first clause said as a condition
+    if CONDITION.search(parts[0]) or any(points_back(p) and not it_only(p) and elided(p) is None for p in parts[1:]):
+        return None   # a clause pointing back (other than by "it" or by naming only an object), or a first
+        #               clause said as a condition
     return parts
+
+
+def readings(clauses: list[str]) -> list[str]:
+    """The words the model reads for each clause: a later elided one is read for its object alone."""
+    return clauses[:1] + [c if (np := elided(c)) is None else f"pick up {np}" for c in clauses[1:]]
 
 
 def split(text: str) -> list[str] | None:
@@ -91,14 +129,25 @@ def splits(text: str) -> list[list[str]]:
 
 def wanted(text: str, whole) -> list[list[str]]:
     """The readings as clauses to try for ``text``, whose whole reading decoded to ``whole``."""
-    return [p for p in splits(text) if len(whole.frames) < len(p)]
+    n = len(whole.frames)
+    return [p for p in splits(text) if n < len(p) or n == len(p) and plan_confidence(whole) < SURE]
 
 
 def _sure(d, prev: Frame | None, text: str | None) -> Frame | None:
     """The one sure task of a clause read alone, its "it" resolved from ``prev``, the frame before."""
+    np = elided(text) if prev is not None and text else None
+    if np is not None and OTHER.search(np):
+        return prev if prev.task in ELLIPSIS_SLOT else None   # "the other one": the same kind again
     if len(d.frames) != 1 or not d.agree or plan_confidence(d) < SURE:
         return None
     f = d.frames[0]
+    if np is not None:   # read as "pick up <np>": its object fills the slot the template before said
+        slot = ELLIPSIS_SLOT.get(prev.task)
+        o = f.args.get("o", MISSING)
+        if f.task != "pick_up" or slot is None or o in (MISSING, prev.args.get(slot)):
+            return None   # the same object named again is a description ("the cup, the blue mug"), not a task
+        g = Frame(prev.task, {**prev.args, slot: o})
+        return g if frame_ok(g) else None
     if prev is None:
         return f   # a first clause has nothing before it to point to: its `?` is the request's own
     said_it = bool(text) and it_only(text)
@@ -119,8 +168,12 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
         if frames[-1] is None:
             return None
     frames, _ = canonical(frames)   # "pour the bottle ..., then put the bottle on the tray": one template
-    if len(frames) <= len(whole.frames) or not chain_ok(tuple(f.task for f in frames)):
+    tasks, said = [f.task for f in frames], [f.task for f in whole.frames]
+    if len(frames) < len(said) or not chain_ok(tuple(tasks)):
         return None
+    if len(frames) == len(said) and (tasks != said or frames == list(whole.frames) or plan_confidence(whole) >= SURE):
+        return None   # as many tasks: only an unsure whole reading's objects give way, never its tasks or order
+    return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)
     return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)
 
 
@@ -132,13 +185,13 @@ def check(model, embedder, texts: list[str], decoded: list) -> list:
     asks = [(i, ways) for i, (t, d) in enumerate(zip(texts, decoded)) if (ways := wanted(t, d))]
     if not asks:
         return decoded
-    flat = sorted({c for _, ways in asks for p in ways for c in p})
+    flat = sorted({c for _, ways in asks for p in ways for c in readings(p)})
     E, toks = embedder.encode(flat, top=top_layers(model))
     read = dict(zip(flat, model.plans(collate(E, toks))))
     out = list(decoded)
     for i, ways in asks:
         for p in ways:   # the first way whose clauses make a chain
-            if got := combine(decoded[i], [read[c] for c in p], p):
+            if got := combine(decoded[i], [read[c] for c in readings(p)], p):
                 frames, plan, conf = got
                 out[i] = Decoded(frames, plan, [conf] * len(plan), conf, True)
                 break

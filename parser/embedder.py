@@ -9,9 +9,9 @@ name already in the local Hugging Face cache. For each instruction it returns
 - the token features ``(T, 2d)``: last-layer states beside the input word-piece
   embeddings, the memory the argument pointer reads objects from.
 
-Fused informal forms ("gimme", "lemme", "wanna") are read as the words they stand for
-(:func:`informal`): the vocabulary splits them into pieces that mean nothing ("gimme the
-can" was read as out of domain).
+Fused informal forms ("gimme", "lemme", "wanna") and vague nouns ("thingy") are read as the
+words they stand for (:func:`informal`): the vocabulary splits them into pieces that mean
+nothing ("gimme the can" was read as out of domain, "the thingy" as an apple).
 """
 from __future__ import annotations
 
@@ -32,9 +32,21 @@ FUSED = {"gimme": "give me", "gimmie": "give me", "lemme": "let me", "wanna": "w
 _FUSED = re.compile(r"\b(" + "|".join(FUSED) + r")\b", re.I)
 
 
+# vague nouns said for an object left unnamed: the word the generated material says for it ("`?`")
+VAGUE = re.compile(r"\b(?:thingy|thingie|thingamajig|thingamabob|thingummy|doohickey|whatsit|whatchamacallit)\b", re.I)
+# a pour's vessel said by the liquid in it, "pour the tea in the cup into the bowl": the material
+# says "the tea from the cup" ("in" read as where the tea goes, the vessel left the default bottle)
+_IN_VESSEL = re.compile(r"\b((?:pour|tip|empty|decant|transfer|splash|drain)\s+(?:out\s+)?(?:the\s+|some\s+|all\s+the\s+)?"
+                        r"(?:water|juice|milk|tea|coffee|soda|lemonade|soup|drink|liquid)\s+)"
+                        r"(?:that's\s+|that\s+is\s+|which\s+is\s+)?in(?=(?:(?!\b(?:and|but|then)\b)[^,.;!?])*?\binto\b)", re.I)
+
+
 def informal(text: str) -> str:
-    """``text`` with its fused informal forms written out: "gimme the can" -> "give me the can"."""
-    return _FUSED.sub(lambda m: FUSED[m.group(1).lower()], text)
+    """``text`` in the words the models were trained on: fused informal forms written out ("gimme
+    the can" -> "give me the can"), vague nouns as "thing", a pour's vessel said by what is in it
+    as the vessel poured from ("the tea in the cup into the bowl" -> "the tea from the cup ...")."""
+    text = _FUSED.sub(lambda m: FUSED[m.group(1).lower()], text)
+    return _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
 
 
 def _offline() -> None:
@@ -240,7 +252,9 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "", top: int 
                   progress: bool = True) -> tuple[np.ndarray, list[np.ndarray]]:
     """``embedder.encode`` with an on-disk cache keyed by the embedder and the exact texts,
     so training and benchmarking embed each split once (a progress bar for large sets)."""
-    h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path)).encode()).hexdigest()[:16]
+    # keyed by the words as read, too: a change to :func:`informal` is a new encoding
+    read = "\0".join((_FUSED.pattern, VAGUE.pattern, _IN_VESSEL.pattern))
+    h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path) + "\0" + read).encode()).hexdigest()[:16]
     f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():
         z = np.load(f)

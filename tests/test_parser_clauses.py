@@ -1,7 +1,7 @@
 """The clause check (instruct2act.parser.clauses): when a chain said plainly is read clause by clause."""
 import pytest
 
-from instruct2act.parser.clauses import combine, split, splits
+from instruct2act.parser.clauses import combine, elided, readings, split, splits
 from instruct2act.parser.decode import Decoded
 from instruct2act.parser.grammar import Frame, chain_steps
 
@@ -31,7 +31,6 @@ def test_split_at_the_trained_forward_connectives(text, parts):
 
 @pytest.mark.parametrize("text", [
     "put the can on the tray",                                # one clause
-    "put the can in the box, then the apple too",             # ellipsis
     "put the can in the box and the other one in the bowl",   # "the other one"
     "once you've wiped the table then stir the tea",          # a condition first
     "stir the tea and then give me the mug and then wipe the table and then pick up the can",  # four
@@ -124,3 +123,45 @@ def test_the_shipped_parser_reads_a_list_of_three_pointing_back():
     glass = Frame("stir", {"t": "spoon", "c": "glass"})
     plan = Parser(threads=1).parse("pour the water into the glass, stir it, then give it to me").plan
     assert plan == chain_steps([POUR, glass, Frame("give", {"o": "glass"})])
+
+
+@pytest.mark.parametrize("text, parts", [
+    ("wipe the table and once you're done, give me the sponge", ["wipe the table", "give me the sponge"]),
+    ("wipe the table. when you're done, give me the sponge", ["wipe the table", "give me the sponge"]),
+    ("clean the desk, once that's finished, put the pen in the mug", ["clean the desk", "put the pen in the mug"]),
+    ("stir the bowl, and with that done, hand me the spoon", ["stir the bowl", "hand me the spoon"]),
+])
+def test_a_clause_that_says_the_one_before_is_done_is_read_in_order(text, parts):
+    assert split(text) == parts
+
+
+def test_an_elided_clause_repeats_the_verb_before_for_its_object():
+    text = "hand me the pen, then the apple, then the can"
+    assert split(text) == ["hand me the pen", "the apple", "the can"]
+    assert readings(split(text)) == ["hand me the pen", "pick up the apple", "pick up the can"]
+    assert elided("then the apple too") == "the apple" and elided("do the same with the glass") == "the glass"
+    assert elided("the can in the box") is None and elided("put the can in the box") is None
+    pen, apple, can = (Frame("give", {"o": o}) for o in ("marker", "apple", "can"))
+    up = [read(Frame("pick_up", {"o": o})) for o in ("apple", "can")]
+    frames, _, _ = combine(read(pen, apple), [read(pen), *up], split(text))
+    assert frames == [pen, apple, can]
+    # a pour repeats into another container; "the other one" is the same kind again
+    pour = Frame("pour", {"o": "bottle", "c": "glass"})
+    frames, _, _ = combine(read(pour), [read(pour), read(Frame("pick_up", {"o": "mug"}))],
+                           ["pour water into the glass", "then the mug too"])
+    assert frames == [pour, Frame("pour", {"o": "bottle", "c": "mug"})]
+    assert combine(read(PUT), [read(PUT), read()], ["put the can on the tray", "the other one too"])[0] == [PUT, PUT]
+    # the same object named again only describes it ("the cup, the blue mug"); a clean has no object to repeat
+    mug = Frame("give", {"o": "mug"})
+    assert combine(read(mug), [read(mug), read(Frame("pick_up", {"o": "mug"}))], ["hand me the cup", "the blue mug"]) is None
+    assert combine(read(WIPE), [read(WIPE), read(Frame("pick_up", {"o": "can"}))], ["wipe the table", "then the can"]) is None
+
+
+def test_an_unsure_whole_reading_gives_way_to_sure_clauses_only_for_its_objects():
+    stir, spoon, bowl = Frame("stir", {"t": "spoon", "c": "bowl"}), Frame("give", {"o": "spoon"}), Frame("give", {"o": "bowl"})
+    texts = ["stir the bowl", "hand me the spoon"]
+    frames, _, _ = combine(read(stir, bowl, conf=0.1), [read(stir), read(spoon)], texts)
+    assert frames == [stir, spoon]
+    assert combine(read(stir, bowl), [read(stir), read(spoon)], texts) is None               # a sure whole reading stays
+    assert combine(read(spoon, stir, conf=0.1), [read(stir), read(spoon)], texts) is None    # its order stays
+    assert combine(read(stir, WIPE, conf=0.1), [read(stir), read(spoon)], texts) is None     # its tasks stay

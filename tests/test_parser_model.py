@@ -352,6 +352,19 @@ def test_fused_informal_forms_are_read_as_the_words_they_stand_for():
     assert Parser(threads=1).parse("gimme the can").plan == give   # was out of domain: "gi ##mme"
 
 
+def test_vague_nouns_and_a_vessel_said_by_its_contents_are_read_as_the_material_says_them():
+    from instruct2act.parser.embedder import informal
+    from instruct2act.parser.inference import Parser
+
+    assert informal("put the uh thingy on the tray") == "put the uh thing on the tray"
+    assert informal("pour the tea in the cup into the bowl") == "pour the tea from the cup into the bowl"
+    assert informal("pour the milk in the bowl") == "pour the milk in the bowl"           # "in" is where it goes
+    assert informal("stir the soup in the cup but pour the glass into it") == "stir the soup in the cup but pour the glass into it"
+    p = Parser(threads=1)
+    assert p.parse("put the thingy on the tray").plan == Frame("pick_place", {"o": "?", "d": "tray"}).steps()  # was an apple
+    assert p.parse("pour the water in the glass into the mug").plan == Frame("pour", {"o": "glass", "c": "mug"}).steps()
+
+
 def test_fast_encoder_matches_transformers():
     from instruct2act.parser.embedder import Embedder
 
