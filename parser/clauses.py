@@ -37,6 +37,10 @@ DONE = re.compile(r"^(?:and\s+)?(?:once|when|after|with|as\s+soon\s+as)\s+"
                   r"|(?:that|this|it|everything)(?:'s|\s+is|\s+has\s+been)?\s+(?:done|finished|over)"
                   r"|(?:done|finished))\s*[,;]?\s*(?:then\s+)?", re.I)
 CONDITION = re.compile(r"\b(before|after|once|until|while)\b", re.I)
+# a first clause said as what is done first: "once you've wiped the table, ...", "after stirring the tea, ..."
+FORWARD_LEAD = re.compile(r"^(?:after|once|as\s+soon\s+as|when)\b", re.I)
+# ... read alone without its lead ("wiped the table"): the lead alone asks for a clause after it
+_LEAD = re.compile(r"^(?:after|once|as\s+soon\s+as|when)\s+(?:(?:you|we)(?:'ve|\s+have|'re|\s+are)?\s+)?", re.I)
 BACKREF = re.compile(r"\b(it|its|them|they|there|one|ones|same|too|also|"
                      r"other|another|both|either|again|well|first)\b|" + CONDITION.pattern, re.I)
 # a demonstrative points back unless a noun follows it ("that one", "put that on the tray", "pass me that";
@@ -98,15 +102,18 @@ def _clauses(parts: list[str]) -> list[str] | None:
     parts = parts[:1] + [DONE.sub("", p, count=1) for p in parts[1:]]
     if not 2 <= len(parts) <= 3 or any(len(p.split()) < 2 for p in parts):
         return None
-    if CONDITION.search(parts[0]) or any(points_back(p) and not it_only(p) and elided(p) is None for p in parts[1:]):
-        return None   # a clause pointing back (other than by "it" or by naming only an object), or a first
-        #               clause said as a condition
+    first = CONDITION.findall(parts[0])
+    if first and not (FORWARD_LEAD.match(parts[0]) and len(first) == 1):
+        return None   # a first clause said as a condition, other than one done first ("once you've wiped the table")
+    if any(points_back(p) and not it_only(p) and elided(p) is None for p in parts[1:]):
+        return None   # a clause pointing back, other than by "it" or by naming only an object
     return parts
 
 
 def readings(clauses: list[str]) -> list[str]:
     """The words the model reads for each clause: a later elided one is read for its object alone."""
-    return clauses[:1] + [c if (np := elided(c)) is None else f"pick up {np}" for c in clauses[1:]]
+    first = _LEAD.sub("", clauses[0], count=1) if FORWARD_LEAD.match(clauses[0]) else clauses[0]
+    return [first] + [c if (np := elided(c)) is None else f"pick up {np}" for c in clauses[1:]]
 
 
 def split(text: str) -> list[str] | None:
@@ -122,6 +129,9 @@ def splits(text: str) -> list[list[str]]:
     listed = _clauses([q for p in base for q in p.split(", ")])
     if listed and len(listed) == 3 and len(base) == 2:
         out.append(listed)
+    head = base[0].split(", ", 1)
+    if FORWARD_LEAD.match(base[0]) and len(head) == 2 and (lead := _clauses(head + base[1:])):
+        out.append(lead)   # "once you've wiped the table, put the can in the box (and ...)": at the lead's comma
     if (plain := _clauses(base)) is not None:
         out.append(plain)
     return out

@@ -32,7 +32,7 @@ def test_split_at_the_trained_forward_connectives(text, parts):
 @pytest.mark.parametrize("text", [
     "put the can on the tray",                                # one clause
     "put the can in the box and the other one in the bowl",   # "the other one"
-    "once you've wiped the table then stir the tea",          # a condition first
+    "before wiping the table, stir the tea and then give me the cup",   # a condition first, said reversed
     "stir the tea and then give me the mug and then wipe the table and then pick up the can",  # four
     "wipe the table and then, when you can, stir that",       # a back-reference after politeness
     "pour water into the mug then stir it too",               # "it" and another back-reference
@@ -165,3 +165,11 @@ def test_an_unsure_whole_reading_gives_way_to_sure_clauses_only_for_its_objects(
     assert combine(read(stir, bowl), [read(stir), read(spoon)], texts) is None               # a sure whole reading stays
     assert combine(read(spoon, stir, conf=0.1), [read(stir), read(spoon)], texts) is None    # its order stays
     assert combine(read(stir, WIPE, conf=0.1), [read(stir), read(spoon)], texts) is None     # its tasks stay
+
+
+def test_a_first_clause_said_as_what_is_done_first_is_read_alone_without_its_lead():
+    text = "after you've wiped the table, put the can in the box and hand me the apple"
+    parts = ["after you've wiped the table", "put the can in the box", "hand me the apple"]
+    assert splits(text)[0] == parts
+    assert readings(parts) == ["wiped the table", "put the can in the box", "hand me the apple"]
+    assert split("before you wipe the table, put the can in the box and hand me the apple") is None   # said reversed
