@@ -42,6 +42,8 @@ checkpoints) averages several frame networks trained from different seeds.
 """
 from __future__ import annotations
 
+import os
+
 import json
 import math
 from dataclasses import asdict, dataclass
@@ -242,7 +244,8 @@ class Instruct2Act(nn.Module):
     @torch.no_grad()
     def predict(self, x: dict) -> tuple[torch.Tensor, torch.Tensor]:
         """Per-step log-probabilities: actions (B, L, C), arguments (B, L, 2, V)."""
-        self.eval()
+        if self.training:   # walking the module tree costs more than a small member's own ops
+            self.eval()
         (logits, arg_logp), _ = self(x)
         return F.log_softmax(logits.float(), -1), arg_logp
 
@@ -321,7 +324,8 @@ class Instruct2ActFrames(nn.Module):
     @torch.inference_mode()
     def predict(self, x: dict) -> tuple[torch.Tensor, torch.Tensor]:
         """Log-probabilities: template types (B, 3, 8), slots (B, 3, 4, V)."""
-        self.eval()
+        if self.training:   # walking the module tree costs more than a small member's own ops
+            self.eval()
         (logits, slot_logp), _ = self(x)
         return F.log_softmax(logits.float(), -1), slot_logp
 
@@ -443,9 +447,21 @@ class FramesEnsemble(nn.Module):
     def _mean(outs: list) -> tuple[torch.Tensor, torch.Tensor]:
         return torch.stack([o[0] for o in outs]).mean(0), torch.stack([o[1] for o in outs]).mean(0)
 
+    _pool = None   # (pid, executor): a forked child (bench tasks --jobs) has no worker threads, so makes its own
+
+    def _predict_each(self, x: dict) -> list:
+        """Every member's log-probabilities, the members run side by side: one instruction's
+        ops are too small to keep two cores busy each, two members' are not (a parse 2-3 ms sooner)."""
+        if len(self.members) == 1:
+            return [self.members[0].predict(x)]
+        if FramesEnsemble._pool is None or FramesEnsemble._pool[0] != os.getpid():
+            from concurrent.futures import ThreadPoolExecutor
+            FramesEnsemble._pool = os.getpid(), ThreadPoolExecutor(max_workers=4, thread_name_prefix="i2a-member")
+        return list(FramesEnsemble._pool[1].map(lambda m: m.predict(x), self.members))
+
     @torch.inference_mode()
     def predict(self, x: dict) -> tuple[torch.Tensor, torch.Tensor]:
-        return self._mean([m.predict(x) for m in self.members])
+        return self._mean(self._predict_each(x))
 
     def plans(self, x: dict) -> list:
         """The plans of the averaged log-probabilities, each with ``agree``: whether every member,
@@ -455,7 +471,7 @@ class FramesEnsemble(nn.Module):
         plans uncertain."""
         from instruct2act.parser.decode import decode_frames
 
-        outs = [m.predict(x) for m in self.members]
+        outs = self._predict_each(x)
         t, s = self._mean(outs)
         res = [decode_frames(a, b) for a, b in zip(t.numpy(), s.numpy())]
         if len(outs) > 1:
