@@ -1,20 +1,25 @@
 """The clause check: a chain said plainly is read clause by clause when the whole-sentence
-reading holds fewer tasks than it has clauses.
+reading holds fewer tasks than it has clauses, or as many but unsurely.
 
 The models read a short chain ("wipe the table then put the can on the tray") as one task
 more often than a long one: in their generated training material few sentences of ten
 words hold two tasks. Where the words split at a forward connective the models were trained
 with ("then", "and then", "after that", "and"; never a test split's held-out one; a list of
-three, "A, B and then C", also at its commas) into two or three clauses, none after the first
-pointing back but by "it" ("that one", "too", "the other": the whole sentence is needed there;
-"that" before a noun, as in "put that cup on the tray", only picks an object), and the whole
-reading holds fewer tasks than that, each clause is parsed alone. If every clause is then one
-sure task (confidence at least ``SURE``, an ensemble's members agreeing, no slot left `?` but
-in the first clause, which has nothing before it to point to, or where a later clause's "it"
-is the container stirred or poured into just before, ``IT_AFTER``) and the tasks make a chain
-of the grammar, that chain is the plan, in the grammar's own form
+three, "A, B and then C", also at its commas), or before a lead that says the clause before is
+done ("..., once that's done, B"; the lead is dropped), into two or three clauses, none after
+the first pointing back but by "it" ("that one", "too", "the other": the whole sentence is
+needed there; "that" before a noun, as in "put that cup on the tray", only picks an object) or
+by naming only another object for the verb before ("hand me the pen, then the apple": an
+*elided* clause), and the whole reading holds fewer tasks than that, each clause is parsed
+alone. A first clause said as what is done first ("after you've wiped the table, ...") is read
+without its lead. If every clause is then one sure task (confidence at least ``SURE``, an
+ensemble's members agreeing, no slot left `?` but in the first clause, which has nothing
+before it to point to, or where a later clause's "it" is the container stirred or poured into
+just before, ``IT_AFTER``; an elided clause takes the template before with its own object) and
+the tasks make a chain of the grammar, that chain is the plan, in the grammar's own form
 (:func:`~instruct2act.parser.grammar.canonical`: a pour and a put of the poured vessel are
-one pour-then-put). Everything else keeps the whole reading.
+one pour-then-put). A whole reading with as many tasks as clauses, but unsure, gives way only
+for its objects: its tasks and their order stay. Everything else keeps the whole reading.
 """
 from __future__ import annotations
 
