@@ -451,9 +451,10 @@ class FramesEnsemble(nn.Module):
 
     def _predict_each(self, x: dict) -> list:
         """Every member's log-probabilities, the members run side by side: one instruction's
-        ops are too small to keep two cores busy each, two members' are not (a parse 2-3 ms sooner)."""
-        if len(self.members) == 1:
-            return [self.members[0].predict(x)]
+        ops are too small to keep two cores busy each, two members' are not (a parse 2-3 ms sooner).
+        Limited to one thread (``Parser(threads=1)``), they run one after the other."""
+        if len(self.members) == 1 or torch.get_num_threads() < 2:
+            return [m.predict(x) for m in self.members]
         if FramesEnsemble._pool is None or FramesEnsemble._pool[0] != os.getpid():
             from concurrent.futures import ThreadPoolExecutor
             FramesEnsemble._pool = os.getpid(), ThreadPoolExecutor(max_workers=4, thread_name_prefix="i2a-member")
