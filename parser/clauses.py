@@ -92,10 +92,13 @@ OTHER = re.compile(r"\b(?:other|another)\b", re.I)
 def elided(clause: str) -> str | None:
     """The object said by a clause that has no verb of its own ("then the apple too": "the apple"), else None."""
     m = ELIDED.match(clause.strip(" ,.;!?"))
-    if not m or not m.group("np").split()[1:] and not OTHER.search(m.group("np")):
+    if m is None:
         return None
     np = m.group("np")
-    return None if set(np.lower().split()) & NOT_IN_NP else np
+    words = np.lower().split()
+    if len(words) < 2 and not OTHER.search(np) or set(words) & NOT_IN_NP:
+        return None   # a bare "the", or words that are more than an object ("the can in the box")
+    return np
 
 
 # which slot an elided clause fills, by the template it repeats (the generated material's ellipsis)
@@ -188,7 +191,6 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
         return None
     if len(frames) == len(said) and (tasks != said or frames == list(whole.frames) or plan_confidence(whole) >= SURE):
         return None   # as many tasks: only an unsure whole reading's objects give way, never its tasks or order
-    return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)
     return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)
 
 

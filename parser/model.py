@@ -42,10 +42,9 @@ checkpoints) averages several frame networks trained from different seeds.
 """
 from __future__ import annotations
 
-import os
-
 import json
 import math
+import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -447,7 +446,7 @@ class FramesEnsemble(nn.Module):
     def _mean(outs: list) -> tuple[torch.Tensor, torch.Tensor]:
         return torch.stack([o[0] for o in outs]).mean(0), torch.stack([o[1] for o in outs]).mean(0)
 
-    _pool = None   # (pid, executor): a forked child (bench tasks --jobs) has no worker threads, so makes its own
+    _pool = None   # (pid, executor): a forked child inherits no worker threads, so it makes its own
 
     def _predict_each(self, x: dict) -> list:
         """Every member's log-probabilities, the members run side by side: one instruction's
