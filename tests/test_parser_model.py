@@ -164,6 +164,16 @@ def test_ensemble_averages_its_members_log_probabilities(tmp_path):
     (t0, s0), (t1, s1) = (load_checkpoint(tmp_path / f"m{k}.pt")[0].predict(x) for k in range(2))
     t, s = ens.predict(x)
     assert torch.allclose(t, (t0 + t1) / 2, atol=1e-5) and torch.allclose(s, (s0 + s1) / 2, atol=1e-5)
+    # the members run side by side on two threads or more, one after the other on one: the same numbers
+    threads = torch.get_num_threads()
+    try:
+        torch.set_num_threads(1)
+        ts, ss = ens.predict(x)
+        torch.set_num_threads(2)
+        tp, sp = ens.predict(x)
+    finally:
+        torch.set_num_threads(threads)
+    assert torch.allclose(ts, tp, atol=1e-6) and torch.allclose(ss, sp, atol=1e-6)   # (thread counts may sum in another order)
     assert not torch.allclose(t0, t1)  # the members really differ
     own = [load_checkpoint(tmp_path / f"m{k}.pt")[0].plans(x) for k in range(2)]
     for d, d0, d1 in zip(ens.plans(x), *own):
