@@ -43,9 +43,10 @@ DONE = re.compile(r"^(?:and\s+)?(?:once|when|after|with|as\s+soon\s+as)\s+"
                   r"|(?:done|finished))\s*[,;]?\s*(?:then\s+)?", re.I)
 CONDITION = re.compile(r"\b(before|after|once|until|while)\b", re.I)
 # a first clause said as what is done first: "once you've wiped the table, ...", "after stirring the tea, ..."
-FORWARD_LEAD = re.compile(r"^(?:after|once|as\s+soon\s+as|when)\b", re.I)
+_DONE_FIRST = r"^(?:after|once|as\s+soon\s+as|when)"
+FORWARD_LEAD = re.compile(_DONE_FIRST + r"\b", re.I)
 # ... read alone without its lead ("wiped the table"): the lead alone asks for a clause after it
-_LEAD = re.compile(r"^(?:after|once|as\s+soon\s+as|when)\s+(?:(?:you|we)(?:'ve|\s+have|'re|\s+are)?\s+)?", re.I)
+_LEAD = re.compile(_DONE_FIRST + r"\s+(?:(?:you|we)(?:'ve|\s+have|'re|\s+are)?\s+)?", re.I)
 BACKREF = re.compile(r"\b(it|its|them|they|there|one|ones|same|too|also|"
                      r"other|another|both|either|again|well|first)\b|" + CONDITION.pattern, re.I)
 # a demonstrative points back unless a noun follows it ("that one", "put that on the tray", "pass me that";

@@ -15,10 +15,10 @@ exact-plan share overall and by kind, and the wrong plans.
 """
 from __future__ import annotations
 
-import argparse
 import sys
 
 from instruct2act.parser.grammar import Frame, chain_steps
+from instruct2act.parser.research.plain_chains import probe_args, score
 
 
 def P(o: str, d: str) -> Frame:
@@ -339,27 +339,15 @@ def rows() -> list[tuple[str, str, list[str]]]:
 def main(argv: list[str] | None = None) -> int:
     from instruct2act.parser.inference import Parser
 
-    ap = argparse.ArgumentParser(prog="python -m instruct2act.parser.research.constructions",
-                                 description=__doc__.split("\n\n")[1])
-    ap.add_argument("models", nargs="*", help="model names in parser/weights, .pt or .ens.json files "
-                    "(default: the default model)")
-    ap.add_argument("--show", type=int, default=20, help="wrong plans to print per model")
-    ap.add_argument("--threads", type=int, default=None)
-    ap.add_argument("--no-clause-check", action="store_true", help="the models' whole-sentence readings alone")
-    args = ap.parse_args(argv)
+    args = probe_args("constructions", __doc__, show=20).parse_args(argv)
     probe = rows()
     for m in args.models or [None]:
         parser = Parser(model=m, threads=args.threads, clause_check=not args.no_clause_check)
-        res = parser.parse_many([s for _, s, _ in probe])
-        ok = [list(x.plan) == plan for (_, _, plan), x in zip(probe, res)]
-        by: dict[str, list[bool]] = {}
-        for (kind, _, _), good in zip(probe, ok):
-            by.setdefault(kind, []).append(good)
-        print(f"{parser.name}: {100 * sum(ok) / len(ok):.1f} % of {len(probe)} exact; "
+        exact, by, wrong = score(parser, probe)
+        print(f"{parser.name}: {100 * exact:.1f} % of {len(probe)} exact; "
               + ", ".join(f"{k} {sum(v)}/{len(v)}" for k, v in by.items()))
-        wrong = [(s, x, plan) for (_, s, plan), x, good in zip(probe, res, ok) if not good]
-        for s, x, plan in wrong[:args.show]:
-            print(f"   {s!r}\n      got  {', '.join(x.plan) or 'unsupported'}\n      want {', '.join(plan) or 'unsupported'}")
+        for s, got, plan in wrong[:args.show]:
+            print(f"   {s!r}\n      got  {', '.join(got) or 'unsupported'}\n      want {', '.join(plan) or 'unsupported'}")
     return 0
 
 

@@ -87,27 +87,34 @@ def it_rows() -> list[tuple[str, str, list[str]]]:
     return out
 
 
-def score(parser, probe: list[tuple[str, str, list[str]]]) -> tuple[float, dict[str, float], list]:
-    """Exact-plan share, the share by first task, and the (sentence, plan) of the wrong ones."""
+def score(parser, probe: list[tuple[str, str, list[str]]]) -> tuple[float, dict[str, list[bool]], list]:
+    """Exact-plan share, which rows are right by group (the probe rows' first field), and the
+    (sentence, plan given, plan wanted) of the wrong ones."""
     res = parser.parse_many([s for _, s, _ in probe])
     ok = [list(x.plan) == plan for (_, _, plan), x in zip(probe, res)]
     by: dict[str, list[bool]] = {}
-    for (first, _, _), good in zip(probe, ok):
-        by.setdefault(first, []).append(good)
-    wrong = [(s, list(x.plan)) for (_, s, _), x, good in zip(probe, res, ok) if not good]
-    return sum(ok) / len(ok), {k: sum(v) / len(v) for k, v in by.items()}, wrong
+    for (group, _, _), good in zip(probe, ok):
+        by.setdefault(group, []).append(good)
+    wrong = [(s, list(x.plan), plan) for (_, s, plan), x, good in zip(probe, res, ok) if not good]
+    return sum(ok) / len(ok), by, wrong
+
+
+def probe_args(module: str, doc: str, show: int) -> argparse.ArgumentParser:
+    """The command line of a hand-written probe ``python -m instruct2act.parser.research.<module>``."""
+    ap = argparse.ArgumentParser(prog=f"python -m instruct2act.parser.research.{module}",
+                                 description=doc.split("\n\n")[1])
+    ap.add_argument("models", nargs="*", help="model names in parser/weights, .pt or .ens.json files "
+                    "(default: the default model)")
+    ap.add_argument("--show", type=int, default=show, help="wrong plans to print per model")
+    ap.add_argument("--threads", type=int, default=None)
+    ap.add_argument("--no-clause-check", action="store_true", help="the models' whole-sentence readings alone")
+    return ap
 
 
 def main(argv: list[str] | None = None) -> int:
     from instruct2act.parser.inference import Parser
 
-    ap = argparse.ArgumentParser(prog="python -m instruct2act.parser.research.plain_chains",
-                                 description=__doc__.split("\n\n")[1])
-    ap.add_argument("models", nargs="*", help="model names in parser/weights, .pt or .ens.json files "
-                    "(default: the default model)")
-    ap.add_argument("--show", type=int, default=5, help="wrong plans to print per model")
-    ap.add_argument("--threads", type=int, default=None)
-    ap.add_argument("--no-clause-check", action="store_true", help="the models' whole-sentence readings alone")
+    ap = probe_args("plain_chains", __doc__, show=5)
     ap.add_argument("--it", action="store_true", help="the chains whose later clauses say \"it\" for the container "
                     "stirred or poured into (\"pour the water into the glass, stir it, then give it to me\")")
     args = ap.parse_args(argv)
@@ -116,8 +123,8 @@ def main(argv: list[str] | None = None) -> int:
         parser = Parser(model=m, threads=args.threads, clause_check=not args.no_clause_check)
         exact, by, wrong = score(parser, probe)
         print(f"{parser.name}: {100 * exact:.1f} % of {len(probe)} exact; first task: "
-              + ", ".join(f"{k} {100 * v:.0f} %" for k, v in by.items()))
-        for s, plan in wrong[:args.show]:
+              + ", ".join(f"{k} {100 * sum(v) / len(v):.0f} %" for k, v in by.items()))
+        for s, plan, _ in wrong[:args.show]:
             print(f"   {s!r} -> {', '.join(plan) or 'unsupported'}")
     return 0
 
