@@ -106,9 +106,17 @@ def elided(clause: str) -> str | None:
 ELLIPSIS_SLOT = {"pick_place": "o", "give": "o", "pick_up": "o", "stir": "c", "pour": "c"}
 
 
-def _clauses(parts: list[str]) -> list[str] | None:
+class Clauses(list):
+    """The clauses of one way to read an instruction; ``ordered`` when a later one's lead said the
+    one before is done ("..., when you've finished, B"): then their order is the words' order."""
+    ordered = False
+
+
+def _clauses(parts: list[str]) -> Clauses | None:
     parts = [p.strip(" ,.;!?") for p in parts]
-    parts = parts[:1] + [DONE.sub("", p, count=1) for p in parts[1:]]
+    ordered = any(DONE.match(p) for p in parts[1:])
+    parts = Clauses(parts[:1] + [DONE.sub("", p, count=1) for p in parts[1:]])
+    parts.ordered = ordered
     if not 2 <= len(parts) <= 3 or any(len(p.split()) < 2 for p in parts):
         return None
     first = CONDITION.findall(parts[0])
@@ -149,7 +157,7 @@ def splits(text: str) -> list[list[str]]:
 def wanted(text: str, whole) -> list[list[str]]:
     """The readings as clauses to try for ``text``, whose whole reading decoded to ``whole``."""
     n = len(whole.frames)
-    return [p for p in splits(text) if n < len(p) or n == len(p) and plan_confidence(whole) < SURE]
+    return [p for p in splits(text) if n < len(p) or n == len(p) and (p.ordered or plan_confidence(whole) < SURE)]
 
 
 def _sure(d, prev: Frame | None, text: str | None) -> Frame | None:
@@ -180,7 +188,8 @@ def _sure(d, prev: Frame | None, text: str | None) -> Frame | None:
 
 
 def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Frame], list[str], float] | None:
-    """The chain of the clauses read alone (decoded ``parts``, said as ``texts``), or None to keep ``whole``."""
+    """The chain of the clauses read alone (decoded ``parts``, said as ``texts``), or None to keep ``whole``.
+    Clauses said in an order their leads fix (``Clauses.ordered``) also put a whole reading's tasks in it."""
     frames: list[Frame | None] = []
     for i, d in enumerate(parts):
         frames.append(_sure(d, frames[-1] if frames else None, texts[i] if texts else None))
@@ -190,9 +199,54 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
     tasks, said = [f.task for f in frames], [f.task for f in whole.frames]
     if len(frames) < len(said) or not chain_ok(tuple(tasks)):
         return None
-    if len(frames) == len(said) and (tasks != said or frames == list(whole.frames) or plan_confidence(whole) >= SURE):
+    if len(frames) == len(said) and getattr(texts, "ordered", False) and sorted(tasks) == sorted(said) != tasks:
+        pass   # "A; when you've finished, B" read as B first: the lead says A is done first
+    elif len(frames) == len(said) and (tasks != said or frames == list(whole.frames) or plan_confidence(whole) >= SURE):
         return None   # as many tasks: only an unsure whole reading's objects give way, never its tasks or order
     return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)
+
+
+# a list of objects for one verb: "put the apple and the can in the box", "hand me the cup, the spoon
+# and the pen": one task for each, the verb and the rest of the words shared
+_DET = r"(?:the|a|an|my|your|his|her|their|our|this|that|some)"
+_NP_STOP = NOT_IN_NP | set("""the a an my your his her their our this that some please for too also as me us him
+    them at of""".split()) - {"of"}
+_WORD = r"(?!(?:%s)\b)[a-z'-]+" % "|".join(sorted(_NP_STOP))
+_NP = rf"{_DET}(?:\s+{_WORD}){{1,3}}"
+COORDINATED = re.compile(rf"\b(?:both\s+)?(?P<list>{_NP}(?:\s*,\s*{_NP})?,?\s+(?:and|plus|as\s+well\s+as)\s+{_NP})"
+                         rf"(?=\s+(?:{'|'.join(sorted(_NP_STOP))})\b|\s*[,.;!?]|\s*$)", re.I)
+_AND = re.compile(r"\s*,\s*(?:and\s+|plus\s+)?|,?\s+(?:and|plus|as\s+well\s+as)\s+", re.I)
+
+
+def coordinated(text: str) -> tuple[list[str], list[str]] | None:
+    """For a list of objects ("put the apple and the can in the box"): the instruction said for each
+    one alone ("put the apple in the box", ...) and the objects ("the apple", ...); else None."""
+    m = COORDINATED.search(text)
+    if m is None:
+        return None
+    nps = _AND.split(m.group("list"))
+    if not 2 <= len(nps) <= 3:
+        return None
+    return [text[:m.start()] + np + text[m.end():] for np in nps], nps
+
+
+def list_frames(each: list, objects: list) -> list[Frame] | None:
+    """The tasks of a list of objects: ``each`` (the instruction read for each object) must be one sure
+    task apiece, the same task differing only in the object slot, that slot holding what ``objects``
+    ("pick up <object>", read alone) name, each a different one."""
+    frames = []
+    for d, o in zip(each, objects):
+        if any(len(x.frames) != 1 or not x.agree or plan_confidence(x) < SURE for x in (d, o)):
+            return None
+        frames.append(d.frames[0])
+    task, slot = frames[0].task, ELLIPSIS_SLOT.get(frames[0].task)
+    named = [o.frames[0].args.get("o", MISSING) for o in objects]
+    if slot is None or MISSING in named or len(set(named)) != len(named):
+        return None
+    rest = [{k: v for k, v in f.args.items() if k != slot} for f in frames]
+    if any(f.task != task or f.args.get(slot) != n or r != rest[0] for f, n, r in zip(frames, named, rest)):
+        return None
+    return frames if chain_ok(tuple(f.task for f in frames)) else None
 
 
 def check(model, embedder, texts: list[str], decoded: list) -> list:
@@ -201,9 +255,12 @@ def check(model, embedder, texts: list[str], decoded: list) -> list:
     from instruct2act.parser.model import collate, top_layers
 
     asks = [(i, ways) for i, (t, d) in enumerate(zip(texts, decoded)) if (ways := wanted(t, d))]
-    if not asks:
+    lists = [(i, got) for i, (t, d) in enumerate(zip(texts, decoded))
+             if d.frames and (got := coordinated(t)) and len(d.frames) < len(got[1])]
+    if not asks and not lists:
         return decoded
-    flat = sorted({c for _, ways in asks for p in ways for c in readings(p)})
+    flat = sorted({c for _, ways in asks for p in ways for c in readings(p)}
+                  | {c for _, (each, nps) in lists for c in each + [f"pick up {np}" for np in nps]})
     E, toks = embedder.encode(flat, top=top_layers(model))
     read = dict(zip(flat, model.plans(collate(E, toks))))
     out = list(decoded)
@@ -213,4 +270,11 @@ def check(model, embedder, texts: list[str], decoded: list) -> list:
                 frames, plan, conf = got
                 out[i] = Decoded(frames, plan, [conf] * len(plan), conf, True)
                 break
+    for i, (each, nps) in lists:
+        objects = [read[f"pick up {np}"] for np in nps]
+        frames = list_frames([read[c] for c in each], objects)
+        if frames and len(frames) > len(out[i].frames):   # each object its task, whatever the clauses gave
+            conf = min(plan_confidence(d) for d in [read[c] for c in each] + objects)
+            plan = chain_steps(frames)
+            out[i] = Decoded(frames, plan, [conf] * len(plan), conf, True)
     return out

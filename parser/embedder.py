@@ -41,11 +41,27 @@ _IN_VESSEL = re.compile(r"\b((?:pour|tip|empty|decant|transfer|splash|drain)\s+(
                         r"(?:that's\s+|that\s+is\s+|which\s+is\s+)?in(?=(?:(?!\b(?:and|but|then)\b)[^,.;!?])*?\binto\b)", re.I)
 
 
+# a self-correction: what is said after the marker replaces the place or object just said before it
+# ("put the can on the tray, no wait, on the plate" -> "put the can on the plate"; "hand me the mug,
+# sorry, the glass" -> "hand me the glass"); "..., I mean the deep dish" is the material's afterthought that
+# describes the object, not a correction
+_FIX = r"\s*[,;-]+\s*(?:no(?:\s*,?\s*wait)?|wait|sorry|oops|actually|make\s+that|or\s+rather)\s*[,;-]*\s*"
+_PREP = r"(?:on\s+top\s+of|onto|on|into|in|inside|to)"
+_NPW = r"(?:the|a|an|my|your|his|her|our|their|that|this)(?:\s+(?!(?:one|ones|rush|hurry|problem)\b)[a-z'-]+){1,3}?"
+_END = r"(?=\s*[,.;!?]|\s*$|\s+(?:please|thanks|instead|then|and|for)\b"
+_CORRECTION = re.compile(rf"\b{_PREP}\s+{_NPW}{_FIX}(?P<place>{_PREP}\s+{_NPW}){_END}|\s+{_PREP}\b)"
+                         rf"|\b{_NPW}{_FIX}(?P<object>{_NPW}){_END}|\s+{_PREP}\b)", re.I)
+
+
+def _corrected(m: re.Match) -> str:
+    return m.group("place") or m.group("object")
+
+
 def informal(text: str) -> str:
     """``text`` in the words the models were trained on: fused informal forms written out ("gimme
     the can" -> "give me the can"), vague nouns as "thing", a pour's vessel said by what is in it
     as the vessel poured from ("the tea in the cup into the bowl" -> "the tea from the cup ...")."""
-    text = _FUSED.sub(lambda m: FUSED[m.group(1).lower()], text)
+    text = _CORRECTION.sub(_corrected, _FUSED.sub(lambda m: FUSED[m.group(1).lower()], text), count=1)
     return _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
 
 
@@ -253,7 +269,7 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "", top: int 
     """``embedder.encode`` with an on-disk cache keyed by the embedder and the exact texts,
     so training and benchmarking embed each split once (a progress bar for large sets)."""
     # keyed by the words as read, too: a change to :func:`informal` is a new encoding
-    read = "\0".join((_FUSED.pattern, VAGUE.pattern, _IN_VESSEL.pattern))
+    read = "\0".join((_FUSED.pattern, VAGUE.pattern, _IN_VESSEL.pattern, _CORRECTION.pattern))
     h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path) + "\0" + read).encode()).hexdigest()[:16]
     f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():

@@ -1,7 +1,7 @@
 """The clause check (instruct2act.parser.clauses): when a chain said plainly is read clause by clause."""
 import pytest
 
-from instruct2act.parser.clauses import combine, elided, readings, split, splits
+from instruct2act.parser.clauses import combine, coordinated, elided, list_frames, readings, split, splits
 from instruct2act.parser.decode import Decoded
 from instruct2act.parser.grammar import Frame, chain_steps
 
@@ -173,3 +173,43 @@ def test_a_first_clause_said_as_what_is_done_first_is_read_alone_without_its_lea
     assert splits(text)[0] == parts
     assert readings(parts) == ["wiped the table", "put the can in the box", "hand me the apple"]
     assert split("before you wipe the table, put the can in the box and hand me the apple") is None   # said reversed
+
+
+def test_a_lead_that_says_the_clause_before_is_done_fixes_the_order():
+    give = Frame("give", {"o": "apple"})
+    parts = split("put the can in the box; when you've finished, hand me the apple")
+    assert parts == ["put the can in the box", "hand me the apple"] and parts.ordered
+    frames, _, _ = combine(read(give, PUT), [read(PUT), read(give)], parts)   # a sure whole reading said reversed
+    assert frames == [PUT, give]
+    plain = split("put the can in the box, then hand me the apple")
+    assert not plain.ordered and combine(read(give, PUT), [read(PUT), read(give)], plain) is None
+
+
+def test_a_list_of_objects_is_one_task_for_each():
+    each, nps = coordinated("put both the apple and the can in the box")
+    assert each == ["put the apple in the box", "put the can in the box"] and nps == ["the apple", "the can"]
+    assert coordinated("hand me the cup, the spoon and the pen")[0] == ["hand me the cup", "hand me the spoon", "hand me the pen"]
+    assert coordinated("give me the cup of tea and the red apple please")[1] == ["the cup of tea", "the red apple"]
+    assert coordinated("pick up the can and put it in the box") is None
+    apple, can = (Frame("pick_place", {"o": o, "d": "box"}) for o in ("apple", "can"))
+    up = [read(Frame("pick_up", {"o": o})) for o in ("apple", "can")]
+    assert list_frames([read(apple), read(can)], up) == [apple, can]
+    # "put the can on the tray and the apple in the bowl" read so: the objects are not what the list names
+    each, nps = coordinated("put the can on the tray and the apple in the bowl")
+    assert nps == ["the tray", "the apple"]
+    tray = [read(Frame("pick_up", {"o": o})) for o in ("tray", "apple")]
+    assert list_frames([read(Frame("pick_place", {"o": "can", "d": "bowl"})), read(apple)], tray) is None
+    # the same task differing in another slot, an unsure reading, or one thing twice: no list
+    assert list_frames([read(apple), read(Frame("pick_place", {"o": "can", "d": "tray"}))], up) is None
+    assert list_frames([read(apple), read(can, conf=0.5)], up) is None
+    assert list_frames([read(apple), read(apple)], [up[0], up[0]]) is None
+
+
+def test_the_shipped_parser_reads_a_list_of_objects_and_a_self_correction():
+    from instruct2act.parser.inference import Parser
+
+    p = Parser(threads=1)
+    put = [Frame("pick_place", {"o": o, "d": "tray"}) for o in ("can", "apple")]
+    assert p.parse("put the can and the apple on the tray").plan == chain_steps(put)
+    assert p.parse("put the can on the tray, no wait, on the plate").plan == Frame("pick_place", {"o": "can", "d": "plate"}).steps()
+    assert p.parse("hand me the mug, sorry, the glass").plan == Frame("give", {"o": "glass"}).steps()

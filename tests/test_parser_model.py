@@ -370,6 +370,11 @@ def test_vague_nouns_and_a_vessel_said_by_its_contents_are_read_as_the_material_
     assert informal("pour the tea in the cup into the bowl") == "pour the tea from the cup into the bowl"
     assert informal("pour the milk in the bowl") == "pour the milk in the bowl"           # "in" is where it goes
     assert informal("stir the soup in the cup but pour the glass into it") == "stir the soup in the cup but pour the glass into it"
+    # a self-correction replaces what it corrects; an afterthought after "I mean", or "no rush", corrects nothing
+    assert informal("put the can on the tray, no wait, on the plate") == "put the can on the plate"
+    assert informal("put the mug, sorry, the glass on the tray") == "put the glass on the tray"
+    assert informal("stir this bowl with your spoon, i mean the deep dish") == "stir this bowl with your spoon, i mean the deep dish"
+    assert informal("put the can on the tray, no rush") == "put the can on the tray, no rush"
     p = Parser(threads=1)
     assert p.parse("put the thingy on the tray").plan == Frame("pick_place", {"o": "?", "d": "tray"}).steps()  # was an apple
     assert p.parse("pour the water in the glass into the mug").plan == Frame("pour", {"o": "glass", "c": "mug"}).steps()
