@@ -15,15 +15,20 @@ alone. A first clause said as what is done first ("after you've wiped the table,
 without its lead. If every clause is then one sure task (confidence at least ``SURE``, an
 ensemble's members agreeing, no slot left `?` but in the first clause, which has nothing
 before it to point to, or where a later clause's "it" is the container stirred or poured into
-just before, ``IT_AFTER``; an elided clause takes the template before with its own object) and
+just before, ``IT_AFTER``, or handed over after a pour that named no vessel to pour from; an elided clause takes the template before with its own object) and
 the tasks make a chain of the grammar, that chain is the plan, in the grammar's own form
 (:func:`~instruct2act.parser.grammar.canonical`: a pour and a put of the poured vessel are
 one pour-then-put). A whole reading with as many tasks as clauses, but unsure, gives way only
-for its objects: its tasks and their order stay. Everything else keeps the whole reading.
+for its objects: its tasks and their order stay, unless a later clause's lead fixed the order
+("A; when you've finished, B", an afterthought "A. oh, and B"), which then puts the same tasks
+in it. A list of objects for one verb ("put the apple and the can in the box") is one task for
+each object, where the sentence said for each alone is one sure task naming it
+(:func:`coordinated`, :func:`list_frames`). Everything else keeps the whole reading.
 """
 from __future__ import annotations
 
 import re
+from difflib import SequenceMatcher
 
 from instruct2act.parser.grammar import MISSING, Frame, canonical, chain_ok, chain_steps, frame_ok
 from instruct2act.parser.inference import plan_confidence
@@ -32,8 +37,9 @@ SURE = 0.9   # a clause read alone counts only when its least likely step is at 
 
 # "A, then B", "A and then B", "A. then B", "A then B", "A, and after that B", "A, after that B", "A and B"
 # (a list, "the can on the tray and the apple in the bowl", has no clause a sure task alone)
-SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:then(?:\s+after\s+that)?|after\s+that)\s+|,?\s+and\s+"
-                   r"|\s*[,.;]\s*(?=(?:once|when|after|with)(?:\s+\S+){0,2}\s+(?:done|finished|through)\b)", re.I)
+SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:then(?:\s+after\s+that)?|after\s+that)\s+|(?<!\boh)(?<!\boh,),?\s+and\s+"
+                   r"|\s*[,.;]\s*(?=(?:once|when|after|with)(?:\s+\S+){0,2}\s+(?:done|finished|through)\b)"
+                   r"|\s*[,.;]\s*(?=oh,?\s+and\b)", re.I)
 # a later clause that starts by saying the one before is finished ("once you're done, B", "and when
 # that's finished, B", "with that done, B") is B said in order: the lead is dropped before reading
 DONE = re.compile(r"^(?:and\s+)?(?:once|when|after|with|as\s+soon\s+as)\s+"
@@ -41,6 +47,15 @@ DONE = re.compile(r"^(?:and\s+)?(?:once|when|after|with|as\s+soon\s+as)\s+"
                   r"|you(?:'ve|\s+have)\s+done\s+(?:that|this|it)"
                   r"|(?:that|this|it|everything)(?:'s|\s+is|\s+has\s+been)?\s+(?:done|finished|over)"
                   r"|(?:done|finished))\s*[,;]?\s*(?:then\s+)?", re.I)
+# an afterthought, "A. oh, and B (too)", is B after A; said with "first" ("B. oh, and A first") it is not
+AFTERTHOUGHT = re.compile(r"^oh,?\s+and\s+(?:also\s+)?(?P<b>.*?)(?:\s+(?:too|as\s+well|also))?$", re.I)
+def said_first(clause: str) -> bool:
+    """Whether ``clause`` ends in "first", however misspelt ("ifrst", "frist")."""
+    last = re.sub(r"[^a-z]", "", (clause.split() or [""])[-1].lower())
+    return last == "first" or len(last) in (4, 5, 6) and (sorted(last) == sorted("first")
+                                                        or SequenceMatcher(None, last, "first").ratio() >= 0.8)
+
+
 CONDITION = re.compile(r"\b(before|after|once|until|while)\b", re.I)
 # a first clause said as what is done first: "once you've wiped the table, ...", "after stirring the tea, ..."
 _DONE_FIRST = r"^(?:after|once|as\s+soon\s+as|when)"
@@ -73,6 +88,9 @@ IT = re.compile(r"\bit\b", re.I)
 # reading stays
 IT_AFTER = {("stir", task): "c" for task in ("pick_place", "give", "pour", "stir")}
 IT_AFTER |= {("pour", "stir"): "c", ("pour", "pick_place"): "o"}
+# ... and the one poured into when it is handed over next, if the pour named no vessel to pour from
+# ("fill the glass with water, then hand it to me"); named, "it" may be either and the robot asks
+SAID_SOURCE = re.compile(r"\b(?:from|out\s+of|bottle|flask|use|using)\b", re.I)
 
 
 def it_only(clause: str) -> bool:
@@ -114,8 +132,8 @@ class Clauses(list):
 
 def _clauses(parts: list[str]) -> Clauses | None:
     parts = [p.strip(" ,.;!?") for p in parts]
-    ordered = any(DONE.match(p) for p in parts[1:])
-    parts = Clauses(parts[:1] + [DONE.sub("", p, count=1) for p in parts[1:]])
+    ordered = any(DONE.match(p) or AFTERTHOUGHT.match(p) and not said_first(p) for p in parts[1:])
+    parts = Clauses(parts[:1] + [AFTERTHOUGHT.sub(r"\g<b>", DONE.sub("", p, count=1)) for p in parts[1:]])
     parts.ordered = ordered
     if not 2 <= len(parts) <= 3 or any(len(p.split()) < 2 for p in parts):
         return None
@@ -160,8 +178,17 @@ def wanted(text: str, whole) -> list[list[str]]:
     return [p for p in splits(text) if n < len(p) or n == len(p) and (p.ordered or plan_confidence(whole) < SURE)]
 
 
-def _sure(d, prev: Frame | None, text: str | None) -> Frame | None:
-    """The one sure task of a clause read alone, its "it" resolved from ``prev``, the frame before."""
+def _it_is(prev: Frame, prev_text: str | None, task: str) -> str | None:
+    """The slot of ``prev`` (the task before, said as ``prev_text``) that "it" in a ``task`` after it is."""
+    if (prev.task, task) == ("pour", "give"):
+        unnamed = prev_text is not None and prev.args.get("o") == "bottle" and not SAID_SOURCE.search(prev_text)
+        return "c" if unnamed else None
+    return IT_AFTER.get((prev.task, task))
+
+
+def _sure(d, prev: Frame | None, text: str | None, prev_text: str | None = None) -> Frame | None:
+    """The one sure task of a clause read alone, its "it" resolved from ``prev``, the frame before
+    (said as ``prev_text``)."""
     np = elided(text) if prev is not None and text else None
     if np is not None and OTHER.search(np):
         return prev if prev.task in ELLIPSIS_SLOT else None   # "the other one": the same kind again
@@ -181,9 +208,9 @@ def _sure(d, prev: Frame | None, text: str | None) -> Frame | None:
     if MISSING not in f.args.values():
         return None if said_it else f   # "it" read alone as a named object is a guess
     slots = [k for k, v in f.args.items() if v == MISSING]
-    if len(slots) != 1 or not said_it or (prev.task, f.task) not in IT_AFTER:
+    if len(slots) != 1 or not said_it or (it := _it_is(prev, prev_text, f.task)) is None:
         return None
-    g = Frame(f.task, {**f.args, slots[0]: prev.args[IT_AFTER[prev.task, f.task]]})
+    g = Frame(f.task, {**f.args, slots[0]: prev.args[it]})
     return g if frame_ok(g) and MISSING not in g.args.values() else None
 
 
@@ -192,7 +219,8 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
     Clauses said in an order their leads fix (``Clauses.ordered``) also put a whole reading's tasks in it."""
     frames: list[Frame | None] = []
     for i, d in enumerate(parts):
-        frames.append(_sure(d, frames[-1] if frames else None, texts[i] if texts else None))
+        frames.append(_sure(d, frames[-1] if frames else None, texts[i] if texts else None,
+                            texts[i - 1] if texts and i else None))
         if frames[-1] is None:
             return None
     frames, _ = canonical(frames)   # "pour the bottle ..., then put the bottle on the tray": one template

@@ -110,7 +110,7 @@ def test_it_is_the_container_stirred_or_poured_into():
     assert combine(read(POUR), [read(POUR), read(put_it)], ["pour the water into the glass", "put it on the tray"]) is None
     # elsewhere "it" stays `?` (the robot asks), so the whole reading stays
     assert combine(read(PUT), [read(PUT), read(give_it)], ["put the can on the tray", "hand it to me"]) is None
-    assert combine(read(POUR), [read(POUR), read(give_it)], ["pour the water into the glass", "give it to me"]) is None
+    assert combine(read(POUR), [read(POUR), read(give_it)], ["pour the bottle into the glass", "give it to me"]) is None
     # "it" read alone as a named object is a guess; a `?` where no "it" was said is not "it"
     assert combine(read(POUR), [read(POUR), read(Frame("stir", {"t": "spoon", "c": "mug"}))],
                    ["pour the water into the glass", "stir it"]) is None
@@ -213,3 +213,19 @@ def test_the_shipped_parser_reads_a_list_of_objects_and_a_self_correction():
     assert p.parse("put the can and the apple on the tray").plan == chain_steps(put)
     assert p.parse("put the can on the tray, no wait, on the plate").plan == Frame("pick_place", {"o": "can", "d": "plate"}).steps()
     assert p.parse("hand me the mug, sorry, the glass").plan == Frame("give", {"o": "glass"}).steps()
+
+
+def test_it_after_a_pour_is_the_container_only_when_no_vessel_was_said_to_pour_from():
+    pour, give = Frame("pour", {"o": "bottle", "c": "glass"}), Frame("give", {"o": "?"})
+    whole = read(pour, give, conf=0.5)
+    frames, _, _ = combine(whole, [read(pour), read(give)], ["fill the glass with water", "hand it to me"])
+    assert frames == [pour, Frame("give", {"o": "glass"})]
+    # "pour the bottle into the glass, then give it to me": either may be meant, the robot asks
+    assert combine(whole, [read(pour), read(give)], ["pour the bottle into the glass", "give it to me"]) is None
+
+
+def test_an_afterthought_is_done_after_unless_said_first():
+    parts = split("put the can in the box. oh and hand me the apple")
+    assert parts == ["put the can in the box", "hand me the apple"] and parts.ordered
+    assert split("I need the apple. oh, and wipe the table too") == ["I need the apple", "wipe the table"]
+    assert split("give me the mug. oh, and wipe the table first") is None   # the material's "B. oh, and A first"
