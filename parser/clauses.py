@@ -156,11 +156,26 @@ def split(text: str) -> list[str] | None:
     return _clauses(SPLIT.split(text.strip()))
 
 
+# "pick up the bottle and pour it into the glass" is one template (the grammar's "pick up o and
+# put / hand it ..."): a pick-up and the clause after it on "it" are read together
+PICK = re.compile(r"^(?:please\s+)?(?:pick\s+up|pick\s+(?:the|a|an|my|your|that|this)\b.*\bup$|grab|take|lift|get)\b", re.I)
+
+
+def _one_template(parts: list[str]) -> list[str]:
+    out: list[str] = []
+    for p in parts:
+        if out and PICK.match(out[-1].strip()) and " and " not in out[-1] and it_only(p):
+            out[-1] = f"{out[-1].strip()} and {p.strip()}"
+        else:
+            out.append(p)
+    return out
+
+
 def splits(text: str) -> list[list[str]]:
     """The ways to read ``text`` as clauses, most clauses first: a list of three, "A, B and then C",
     split at its commas too; then :func:`split`'s."""
     out = []
-    base = SPLIT.split(text.strip())
+    base = _one_template(SPLIT.split(text.strip()))
     listed = _clauses([q for p in base for q in p.split(", ")])
     if listed and len(listed) == 3 and len(base) == 2:
         out.append(listed)

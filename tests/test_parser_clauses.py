@@ -229,3 +229,10 @@ def test_an_afterthought_is_done_after_unless_said_first():
     assert parts == ["put the can in the box", "hand me the apple"] and parts.ordered
     assert split("I need the apple. oh, and wipe the table too") == ["I need the apple", "wipe the table"]
     assert split("give me the mug. oh, and wipe the table first") is None   # the material's "B. oh, and A first"
+
+
+def test_a_pick_up_and_a_clause_on_it_are_one_template():
+    text = "pick up the bottle and pour it into the glass, then put the glass on the tray"
+    assert splits(text) == [["pick up the bottle and pour it into the glass", "put the glass on the tray"]]
+    assert splits("pick the cup up and hand it to me and wipe the table") == [["pick the cup up and hand it to me", "wipe the table"]]
+    assert splits("wipe the table and give it to me") == [["wipe the table", "give it to me"]]   # no pick-up before "it"
