@@ -33,7 +33,13 @@ _FUSED = re.compile(r"\b(" + "|".join(FUSED) + r")\b", re.I)
 
 
 # vague nouns said for an object left unnamed: the word the generated material says for it ("`?`")
-VAGUE = re.compile(r"\b(?:thingy|thingie|thingamajig|thingamabob|thingummy|doohickey|whatsit|whatchamacallit)\b", re.I)
+VAGUE = re.compile(r"\b(?:thingy|thingie|thingamajig|thingamabob|thingummy|doohickey|whatsit|whatchamacallit"
+                   r"|whatchacallit|whatsitcalled|what's\s+it\s+called|what\s+d'?you\s+call\s+it)\b", re.I)
+# fillers said between commas ("put the, like, thing on the tray") are dropped; a determiner followed
+# by fillers alone names nothing ("give me the um"): the material's word for that is "that"
+_FILLER = r"(?:um+|uh+|er+m?|you\s+know)"
+_WRAPPED_FILLER = re.compile(rf"\s*,\s*(?:{_FILLER}|like)\s*,\s*", re.I)
+_FILLED_NP = re.compile(rf"\b(?:(?:the|a|an)\s+{_FILLER}\b\s*,?\s*)+(?=$|[.;!?]|(?:on|onto|in|into|to|over|for|please)\b)", re.I)
 # a pour's vessel said by the liquid in it, "pour the tea in the cup into the bowl": the material
 # says "the tea from the cup" ("in" read as where the tea goes, the vessel left the default bottle)
 _IN_VESSEL = re.compile(r"\b((?:pour|tip|empty|decant|transfer|splash|drain)\s+(?:out\s+)?(?:the\s+|some\s+|all\s+the\s+)?"
@@ -62,6 +68,7 @@ def informal(text: str) -> str:
     the can" -> "give me the can"), vague nouns as "thing", a pour's vessel said by what is in it
     as the vessel poured from ("the tea in the cup into the bowl" -> "the tea from the cup ...")."""
     text = _CORRECTION.sub(_corrected, _FUSED.sub(lambda m: FUSED[m.group(1).lower()], text), count=1)
+    text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(" ", text))
     return _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
 
 
@@ -269,7 +276,8 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "", top: int 
     """``embedder.encode`` with an on-disk cache keyed by the embedder and the exact texts,
     so training and benchmarking embed each split once (a progress bar for large sets)."""
     # keyed by the words as read, too: a change to :func:`informal` is a new encoding
-    read = "\0".join((_FUSED.pattern, VAGUE.pattern, _IN_VESSEL.pattern, _CORRECTION.pattern))
+    read = "\0".join((_FUSED.pattern, VAGUE.pattern, _IN_VESSEL.pattern, _CORRECTION.pattern, _WRAPPED_FILLER.pattern,
+                      _FILLED_NP.pattern))
     h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path) + "\0" + read).encode()).hexdigest()[:16]
     f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():

@@ -375,9 +375,14 @@ def test_vague_nouns_and_a_vessel_said_by_its_contents_are_read_as_the_material_
     assert informal("put the mug, sorry, the glass on the tray") == "put the glass on the tray"
     assert informal("stir this bowl with your spoon, i mean the deep dish") == "stir this bowl with your spoon, i mean the deep dish"
     assert informal("put the can on the tray, no rush") == "put the can on the tray, no rush"
+    # fillers between commas are dropped; a determiner with fillers alone names nothing
+    assert informal("put the, like, thing on the tray") == "put the thing on the tray"
+    assert informal("give me the um") == "give me that" and informal("put the um the er on the tray") == "put that on the tray"
+    assert informal("put the um can on the tray") == "put the um can on the tray"
     p = Parser(threads=1)
     assert p.parse("put the thingy on the tray").plan == Frame("pick_place", {"o": "?", "d": "tray"}).steps()  # was an apple
     assert p.parse("pour the water in the glass into the mug").plan == Frame("pour", {"o": "glass", "c": "mug"}).steps()
+    assert p.parse("give me the um").plan == Frame("give", {"o": "?"}).steps()   # was the sponge
 
 
 def test_fast_encoder_matches_transformers():
