@@ -35,10 +35,10 @@ _FUSED = re.compile(r"\b(" + "|".join(FUSED) + r")\b", re.I)
 # vague nouns said for an object left unnamed: the word the generated material says for it ("`?`")
 VAGUE = re.compile(r"\b(?:thingy|thingie|thingamajig|thingamabob|thingummy|doohickey|whatsit|whatchamacallit"
                    r"|whatchacallit|whatsitcalled|what's\s+it\s+called|what\s+d'?you\s+call\s+it)\b", re.I)
-# fillers said between commas ("put the, like, thing on the tray") are dropped; a determiner followed
+# fillers said between commas after a determiner ("put the, like, thing on the tray") are dropped; one followed
 # by fillers alone names nothing ("give me the um"): the material's word for that is "that"
 _FILLER = r"(?:um+|uh+|er+m?|you\s+know)"
-_WRAPPED_FILLER = re.compile(rf"\s*,\s*(?:{_FILLER}|like)\s*,\s*", re.I)
+_WRAPPED_FILLER = re.compile(rf"\b(the|a|an|my|your|that|this)\s*,\s*(?:{_FILLER}|like)\s*,\s*", re.I)
 _FILLED_NP = re.compile(rf"\b(?:(?:the|a|an)\s+{_FILLER}\b\s*,?\s*)+(?=$|[.;!?]|(?:on|onto|in|into|to|over|for|please)\b)", re.I)
 # a pour's vessel said by the liquid in it, "pour the tea in the cup into the bowl": the material
 # says "the tea from the cup" ("in" read as where the tea goes, the vessel left the default bottle)
@@ -68,7 +68,7 @@ def informal(text: str) -> str:
     the can" -> "give me the can"), vague nouns as "thing", a pour's vessel said by what is in it
     as the vessel poured from ("the tea in the cup into the bowl" -> "the tea from the cup ...")."""
     text = _CORRECTION.sub(_corrected, _FUSED.sub(lambda m: FUSED[m.group(1).lower()], text), count=1)
-    text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(" ", text))
+    text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(r"\1 ", text))
     return _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
 
 
