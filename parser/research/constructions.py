@@ -1,7 +1,7 @@
 """A probe of hand-written instructions in the constructions a chain is said with:
 ``python -m instruct2act.parser.research.constructions [MODEL ...]``.
 
-462 sentences written by hand as a person might say them, in the kinds the outside check of the
+546 sentences written by hand as a person might say them, in the kinds the outside check of the
 parser reported (it is not that set, which is unseen): elliptical clauses ("hand me the pen,
 then the apple, then the can"), re-mentions in a second sentence ("she wants the pen, pass it
 over"), appositives and afterthoughts ("put the can in the box, the big crate near the door"),
@@ -9,7 +9,9 @@ lists of three, reverse chains pointing back ("stir the mug, but first pour some
 it"), connectives that say the clause before is done ("once that's done"), a first clause said
 as what is done first ("after you've wiped the table, ..."), a pour's vessel said by its
 contents ("pour the tea in the cup into the bowl"), fillers and vague nouns where `?` is due,
-slang, and single tasks and unsupported requests beside them. Not drawn by the generator and
+slang, lists of objects for one verb ("put the apple and the can in the box"), self-corrections
+("on the tray, no wait, on the plate"), afterthoughts ("A. oh, and B"), terse and non-native
+wordings, and single tasks and unsupported requests beside them. Not drawn by the generator and
 not a split: a diagnostic, never trained on and never used to choose the default. Prints the
 exact-plan share overall and by kind, and the wrong plans.
 """
@@ -60,7 +62,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('yank the apple off the table', [U("apple")]),
         ('so, um, the marker, could you pick it up', [U("marker")]),
         ('take the can off the tray', [U("can")]),
-        # written in session 36, before their plans were read (rules for 8 of them followed)
+        # written in session 36 before their plans were read (a few of the rules then followed from them)
         ('could you lift up the red apple', [U("apple")]),
         ('pick up that felt-tip', [U("marker")]),
         ('take the soda can in your hand', [U("can")]),
@@ -68,6 +70,9 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('raise the flask off the table', [U("bottle")]),
         ('I want you to pick up the saucer', [U("plate")]),
         ('pick up the cup, the one with the handle', [U("mug")]),
+        ('pick apple', [U("apple")]),
+        ('lift the glass up please', [U("glass")]),
+        ('just pick up the sponge and hold it', [U("sponge")]),
     ],
     "clean": [
         ('wipe down the counter', [W]),
@@ -80,7 +85,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ("wipe 'er down, the table I mean", [W]),
         ("I'd like you to wipe the table, please", [W]),
         ('someone spilled coffee on the table, could you clean it up', [W]),
-        # written in session 36, before their plans were read (rules for 8 of them followed)
+        # written in session 36 before their plans were read (a few of the rules then followed from them)
         ('the counter needs a wipe', [W]),
         ('could you give the work surface a quick clean with the dishcloth', [W]),
         ('wipe off the bench', [W]),
@@ -88,6 +93,9 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('please wipe the table down using the sponge', [W]),
         ('would you mind wiping the table?', [W]),
         ('can u wipe the tbale', [W]),
+        ('wipe table', [W]),
+        ('table is dirty please clean', [W]),
+        ('could you tidy up the table with the cloth, wipe it down', [W]),
     ],
     "unsupported": [
         ('open the window', X),
@@ -108,7 +116,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('clean the window', X),
         ('bring me a sandwich', X),
         ('give the tray a wash', X),
-        # written in session 36, before their plans were read (rules for 8 of them followed)
+        # written in session 36 before their plans were read (a few of the rules then followed from them)
         ('fold the napkin', X),
         ('turn off the lights', X),
         ('wipe the tray', X),
@@ -119,6 +127,10 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('cut the apple in half', X),
         ('water the plants', X),
         ('put the can in the microwave', X),
+        ('wash the bowl', X),
+        ('go to the kitchen', X),
+        ('put the apple in the bowl and cut it', X),
+        ('sweep the table', X),
     ],
     "pick_place": [
         ('the can is on the table. put it in the box', [P("can", "box")]),
@@ -146,7 +158,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('drop the apple in the crate', [P("apple", "box")]),
         ('the sponge, put it in the bowl', [P("sponge", "bowl")]),
         ('take the spoon out of the mug and put it on the tray', [P("spoon", "tray")]),
-        # written in session 36, before their plans were read (rules for 8 of them followed)
+        # written in session 36 before their plans were read (a few of the rules then followed from them)
         ('set the mug down on the plate', [P("mug", "plate")]),
         ('drop the pen into the cup', [P("marker", "mug")]),
         ('could you move the apple over to the bowl', [P("apple", "bowl")]),
@@ -171,6 +183,21 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('put the apple on the plate, the white one by the sink', [P("apple", "plate")]),
         ('put the mug in the box, you know, the crate by the door', [P("mug", "box")]),
         ('grab the can n put it on the tray', [P("can", "tray")]),
+        ('can on tray', [P("can", "tray")]),
+        ('apple into bowl please', [P("apple", "bowl")]),
+        ('please to put the cup on the plate', [P("mug", "plate")]),
+        ('you put the bottle in box', [P("bottle", "box")]),
+        ('would you be so kind as to place the marker in the glass', [P("marker", "glass")]),
+        ("nurse here, could you put the patient's cup on the tray for me", [P("mug", "tray")]),
+        ('plz mve the apple to the plat', [P("apple", "plate")]),
+        ('put the soda can inside the container', [P("can", "box")]),
+        ('the sponge should go on the tray', [P("sponge", "tray")]),
+        ('leave the spoon in the mug', [P("spoon", "mug")]),
+        ('place the blue tumbler on the dish', [P("glass", "plate")]),
+        ('put the felt-tip in the bin', [P("marker", "box")]),
+        ('set the apple down on the table', [P("apple", "table")]),
+        ('carefully put the glass onto the tray', [P("glass", "tray")]),
+        ("can you move the bowl so it's on the tray", [P("bowl", "tray")]),
     ],
     "pour": [
         ("pour what's in the glass into the bowl", [POUR("glass", "bowl")]),
@@ -191,7 +218,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('the patient is thirsty, pour some water into her glass', [POUR("bottle", "glass")]),
         ("there's juice in the bottle, pour it into the bowl", [POUR("bottle", "bowl")]),
         ('pour some milk in the mug', [POUR("bottle", "mug")]),
-        # written in session 36, before their plans were read (rules for 8 of them followed)
+        # written in session 36 before their plans were read (a few of the rules then followed from them)
         ('pour some juice into the mug', [POUR("bottle", "mug")]),
         ('fill the bowl with water from the flask', [POUR("bottle", "bowl")]),
         ('top up the glass', [POUR("bottle", "glass")]),
@@ -205,6 +232,15 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('pour the juice in the mug into the glass', [POUR("mug", "glass")]),
         ('tip the water from the bowl into the mug', [POUR("bowl", "mug")]),
         ('empty the mug into the bowl', [POUR("mug", "bowl")]),
+        ('water in glass', [POUR("bottle", "glass")]),
+        ('pour juice to the cup', [POUR("bottle", "mug")]),
+        ('the patient is thirsty, please fill her glass with water', [POUR("bottle", "glass")]),
+        ('pour from the bottle into the bowl', [POUR("bottle", "bowl")]),
+        ('could you pour the contents of the mug into the bowl', [POUR("mug", "bowl")]),
+        ('tip the glass into the bowl', [POUR("glass", "bowl")]),
+        ('put some water in the mug', [POUR("bottle", "mug")]),
+        ('pour a bit of milk in the bowl', [POUR("bottle", "bowl")]),
+        ('pour into the bowl', [POUR("bottle", "bowl")]),
     ],
     "pour_put": [
         ('pour the bottle into the mug and then put it on the tray', [PP("bottle", "mug", "tray")]),
@@ -212,10 +248,12 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('pour some juice into the mug, and then put the bottle on the tray', [PP("bottle", "mug", "tray")]),
         ('pour water from the bottle into the glass and put the bottle in the box', [PP("bottle", "glass", "box")]),
         ('empty the glass into the bowl and then put the glass on the tray', [PP("glass", "bowl", "tray")]),
-        # written in session 36, before their plans were read (rules for 8 of them followed)
+        # written in session 36 before their plans were read (a few of the rules then followed from them)
         ('pour the water into the tumbler and then put the bottle on the tray', [PP("bottle", "glass", "tray")]),
         ('fill up the mug with coffee, then put the bottle back on the tray', [PP("bottle", "mug", "tray")]),
         ('pour the coffee into the mug and put the bottle in the box', [PP("bottle", "mug", "box")]),
+        ('pour the water bottle into the glass and leave the bottle on the plate', [PP("bottle", "glass", "plate")]),
+        ('fill the cup with tea and put the flask back in the box', [PP("bottle", "mug", "box")]),
     ],
     "give": [
         ('she wants the marker. pass it over', [G("marker")]),
@@ -235,7 +273,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('hey robot, can you pass the doctor the tumbler', [G("glass")]),
         ('quickly, hand me the sponge', [G("sponge")]),
         ('the cup by the sink, could you give it to me', [G("mug")]),
-        # written in session 36, before their plans were read (rules for 8 of them followed)
+        # written in session 36 before their plans were read (a few of the rules then followed from them)
         ('pass me the sharpie', [G("marker")]),
         ('bring the nurse the glass', [G("glass")]),
         ('hand over the tin', [G("can")]),
@@ -258,6 +296,12 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('gimme the apple', [G("apple")]),
         ('chuck me the pen', [G("marker")]),
         ('pass the cup over pls', [G("mug")]),
+        ('apple to me', [G("apple")]),
+        ('doctor wants spoon', [G("spoon")]),
+        ('please you give me the bottle', [G("bottle")]),
+        ('could you kindly pass the patient her cup', [G("mug")]),
+        ('bring me over the plate please', [G("plate")]),
+        ('hand the sponge to the nurse', [G("sponge")]),
     ],
     "stir": [
         ('see the bowl by the sink? stir it', [S("bowl")]),
@@ -266,7 +310,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('mix the coffee in the cup', [S("mug")]),
         ("my tea needs stirring, it's in the blue mug", [S("mug")]),
         ('stir the glass with the pen', [S("glass", "marker")]),
-        # written in session 36, before their plans were read (rules for 8 of them followed)
+        # written in session 36 before their plans were read (a few of the rules then followed from them)
         ('give the soup in the bowl a stir', [S("bowl")]),
         ('stir the mug with the pen', [S("mug", "marker")]),
         ('mix the tea in the glass', [S("glass")]),
@@ -274,6 +318,9 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('stir the bowl using the marker', [S("bowl", "marker")]),
         ('give the tea in my mug a good stir', [S("mug")]),
         ('stir the bowl, the big blue one', [S("bowl")]),
+        ('stir bowl', [S("bowl")]),
+        ('please mix the milk in the glass with a spoon', [S("glass")]),
+        ('stir the coffee in my cup with the marker', [S("mug", "marker")]),
     ],
     "missing": [
         ('uh put the um thing over there', [P("?", "?")]),
@@ -295,7 +342,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('stir that one', [S("?")]),
         ('put these in the box', [P("?", "box")]),
         ('grab it', [U("?")]),
-        # written in session 36, before their plans were read (rules for 8 of them followed)
+        # written in session 36 before their plans were read (a few of the rules then followed from them)
         ('hand me that', [G("?")]),
         ('place the thing on the tray', [P("?", "tray")]),
         ('pick that up', [U("?")]),
@@ -307,6 +354,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('give me the, uh, you know', [G("?")]),
         ('put the stuff in the box', [P("?", "box")]),
         ('could you hand me the thing', [G("?")]),
+        ('put on tray', [P("?", "tray")]),
     ],
     "chain2": [
         ('put the can in the box, then the apple too', [P("can", "box"), P("apple", "box")]),
@@ -408,7 +456,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ("pour water into the glass and once that's done give it to me", [POUR("bottle", "glass"), G("glass")]),
         ('put the apple on the plate then hand me the plate', [P("apple", "plate"), G("plate")]),
         ('pick up the cup and give it to the doctor, then clean the table', [G("mug"), W]),
-        # written in session 36, before their plans were read (rules for 8 of them followed)
+        # written in session 36 before their plans were read (a few of the rules then followed from them)
         ('wipe the desk and then hand me the pen', [W, G("marker")]),
         ('put the apple in the bowl, then stir the mug', [P("apple", "bowl"), S("mug")]),
         ('first give me the can, then clean the table', [G("can"), W]),
@@ -489,6 +537,34 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('ok so wipe the counter and then, um, give me the pen', [W, G("marker")]),
         ('put the can in the box. oh and hand me the apple', [P("can", "box"), G("apple")]),
         ("the table needs wiping, and then I'd like the apple", [W, G("apple")]),
+        ('can on tray, apple in bowl', [P("can", "tray"), P("apple", "bowl")]),
+        ('wipe table then give me apple', [W, G("apple")]),
+        ('first you clean table, after you give me the cup', [W, G("mug")]),
+        ("nurse here: please wipe the bedside table and then hand me the patient's glass", [W, G("glass")]),
+        ('pour water in glass and then stir it', [POUR("bottle", "glass"), S("glass")]),
+        ('would you be so kind as to put the can in the box and, after that, hand me the marker', [P("can", "box"), G("marker")]),
+        ('put the mug on the tray and the glass on the plate', [P("mug", "tray"), P("glass", "plate")]),
+        ('give me the spoon and then the bowl', [G("spoon"), G("bowl")]),
+        ('stir the bowl then put spoon in mug', [S("bowl"), P("spoon", "mug")]),
+        ('I need the table wiped and the apple in the bowl', [W, P("apple", "bowl")]),
+        ('put the mug on the tray, the blue one, and then wipe the table', [P("mug", "tray"), W]),
+        ('give me the apple, the green one, then the can', [G("apple"), G("can")]),
+        ('before you wipe the desk, hand me the pen, the black one', [G("marker"), W]),
+        ('she wants her cup. give it to her, then wipe the table', [G("mug"), W]),
+        ('stir the bowl and then put the spoon back in the mug', [S("bowl"), P("spoon", "mug")]),
+        ("after you've put the can in the box, give me the glass", [P("can", "box"), G("glass")]),
+        ("once you're done wiping the table, hand me the sponge", [W, G("sponge")]),
+        ("put the marker in the cup, and when you're done with that, stir the bowl", [P("marker", "mug"), S("bowl")]),
+        ('pour some tea into my mug, then stir it please', [POUR("bottle", "mug"), S("mug")]),
+        ('the glass goes on the tray, and the pen goes in the mug', [P("glass", "tray"), P("marker", "mug")]),
+        ('I need you to clean the table and then give the nurse the bottle', [W, G("bottle")]),
+        ('put the can in the box and also put the apple on the plate', [P("can", "box"), P("apple", "plate")]),
+        ('give me the spoon, then stir the glass with the marker', [G("spoon"), S("glass", "marker")]),
+        ('stir the mug. after that, hand it to the doctor', [S("mug"), G("mug")]),
+        ('first the table needs wiping, then put the sponge on the tray', [W, P("sponge", "tray")]),
+        ('put the apple in the bowl please, and the can on the tray', [P("apple", "bowl"), P("can", "tray")]),
+        ("hand her the glass once you've filled it with juice", [POUR("bottle", "glass"), G("glass")]),
+        ('take the bottle and pour it into the bowl, and then give me the apple', [POUR("bottle", "bowl"), G("apple")]),
     ],
     "chain3": [
         ('wipe the table, put the can in the box and then hand me the cup', [W, P("can", "box"), G("mug")]),
@@ -521,7 +597,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('put the can on the tray, hand me the apple, and wipe the desk', [P("can", "tray"), G("apple"), W]),
         ('first pour water into the bowl, then stir it, and then put the spoon in the box', [POUR("bottle", "bowl"), S("bowl"), P("spoon", "box")]),
         ('clean the table. after that put the sponge in the bowl. then give me the apple', [W, P("sponge", "bowl"), G("apple")]),
-        # written in session 36, before their plans were read (rules for 8 of them followed)
+        # written in session 36 before their plans were read (a few of the rules then followed from them)
         ('wipe the table, put the can on the tray, and then give me the apple', [W, P("can", "tray"), G("apple")]),
         ('give me the pen, then the spoon, then the cup', [G("marker"), G("spoon"), G("mug")]),
         ('pour water into the mug, stir it, and hand it to me', [POUR("bottle", "mug"), S("mug"), G("mug")]),
@@ -544,6 +620,16 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('stir the mug and then hand it to me and then wipe the desk', [S("mug"), G("mug"), W]),
         ('put the apple on the tray, the can in the box, and the pen in the mug', [P("apple", "tray"), P("can", "box"), P("marker", "mug")]),
         ('clean the counter, then pour some milk into the bowl, and finally stir it', [W, POUR("bottle", "bowl"), S("bowl")]),
+        ('clean the table, then pour juice into the glass, then give me the apple', [W, POUR("bottle", "glass"), G("apple")]),
+        ('put the apple on the plate, put the can on the tray, put the pen in the box', [P("apple", "plate"), P("can", "tray"), P("marker", "box")]),
+        ('wipe the table, then the apple in the bowl and the can on the tray', [W, P("apple", "bowl"), P("can", "tray")]),
+        ('hand me the cup, the spoon, and the pen', [G("mug"), G("spoon"), G("marker")]),
+        ('put the apple, the can and the pen in the box', [P("apple", "box"), P("can", "box"), P("marker", "box")]),
+        ('pour milk into the bowl, stir it, and then put the spoon in the mug', [POUR("bottle", "bowl"), S("bowl"), P("spoon", "mug")]),
+        ('stir the glass, hand it to me, and wipe the table', [S("glass"), G("glass"), W]),
+        ('first wipe the desk. then put the mug on the tray. then hand me the apple.', [W, P("mug", "tray"), G("apple")]),
+        ('give the nurse the cup, then the doctor the spoon, then wipe the table', [G("mug"), G("spoon"), W]),
+        ('put the can on the tray, then the apple, then wipe the desk', [P("can", "tray"), P("apple", "tray"), W]),
     ],
 }
 
