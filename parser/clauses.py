@@ -15,8 +15,8 @@ alone. A first clause said as what is done first ("after you've wiped the table,
 without its lead. If every clause is then one sure task (confidence at least ``SURE``, an
 ensemble's members agreeing, no slot left `?` but in the first clause, which has nothing
 before it to point to, or where a later clause's "it" is the container stirred or poured into
-just before, ``IT_AFTER``, or handed over after a pour that named no vessel to pour from; an elided clause takes the template before with its own object) and
-the tasks make a chain of the grammar, that chain is the plan, in the grammar's own form
+just before, ``IT_AFTER``, or handed over after a pour that named no vessel to pour from; an
+elided clause takes the template before with its own object) and the tasks make a chain of the grammar, that chain is the plan, in the grammar's own form
 (:func:`~instruct2act.parser.grammar.canonical`: a pour and a put of the poured vessel are
 one pour-then-put). A whole reading with as many tasks as clauses, but unsure, gives way only
 for its objects: its tasks and their order stay, unless a later clause's lead fixed the order
@@ -49,6 +49,8 @@ DONE = re.compile(r"^(?:and\s+)?(?:once|when|after|with|as\s+soon\s+as)\s+"
                   r"|(?:done|finished))\s*[,;]?\s*(?:then\s+)?", re.I)
 # an afterthought, "A. oh, and B (too)", is B after A; said with "first" ("B. oh, and A first") it is not
 AFTERTHOUGHT = re.compile(r"^oh,?\s+and\s+(?:also\s+)?(?P<b>.*?)(?:\s+(?:too|as\s+well|also))?$", re.I)
+
+
 def said_first(clause: str) -> bool:
     """Whether ``clause`` ends in "first", however misspelt ("ifrst", "frist")."""
     last = re.sub(r"[^a-z]", "", (clause.split() or [""])[-1].lower())
@@ -253,7 +255,7 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
 # and the pen": one task for each, the verb and the rest of the words shared
 _DET = r"(?:the|a|an|my|your|his|her|their|our|this|that|some)"
 _NP_STOP = NOT_IN_NP | set("""the a an my your his her their our this that some please for too also as me us him
-    them at of""".split()) - {"of"}
+    them at""".split())   # not "of": "the cup of tea" is one object
 _WORD = r"(?!(?:%s)\b)[a-z'-]+" % "|".join(sorted(_NP_STOP))
 _NP = rf"{_DET}(?:\s+{_WORD}){{1,3}}"
 COORDINATED = re.compile(rf"\b(?:both\s+)?(?P<list>{_NP}(?:\s*,\s*{_NP})?,?\s+(?:and|plus|as\s+well\s+as)\s+{_NP})"

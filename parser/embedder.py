@@ -11,7 +11,8 @@ name already in the local Hugging Face cache. For each instruction it returns
 
 Fused informal forms ("gimme", "lemme", "wanna") and vague nouns ("thingy") are read as the
 words they stand for (:func:`informal`): the vocabulary splits them into pieces that mean
-nothing ("gimme the can" was read as out of domain, "the thingy" as an apple).
+nothing ("gimme the can" was read as out of domain, "the thingy" as an apple). So are
+self-corrections and fillers that stand where an object is named.
 """
 from __future__ import annotations
 
@@ -65,8 +66,10 @@ def _corrected(m: re.Match) -> str:
 
 def informal(text: str) -> str:
     """``text`` in the words the models were trained on: fused informal forms written out ("gimme
-    the can" -> "give me the can"), vague nouns as "thing", a pour's vessel said by what is in it
-    as the vessel poured from ("the tea in the cup into the bowl" -> "the tea from the cup ...")."""
+    the can" -> "give me the can"), a self-correction applied ("on the tray, no wait, on the plate"
+    -> "on the plate"), fillers after a determiner dropped ("the, like, thing") or, alone, read as
+    "that" ("give me the um"), vague nouns as "thing", a pour's vessel said by what is in it as
+    the vessel poured from ("the tea in the cup into the bowl" -> "the tea from the cup ...")."""
     text = _CORRECTION.sub(_corrected, _FUSED.sub(lambda m: FUSED[m.group(1).lower()], text), count=1)
     text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(r"\1 ", text))
     return _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
