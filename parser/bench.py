@@ -201,6 +201,7 @@ def evaluate(model, embedded, rows, flags: list | None = None, embedder=None) ->
     `instruct2act parse` (:mod:`instruct2act.parser.clauses`)."""
     from instruct2act.parser.clauses import check
     from instruct2act.parser.inference import is_uncertain, precheck
+    from instruct2act.parser.mentions import review
     from instruct2act.parser.model import collate
 
     E, toks = embedded
@@ -211,11 +212,12 @@ def evaluate(model, embedded, rows, flags: list | None = None, embedder=None) ->
         if embedder is not None:
             decoded = check(model, embedder, [rows[i]["instruction"] for i in idx], decoded)
         for i, d in zip(idx, decoded):
-            # the same input checks as `instruct2act parse`
+            # the same input checks and review as `instruct2act parse`
             refused = precheck(rows[i]["instruction"]) is not None
-            preds.append([] if refused else d.plan)
+            plan, doubtful, _ = review(rows[i]["instruction"], d)
+            preds.append([] if refused else plan)
             if flags is not None:
-                flags.append(not refused and is_uncertain(d))
+                flags.append(not refused and plan == d.plan and (doubtful or is_uncertain(d)))
     return preds
 
 

@@ -6,8 +6,11 @@
     r.plan, r.unsupported, r.uncertain, r.step_confidence
 
 A plan is ``uncertain`` when one of its steps is less likely than the threshold or, for an
-ensemble, when its members decoded alone give different plans (``members_agree`` False);
-the executive asks the person to confirm such a plan instead of guessing. A chain said
+ensemble, when its members decoded alone give different plans (``members_agree`` False),
+or when no word of the instruction names one of its objects (:mod:`instruct2act.parser.mentions`;
+where the words also name a thing the robot does not know, "hand me the stapler", the plan is
+empty, ``unsupported``, with a ``reason``); the executive asks the person to confirm an
+uncertain plan instead of guessing. A chain said
 plainly whose whole reading holds fewer tasks than its clauses is read clause by clause
 (:mod:`instruct2act.parser.clauses`; ``clause_check=False`` turns that off).
 
@@ -119,6 +122,7 @@ class Parser:
     def parse_many(self, texts: list[str], batch_size: int = 64) -> list[ParseResult]:
         """Plans for many instructions; embeds and runs the model in batches, keeps the order."""
         from instruct2act.parser.clauses import check
+        from instruct2act.parser.mentions import review
         from instruct2act.parser.model import collate
 
         out: list[ParseResult | None] = [None] * len(texts)
@@ -143,10 +147,12 @@ class Parser:
             if self.clause_check:
                 decoded = check(self.model, self.embedder, [texts[i] for i in idx], decoded)
             for i, d in zip(idx, decoded):
-                out[i] = ParseResult(texts[i], d.plan, not d.plan, confidence=plan_confidence(d),
-                                     step_confidence=d.step_confidence,
-                                     uncertain=is_uncertain(d, self.threshold), members_agree=d.agree,
-                                     reason=None if d.plan else "outside the robot's skills")
+                plan, doubtful, why = review(texts[i], d)   # every object named (instruct2act.parser.mentions)
+                kept = plan == d.plan
+                out[i] = ParseResult(texts[i], plan, not plan, confidence=plan_confidence(d),
+                                     step_confidence=d.step_confidence if kept else [],
+                                     uncertain=kept and (doubtful or is_uncertain(d, self.threshold)),
+                                     members_agree=d.agree, reason=why or (None if plan else "outside the robot's skills"))
             ms = (time.perf_counter() - t0) * 1000 / len(idx)
             for i in idx:
                 out[i].latency_ms = ms

@@ -1,7 +1,7 @@
 """A probe of hand-written instructions in the constructions a chain is said with:
 ``python -m instruct2act.parser.research.constructions [MODEL ...]``.
 
-546 sentences written by hand as a person might say them, in the kinds the outside check of the
+550 sentences written by hand as a person might say them, in the kinds the outside check of the
 parser reported (it is not that set, which is unseen): elliptical clauses ("hand me the pen,
 then the apple, then the can"), re-mentions in a second sentence ("she wants the pen, pass it
 over"), appositives and afterthoughts ("put the can in the box, the big crate near the door"),
@@ -98,6 +98,11 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('could you tidy up the table with the cloth, wipe it down', [W]),
     ],
     "unsupported": [
+        # objects outside the robot's world (session 36; the mention check was written for them)
+        ('hand me the stapler', X),
+        ('put the banana in the bowl', X),
+        ('put the cup in the cupboard', X),
+        ('give me the ball please', X),
         ('open the window', X),
         ('wash the mug', X),
         ('what time is it', X),

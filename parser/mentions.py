@@ -1,0 +1,118 @@
+"""Whether the objects of a plan are ones the instruction names.
+
+The argument heads choose among the twelve canonical objects, so an object the robot does not
+know is read as the nearest one it does: "hand me the stapler" was a give of the plate, "put
+the banana in the bowl" a put of the apple. After decoding, every object of the plan must be
+named by a word of the instruction: one of its synonyms in the lexicon (``data/lexicon.yaml``:
+"cup" for the mug, "dish" for the bowl or the plate, "spun" heard for "spoon"), or a slip of one
+(a letter left out, added, changed or two swapped; two for longer words). A pour's bottle, a
+stir's spoon and a wipe's sponge are defaults the words need not say; `?`, the person and the
+table are not objects. An object no word names makes the plan doubtful (the executive asks
+before acting); where the instruction also names a thing the lexicon has no word for ("the
+stapler"), the request is for an object outside the robot's world and gets the empty plan.
+"""
+from __future__ import annotations
+
+import re
+from functools import lru_cache
+from pathlib import Path
+
+import yaml
+
+LEXICON = Path(__file__).resolve().parent / "data" / "lexicon.yaml"
+# a synonym's words that name no object alone ("water bottle", "tea tray", "soup bowl")
+MODIFIERS = frozenset("""of water drink plastic green red metal cleaning soup cereal mixing storage cardboard
+    serving tea soda coke dinner side flat deep drinking coffee piece""".split())
+DEFAULTS = {("pour", "o"): "bottle", ("pour_put", "o"): "bottle", ("stir", "t"): "spoon", ("clean", "t"): "sponge"}
+WORD = re.compile(r"[a-z]+(?:['-][a-z]+)*")
+DET = re.compile(r"\b(?:the|a|an|my|your|his|her|our|their|this|that|some)\s+([a-z]+(?:-[a-z]+)*)\b")
+
+
+def _not_known(key: str) -> bool:
+    # the test and selection splits' own material is no word the parser may know; nor are the
+    # things of requests it must refuse ("open the door"), made-up words, noise and other languages
+    return key.startswith(("TEST_", "SEL_", "OOD", "PARTIAL", "FOREIGN", "NOISE", "PSEUDO", "MADE_UP")) \
+        or key.endswith("_S") or key == "NEAR_TWINS"
+
+
+@lru_cache(maxsize=1)
+def lexicon() -> tuple[dict[str, frozenset[str]], frozenset[str]]:
+    """(the words that name each object, every word the training material's lists hold)."""
+    lex = yaml.safe_load(LEXICON.read_text())
+    heard = {k.lower(): v.lower() for k, v in lex.get("STT", {}).items()}
+    names = {}
+    for obj, synonyms in lex["NOUNS"].items():
+        ws = {w for s in synonyms for w in WORD.findall(s.lower()) if w not in MODIFIERS or w == obj}
+        names[obj] = frozenset(ws | {heard[w] for w in ws if w in heard})
+    names["bowl"] |= {"dish"}
+    names["plate"] |= {"dish"}
+    words: set[str] = set()
+
+    def walk(x) -> None:
+        if isinstance(x, dict):
+            if x.get("held_out") is True:
+                return
+            for k, v in x.items():
+                if not (isinstance(k, str) and _not_known(k)):
+                    words.update(WORD.findall(str(k).lower()))
+                    walk(v)
+        elif isinstance(x, list):
+            for v in x:
+                walk(v)
+        elif isinstance(x, str):
+            words.update(WORD.findall(x.lower()))
+
+    walk(lex)
+    return names, frozenset(words)
+
+
+def slips(a: str, b: str) -> int:
+    """Edits from ``a`` to ``b``: letters left out, added or changed, or two side by side swapped."""
+    d = [[i + j if i * j == 0 else 0 for j in range(len(b) + 1)] for i in range(len(a) + 1)]
+    for i in range(1, len(a) + 1):
+        for j in range(1, len(b) + 1):
+            d[i][j] = min(d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1]))
+            if i > 1 and j > 1 and a[i - 1] == b[j - 2] and a[i - 2] == b[j - 1]:
+                d[i][j] = min(d[i][j], d[i - 2][j - 2] + 1)
+    return d[-1][-1]
+
+
+def _names(word: str, key: str) -> bool:
+    return word == key or len(word) >= 3 and slips(word, key) <= (1 if len(key) <= 4 else 2)
+
+
+def unnamed(text: str, frames) -> list[str]:
+    """The objects of ``frames`` that no word of ``text`` names, defaults aside."""
+    names, _ = lexicon()
+    words = set(WORD.findall(text.lower()))
+    out = []
+    for f in frames:
+        for slot, v in f.args.items():
+            if v not in names or DEFAULTS.get((f.task, slot)) == v or v in out:
+                continue
+            if not any(_names(w, k) for w in words for k in names[v]):
+                out.append(v)
+    return out
+
+
+def unknown(text: str) -> list[str]:
+    """The words after a determiner that no list of the training material holds (a word of six
+    letters or more may be a slip of one): "the stapler", "the vase"."""
+    _, known = lexicon()
+    out = []
+    for w in DET.findall(text.lower()):
+        if w in known or len(w) >= 6 and any(abs(len(w) - len(k)) <= 1 and slips(w, k) <= 1 for k in known):
+            continue
+        out.append(w)
+    return out
+
+
+def review(text: str, d) -> tuple[list[str], bool, str | None]:
+    """(plan, doubtful, reason) for the decoded ``d`` of ``text``: the plan is emptied when it acts
+    on an object no word names while the words name a thing the robot does not know, and doubtful
+    when only the first holds."""
+    if not d.plan or not unnamed(text, d.frames):
+        return d.plan, False, None
+    if things := unknown(text):
+        return [], False, f"names an object the robot does not know: {things[0]!r}"
+    return d.plan, True, None

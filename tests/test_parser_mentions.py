@@ -1,0 +1,40 @@
+"""Every object of a plan named by the instruction (instruct2act.parser.mentions)."""
+from instruct2act.parser.decode import Decoded
+from instruct2act.parser.grammar import Frame, chain_steps
+from instruct2act.parser.mentions import review, slips, unknown, unnamed
+
+
+def read(*frames):
+    plan = chain_steps(list(frames))
+    return Decoded(list(frames), plan, [0.99] * len(plan), 0.99, True)
+
+
+def test_an_object_is_named_by_a_synonym_a_slip_of_one_or_a_default():
+    assert unnamed("put the cup on the saucer", [Frame("pick_place", {"o": "mug", "d": "plate"})]) == []
+    assert unnamed("tip the mug into the cereal bwol", [Frame("pour", {"o": "mug", "c": "bowl"})]) == []   # a slip
+    assert unnamed("put the spun in the glass", [Frame("pick_place", {"o": "spoon", "d": "glass"})]) == []  # misheard
+    assert unnamed("pour water into the glass", [Frame("pour", {"o": "bottle", "c": "glass"})]) == []      # the default
+    assert unnamed("stir the bowl", [Frame("stir", {"t": "spoon", "c": "bowl"})]) == []
+    assert unnamed("hand me the stapler", [Frame("give", {"o": "plate"})]) == ["plate"]
+    assert unnamed("stir the pot", [Frame("stir", {"t": "spoon", "c": "bowl"})]) == ["bowl"]
+    assert slips("bwol", "bowl") == 1 and slips("stapler", "plate") > 2
+
+
+def test_a_thing_the_robot_does_not_know_empties_the_plan_a_plain_guess_is_doubtful():
+    assert unknown("hand me the stapler") == ["stapler"] and unknown("put the can by the door on the tray") == []
+    plan, doubtful, why = review("hand me the stapler", read(Frame("give", {"o": "plate"})))
+    assert plan == [] and not doubtful and "stapler" in why
+    give = read(Frame("give", {"o": "plate"}))
+    assert review("pass me that thing, the one by the door", give) == (give.plan, True, None)   # nothing unknown named
+    assert review("hand me the plate", give) == (give.plan, False, None)
+
+
+def test_the_shipped_parser_refuses_an_object_outside_its_world():
+    from instruct2act.parser.inference import Parser
+
+    p = Parser(threads=1)
+    r = p.parse("hand me the stapler")   # was a give of the plate
+    assert r.unsupported and r.plan == [] and "stapler" in r.reason
+    assert p.parse("put the banana in the bowl").unsupported   # was a put of the apple
+    ok = p.parse("put the cup on the saucer")
+    assert ok.plan == Frame("pick_place", {"o": "mug", "d": "plate"}).steps() and not ok.unsupported
