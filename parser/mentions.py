@@ -90,7 +90,9 @@ def unnamed(text: str, frames) -> list[str]:
         for slot, v in f.args.items():
             if v not in names or DEFAULTS.get((f.task, slot)) == v or v in out:
                 continue
-            if not any(_names(w, k) for w in words for k in names[v]):
+            if words & names[v]:
+                continue   # said as it is: the common case, no slips to count
+            if not any(_names(w, k) for w in words for k in names[v] if abs(len(w) - len(k)) <= 2):
                 out.append(v)
     return out
 
