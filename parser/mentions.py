@@ -35,6 +35,12 @@ def _not_known(key: str) -> bool:
         or key.endswith("_S") or key == "NEAR_TWINS"
 
 
+# the lists whose words are things, places and what describes them: a word the lexicon lacks may be
+# a slip of one of these ("the chunkky cloth"), not of any word ("remote" is a slip of "remove")
+THING_LISTS = ("NOUNS", "ADJ", "ADJ_B", "PLACES", "PLACES_B", "RELPOS", "RELPOS_B", "PERSON", "PERSON_B",
+               "SURFACES", "LIQUIDS", "CONTENTS", "TABLE_NAMES", "STT")
+
+
 @lru_cache(maxsize=1)
 def lexicon() -> tuple[dict[str, frozenset[str]], frozenset[str]]:
     """(the words that name each object, every word the training material's lists hold)."""
@@ -64,6 +70,19 @@ def lexicon() -> tuple[dict[str, frozenset[str]], frozenset[str]]:
 
     walk(lex)
     return names, frozenset(words)
+
+
+@lru_cache(maxsize=1)
+def thing_words() -> frozenset[str]:
+    """The words of the lexicon's lists of things, places and their descriptions."""
+    lex = yaml.safe_load(LEXICON.read_text())
+    out: set[str] = set()
+    for key in THING_LISTS:
+        v = lex.get(key, [])
+        items = [x for syn in v.values() for x in (syn if isinstance(syn, list) else [syn])] + list(v) \
+            if isinstance(v, dict) else v
+        out.update(w for x in items for w in WORD.findall(str(x).lower()))
+    return frozenset(out)
 
 
 def slips(a: str, b: str) -> int:
@@ -99,11 +118,12 @@ def unnamed(text: str, frames) -> list[str]:
 
 def unknown(text: str) -> list[str]:
     """The words after a determiner that no list of the training material holds (a word of six
-    letters or more may be a slip of one): "the stapler", "the vase"."""
+    letters or more may be a slip of a thing's word): "the stapler", "the vase", "the remote"."""
     _, known = lexicon()
+    things = thing_words()
     out = []
     for w in DET.findall(text.lower()):
-        if w in known or len(w) >= 6 and any(abs(len(w) - len(k)) <= 1 and slips(w, k) <= 1 for k in known):
+        if w in known or len(w) >= 6 and any(abs(len(w) - len(k)) <= 1 and slips(w, k) <= 1 for k in things):
             continue
         out.append(w)
     return out

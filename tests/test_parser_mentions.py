@@ -38,3 +38,8 @@ def test_the_shipped_parser_refuses_an_object_outside_its_world():
     assert p.parse("put the banana in the bowl").unsupported   # was a put of the apple
     ok = p.parse("put the cup on the saucer")
     assert ok.plan == Frame("pick_place", {"o": "mug", "d": "plate"}).steps() and not ok.unsupported
+
+
+def test_a_word_the_lexicon_lacks_is_a_slip_only_of_a_word_for_a_thing():
+    assert unknown("give me the remote") == ["remote"]          # one slip from "remove", a verb
+    assert unknown("put the can on the countertopp") == []       # one slip from "countertop"
