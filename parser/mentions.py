@@ -4,10 +4,10 @@ The argument heads choose among the twelve canonical objects, so an object the r
 know is read as the nearest one it does: "hand me the stapler" was a give of the plate, "put
 the banana in the bowl" a put of the apple. After decoding, every object of the plan must be
 named by a word of the instruction: one of its synonyms in the lexicon (``data/lexicon.yaml``:
-"cup" for the mug, "dish" for the bowl or the plate, "spun" heard for "spoon"), or a slip of one
-(a letter left out, added, changed or two swapped; two for longer words). A pour's bottle, a
-stir's spoon and a wipe's sponge are defaults the words need not say; `?`, the person and the
-table are not objects. An object no word names makes the plan doubtful (the executive asks
+"cup" for the mug, "dish" for the bowl or the plate, "spun" heard for "spoon"), its plural, or a
+slip of one (a letter left out, added, changed or two swapped; two for longer words). A pour's
+bottle, a stir's spoon and a wipe's sponge are defaults the words need not say; `?`, the person
+and the table are not objects. An object no word names makes the plan doubtful (the executive asks
 before acting); where the instruction also names a thing the lexicon has no word for ("the
 stapler"), the request is for an object outside the robot's world and gets the empty plan.
 """
@@ -103,7 +103,8 @@ def _names(word: str, key: str) -> bool:
 def unnamed(text: str, frames) -> list[str]:
     """The objects of ``frames`` that no word of ``text`` names, defaults aside."""
     names, _ = lexicon()
-    words = set(WORD.findall(text.lower()))
+    said = WORD.findall(text.lower())
+    words = set(said) | {w[:-2] for w in said if w.endswith("es")} | {w[:-1] for w in said if w.endswith("s")}
     out = []
     for f in frames:
         for slot, v in f.args.items():

@@ -43,3 +43,8 @@ def test_the_shipped_parser_refuses_an_object_outside_its_world():
 def test_a_word_the_lexicon_lacks_is_a_slip_only_of_a_word_for_a_thing():
     assert unknown("give me the remote") == ["remote"]          # one slip from "remove", a verb
     assert unknown("put the can on the countertopp") == []       # one slip from "countertop"
+
+
+def test_a_plural_names_its_object():
+    assert unnamed("put the boxes on the tray", [Frame("pick_place", {"o": "box", "d": "tray"})]) == []
+    assert unnamed("put the dishes on the tray", [Frame("pick_place", {"o": "plate", "d": "tray"})]) == []
