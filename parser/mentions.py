@@ -42,9 +42,15 @@ THING_LISTS = ("NOUNS", "ADJ", "ADJ_B", "PLACES", "PLACES_B", "RELPOS", "RELPOS_
 
 
 @lru_cache(maxsize=1)
+def _raw() -> dict:
+    """``lexicon.yaml`` as parsed, read once for both views below."""
+    return yaml.load(LEXICON.read_text(encoding="utf-8"), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+
+
+@lru_cache(maxsize=1)
 def lexicon() -> tuple[dict[str, frozenset[str]], frozenset[str]]:
     """(the words that name each object, every word the training material's lists hold)."""
-    lex = yaml.safe_load(LEXICON.read_text())
+    lex = _raw()
     heard = {k.lower(): v.lower() for k, v in lex.get("STT", {}).items()}
     names = {}
     for obj, synonyms in lex["NOUNS"].items():
@@ -75,7 +81,7 @@ def lexicon() -> tuple[dict[str, frozenset[str]], frozenset[str]]:
 @lru_cache(maxsize=1)
 def thing_words() -> frozenset[str]:
     """The words of the lexicon's lists of things, places and their descriptions."""
-    lex = yaml.safe_load(LEXICON.read_text())
+    lex = _raw()
     out: set[str] = set()
     for key in THING_LISTS:
         v = lex.get(key, [])
