@@ -38,7 +38,7 @@ SURE = 0.9   # a clause read alone counts only when its least likely step is at 
 # "A, then B", "A and then B", "A. then B", "A then B", "A, and after that B", "A, after that B", "A and B"
 # (a list, "the can on the tray and the apple in the bowl", has no clause a sure task alone)
 SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:then(?:\s+after\s+that)?|after\s+that)\s+|(?<!\boh)(?<!\boh,),?\s+and\s+"
-                   r"|\s*[,.;]\s*(?=(?:once|when|after|with)(?:\s+\S+){0,2}\s+(?:done|finished|through)\b)"
+                   r"|\s*[,.;]\s*(?=(?:once|when|after|with)(?:\s+\S+){0,2}\s+(?:done|finished|through|full|clean|ready)\b)"
                    r"|\s*[,.;]\s*(?=oh,?\s+and\b)", re.I)
 # a later clause that starts by saying the one before is finished ("once you're done, B", "and when
 # that's finished, B", "with that done, B") is B said in order: the lead is dropped before reading
@@ -46,6 +46,7 @@ DONE = re.compile(r"^(?:and\s+)?(?:once|when|after|with|as\s+soon\s+as)\s+"
                   r"(?:you(?:'re|'ve|\s+are|\s+have)\s+(?:done|finished|through)(?:\s+with\s+(?:that|it|this))?"
                   r"|you(?:'ve|\s+have)\s+done\s+(?:that|this|it)"
                   r"|(?:that|this|it|everything)(?:'s|\s+is|\s+has\s+been)?\s+(?:done|finished|over)"
+                  r"|(?:it|that|this|the\s+[a-z]+)(?:'s|\s+is)\s+(?:full|clean|ready)"
                   r"|(?:done|finished))\s*[,;]?\s*(?:then\s+)?", re.I)
 # an afterthought, "A. oh, and B (too)", is B after A; said with "first" ("B. oh, and A first") it is not
 AFTERTHOUGHT = re.compile(r"^oh,?\s+and\s+(?:also\s+)?(?P<b>.*?)(?:\s+(?:too|as\s+well|also))?$", re.I)
@@ -90,6 +91,7 @@ IT = re.compile(r"\bit\b", re.I)
 # reading stays
 IT_AFTER = {("stir", task): "c" for task in ("pick_place", "give", "pour", "stir")}
 IT_AFTER |= {("pour", "stir"): "c", ("pour", "pick_place"): "o"}
+# the table wiped is what "it" is when a put comes next ("wipe the table, then put the can on it")
 # ... and the one poured into when it is handed over next, if the pour named no vessel to pour from
 # ("fill the glass with water, then hand it to me"); named, "it" may be either and the robot asks
 SAID_SOURCE = re.compile(r"\b(?:from|out\s+of|bottle|flask|use|using)\b", re.I)
@@ -195,12 +197,14 @@ def wanted(text: str, whole) -> list[list[str]]:
     return [p for p in splits(text) if n < len(p) or n == len(p) and (p.ordered or plan_confidence(whole) < SURE)]
 
 
-def _it_is(prev: Frame, prev_text: str | None, task: str) -> str | None:
-    """The slot of ``prev`` (the task before, said as ``prev_text``) that "it" in a ``task`` after it is."""
+def _it_is(prev: Frame, prev_text: str | None, task: str, slot: str) -> str | None:
+    """What "it" in the ``slot`` of a ``task`` after ``prev`` (the task before, said as ``prev_text``) is."""
+    if (prev.task, task, slot) == ("clean", "pick_place", "d"):
+        return "table"
     if (prev.task, task) == ("pour", "give"):
         unnamed = prev_text is not None and prev.args.get("o") == "bottle" and not SAID_SOURCE.search(prev_text)
-        return "c" if unnamed else None
-    return IT_AFTER.get((prev.task, task))
+        return prev.args["c"] if unnamed else None
+    return prev.args[k] if (k := IT_AFTER.get((prev.task, task))) else None
 
 
 def _sure(d, prev: Frame | None, text: str | None, prev_text: str | None = None) -> Frame | None:
@@ -225,9 +229,9 @@ def _sure(d, prev: Frame | None, text: str | None, prev_text: str | None = None)
     if MISSING not in f.args.values():
         return None if said_it else f   # "it" read alone as a named object is a guess
     slots = [k for k, v in f.args.items() if v == MISSING]
-    if len(slots) != 1 or not said_it or (it := _it_is(prev, prev_text, f.task)) is None:
+    if len(slots) != 1 or not said_it or (it := _it_is(prev, prev_text, f.task, slots[0])) is None:
         return None
-    g = Frame(f.task, {**f.args, slots[0]: prev.args[it]})
+    g = Frame(f.task, {**f.args, slots[0]: it})
     return g if frame_ok(g) and MISSING not in g.args.values() else None
 
 
