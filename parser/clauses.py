@@ -43,8 +43,8 @@ SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:then(?:\s+after\s+that)?|a
 # a later clause that starts by saying the one before is finished ("once you're done, B", "and when
 # that's finished, B", "with that done, B") is B said in order: the lead is dropped before reading
 DONE = re.compile(r"^(?:and\s+)?(?:once|when|after|with|as\s+soon\s+as)\s+"
-                  r"(?:you(?:'re|'ve|\s+are|\s+have)\s+(?:done|finished|through)(?:\s+with\s+(?:that|it|this))?"
-                  r"|you(?:'ve|\s+have)\s+done\s+(?:that|this|it)"
+                  r"(?:you(?:'ve|\s+have)\s+done\s+(?:that|this|it)"
+                  r"|you(?:'re|'ve|\s+are|\s+have)\s+(?:done|finished|through)(?:\s+with\s+(?:that|it|this))?"
                   r"|(?:that|this|it|everything)(?:'s|\s+is|\s+has\s+been)?\s+(?:done|finished|over)"
                   r"|(?:it|that|this|the\s+[a-z]+)(?:'s|\s+is)\s+(?:full|clean|ready)"
                   r"|(?:done|finished))\s*[,;]?\s*(?:then\s+)?", re.I)
@@ -248,8 +248,9 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
     tasks, said = [f.task for f in frames], [f.task for f in whole.frames]
     if len(frames) < len(said) or not chain_ok(tuple(tasks)):
         return None
-    if len(frames) == len(said) and getattr(texts, "ordered", False) and sorted(tasks) == sorted(said) != tasks:
-        pass   # "A; when you've finished, B" read as B first: the lead says A is done first
+    if len(frames) == len(said) and getattr(texts, "ordered", False) and tasks != said \
+            and (sorted(tasks) == sorted(said) or plan_confidence(whole) < SURE):
+        pass   # "A; when you've finished, B" read as B first, or unsurely as other tasks: the lead splits A from B
     elif len(frames) == len(said) and (tasks != said or frames == list(whole.frames) or plan_confidence(whole) >= SURE):
         return None   # as many tasks: only an unsure whole reading's objects give way, never its tasks or order
     return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)
