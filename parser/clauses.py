@@ -30,7 +30,7 @@ from __future__ import annotations
 import re
 from difflib import SequenceMatcher
 
-from instruct2act.parser.grammar import MISSING, Frame, canonical, chain_ok, chain_steps, frame_ok
+from instruct2act.parser.grammar import MISSING, POUR_INTO, Frame, canonical, chain_ok, chain_steps, frame_ok
 from instruct2act.parser.inference import plan_confidence
 
 SURE = 0.9   # a clause read alone counts only when its least likely step is at least this likely
@@ -91,7 +91,9 @@ IT = re.compile(r"\bit\b", re.I)
 # reading stays
 IT_AFTER = {("stir", task): "c" for task in ("pick_place", "give", "pour", "stir")}
 IT_AFTER |= {("pour", "stir"): "c", ("pour", "pick_place"): "o"}
-# the table wiped is what "it" is when a put comes next ("wipe the table, then put the can on it")
+# the table wiped is what "it" is when a put comes next ("wipe the table, then put the can on it");
+# poured into after a put, it is whichever of the two holds a drink ("put the glass on the tray and
+# pour water into it"; "put the glass in the bowl, then pour ..." may be either)
 # ... and the one poured into when it is handed over next, if the pour named no vessel to pour from
 # ("fill the glass with water, then hand it to me"); named, "it" may be either and the robot asks
 SAID_SOURCE = re.compile(r"\b(?:from|out\s+of|bottle|flask|use|using)\b", re.I)
@@ -201,6 +203,9 @@ def _it_is(prev: Frame, prev_text: str | None, task: str, slot: str) -> str | No
     """What "it" in the ``slot`` of a ``task`` after ``prev`` (the task before, said as ``prev_text``) is."""
     if (prev.task, task, slot) == ("clean", "pick_place", "d"):
         return "table"
+    if (prev.task, task) == ("pick_place", "pour"):   # poured into: the one of the two that holds a drink
+        into = {v for v in (prev.args.get("o"), prev.args.get("d")) if v in POUR_INTO}
+        return into.pop() if len(into) == 1 else None
     if (prev.task, task) == ("pour", "give"):
         unnamed = prev_text is not None and prev.args.get("o") == "bottle" and not SAID_SOURCE.search(prev_text)
         return prev.args["c"] if unnamed else None

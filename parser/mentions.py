@@ -136,10 +136,47 @@ def unknown(text: str) -> list[str]:
     return out
 
 
+# a place said after "in" / "on" and a determiner: its words up to the first that cannot be in it
+PLACE = re.compile(r"\b(?:in|into|on|onto|inside)\s+(?:the|a|an|my|your|his|her|our|their)\s+([a-z' -]+)")
+PLACE_STOP = frozenset("""please for me now then and or too also thanks thank with from by near next beside behind
+    under over at of to in into on onto inside down up away there here it that this which so""".split())
+# words that say where on or in a thing, or stand for one (a `?` is due: the robot asks)
+NOT_A_PLACE = frozenset("""thing things stuff one ones other whatever something side left right top middle edge
+    corner front back end bottom centre center surface table counter bench desk tabletop countertop worktop""".split())
+# a destination the instruction leaves out, or says as a place the robot has no word for
+OPEN_DEST = re.compile(r"^(?:move|tilt)\([^,]+, \?\)$|^stir\(\?\)$")
+
+
+def outside_place(text: str) -> str | None:
+    """The head word of a place the words put something in or on that is none of the robot's
+    objects nor a word for the table ("in the fridge", "on the shelf"), else None."""
+    names, known = lexicon()
+    every = frozenset().union(*names.values())
+    things = thing_words()
+    for m in PLACE.finditer(text.lower()):
+        words = []
+        for w in m.group(1).split():
+            if w in PLACE_STOP:
+                break
+            words.append(w)
+        if not words or len(words) > 3:
+            continue
+        head = words[-1]
+        if head in NOT_A_PLACE or head in every or head.rstrip("s") in every \
+                or any(_names(head, k) for k in every if abs(len(head) - len(k)) <= 2):
+            continue   # an object, perhaps misspelt ("the obwl"), or where on one
+        if head in things or head not in known and len(head) >= 4:
+            return head
+    return None
+
+
 def review(text: str, d) -> tuple[list[str], bool, str | None]:
     """(plan, doubtful, reason) for the decoded ``d`` of ``text``: the plan is emptied when it acts
-    on an object no word names while the words name a thing the robot does not know, and doubtful
-    when only the first holds."""
+    on an object no word names while the words name a thing the robot does not know, or when it
+    leaves out where to put or pour while the words say a place that is none of the robot's ("put
+    the apple in the fridge"); doubtful when only an object is unnamed."""
+    if any(OPEN_DEST.match(s) for s in d.plan) and (place := outside_place(text)):
+        return [], False, f"names a place the robot does not have: {place!r}"
     if not d.plan or not unnamed(text, d.frames):
         return d.plan, False, None
     if things := unknown(text):

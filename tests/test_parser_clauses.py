@@ -236,3 +236,35 @@ def test_a_pick_up_and_a_clause_on_it_are_one_template():
     assert splits(text) == [["pick up the bottle and pour it into the glass", "put the glass on the tray"]]
     assert splits("pick the cup up and hand it to me and wipe the table") == [["pick the cup up and hand it to me", "wipe the table"]]
     assert splits("wipe the table and give it to me") == [["wipe the table", "give it to me"]]   # no pick-up before "it"
+
+
+@pytest.mark.parametrize("text, parts", [
+    ("pour juice into the glass; once it's full, hand it to the patient", ["pour juice into the glass", "hand it to the patient"]),
+    ("wipe the table. when it is clean, put the can on it", ["wipe the table", "put the can on it"]),
+    ("give me the can, and after you've done that, wipe the desk", ["give me the can", "wipe the desk"]),
+])
+def test_a_lead_that_says_a_state_or_done_that_is_dropped_whole(text, parts):
+    got = split(text)
+    assert got == parts and got.ordered
+
+
+def test_a_done_lead_splits_an_unsure_whole_reading_into_its_clauses_tasks():
+    give = Frame("give", {"o": "can"})
+    parts = split("give me the can, and after you've done that, wipe the desk")
+    frames, _, _ = combine(read(WIPE, WIPE, conf=0.03), [read(give), read(WIPE)], parts)
+    assert frames == [give, WIPE]
+    assert combine(read(WIPE, WIPE), [read(give), read(WIPE)], parts) is None   # a sure whole reading keeps its tasks
+    plain = split("give me the can, then wipe the desk")
+    assert combine(read(WIPE, WIPE, conf=0.03), [read(give), read(WIPE)], plain) is None   # no lead: its tasks stay
+
+
+def test_it_is_the_table_wiped_or_the_one_of_a_put_that_holds_a_drink():
+    put_it = Frame("pick_place", {"o": "can", "d": "?"})
+    frames, _, _ = combine(read(WIPE, conf=0.5), [read(WIPE), read(put_it)], ["wipe the table", "put the can on it"])
+    assert frames == [WIPE, Frame("pick_place", {"o": "can", "d": "table"})]
+    glass, pour_it = Frame("pick_place", {"o": "glass", "d": "tray"}), Frame("pour", {"o": "bottle", "c": "?"})
+    frames, _, _ = combine(read(glass), [read(glass), read(pour_it)], ["put the glass on the tray", "pour water into it"])
+    assert frames == [glass, Frame("pour", {"o": "bottle", "c": "glass"})]
+    # a glass put in a bowl: either may be poured into, the whole reading stays
+    in_bowl = Frame("pick_place", {"o": "glass", "d": "bowl"})
+    assert combine(read(in_bowl), [read(in_bowl), read(pour_it)], ["put the glass in the bowl", "pour water into it"]) is None

@@ -48,3 +48,19 @@ def test_a_word_the_lexicon_lacks_is_a_slip_only_of_a_word_for_a_thing():
 def test_a_plural_names_its_object():
     assert unnamed("put the boxes on the tray", [Frame("pick_place", {"o": "box", "d": "tray"})]) == []
     assert unnamed("put the dishes on the tray", [Frame("pick_place", {"o": "plate", "d": "tray"})]) == []
+
+
+def test_a_place_the_robot_does_not_have_empties_a_plan_that_leaves_out_where():
+    from instruct2act.parser.mentions import outside_place
+
+    assert outside_place("put the apple in the fridge") == "fridge"
+    assert outside_place("put the can on the shelf please") == "shelf"
+    assert outside_place("put the can in the obwl") is None          # a slip of "bowl"
+    assert outside_place("put the can on the left side") is None     # where on something, not a place
+    assert outside_place("put it in the thing") is None
+    open_put = read(Frame("pick_place", {"o": "apple", "d": "?"}))
+    plan, doubtful, why = review("put the apple in the fridge", open_put)
+    assert plan == [] and "fridge" in why
+    assert review("put the apple over there", open_put) == (open_put.plan, False, None)   # the robot asks where
+    put = read(Frame("pick_place", {"o": "apple", "d": "bowl"}))
+    assert review("put the apple from the fridge in the bowl", put) == (put.plan, False, None)   # a place said, not left out
