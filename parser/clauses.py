@@ -37,12 +37,12 @@ SURE = 0.9   # a clause read alone counts only when its least likely step is at 
 
 # "A, then B", "A and then B", "A. then B", "A then B", "A, and after that B", "A, after that B", "A and B"
 # (a list, "the can on the tray and the apple in the bowl", has no clause a sure task alone)
-SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:then(?:\s+after\s+that)?|after\s+that)\s+|(?<!\boh)(?<!\boh,),?\s+and\s+"
+SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:only\s+)?(?:then(?:\s+after\s+that)?|after\s+that),?\s+|(?<!\boh)(?<!\boh,),?\s+and\s+"
                    r"|\s*[,.;]\s*(?=(?:once|when|after|with)(?:\s+\S+){0,2}\s+(?:done|finished|through|full|clean|ready)\b)"
                    r"|\s*[,.;]\s*(?=oh,?\s+and\b)", re.I)
 # a later clause that starts by saying the one before is finished ("once you're done, B", "and when
 # that's finished, B", "with that done, B") is B said in order: the lead is dropped before reading
-DONE = re.compile(r"^(?:and\s+)?(?:once|when|after|with|as\s+soon\s+as)\s+"
+DONE = re.compile(r"^(?:and\s+)?(?:then\s*,?\s*)?(?:once|when|after|with|as\s+soon\s+as)\s+"
                   r"(?:you(?:'ve|\s+have)\s+done\s+(?:that|this|it)"
                   r"|you(?:'re|'ve|\s+are|\s+have)\s+(?:done|finished|through)(?:\s+with\s+(?:that|it|this))?"
                   r"|(?:that|this|it|everything)(?:'s|\s+is|\s+has\s+been)?\s+(?:done|finished|over)"
@@ -91,7 +91,9 @@ IT = re.compile(r"\bit\b", re.I)
 # reading stays
 IT_AFTER = {("stir", task): "c" for task in ("pick_place", "give", "pour", "stir")}
 IT_AFTER |= {("pour", "stir"): "c", ("pour", "pick_place"): "o"}
-# the table wiped is what "it" is when a put comes next ("wipe the table, then put the can on it");
+# the table wiped is what "it" is when a put comes next ("wipe the table, then put the can on it"),
+# the tool wiped with when it is put or handed over and was named ("wipe the table with the cloth,
+# then put it in the box"; unnamed, the robot asks);
 # poured into after a put, it is whichever of the two holds a drink ("put the glass on the tray and
 # pour water into it"; "put the glass in the bowl, then pour ..." may be either)
 # ... and the one poured into when it is handed over next, if the pour named no vessel to pour from
@@ -170,7 +172,7 @@ PICK = re.compile(r"^(?:please\s+)?(?:pick\s+up|pick\s+(?:the|a|an|my|your|that|
 def _one_template(parts: list[str]) -> list[str]:
     out: list[str] = []
     for p in parts:
-        if out and PICK.match(out[-1].strip()) and " and " not in out[-1] and it_only(p):
+        if out and PICK.match(out[-1].strip()) and " and " not in out[-1] and ", " not in out[-1] and it_only(p):
             out[-1] = f"{out[-1].strip()} and {p.strip()}"
         else:
             out.append(p)
@@ -203,6 +205,11 @@ def _it_is(prev: Frame, prev_text: str | None, task: str, slot: str) -> str | No
     """What "it" in the ``slot`` of a ``task`` after ``prev`` (the task before, said as ``prev_text``) is."""
     if (prev.task, task, slot) == ("clean", "pick_place", "d"):
         return "table"
+    if prev.task == "clean" and task in ("pick_place", "give") and slot == "o":   # the tool, where it was named
+        from instruct2act.parser.mentions import unnamed
+        tool = prev.args.get("t", "sponge")
+        said = re.sub(r"\bwipe(?=\s+(?:the|down|up|off|over|it|that|this|a|my|your)\b)", "", prev_text or "", flags=re.I)
+        return tool if said and not unnamed(said, [Frame("pick_up", {"o": tool})]) else None   # "wipe" the verb names no wipe
     if (prev.task, task) == ("pick_place", "pour"):   # poured into: the one of the two that holds a drink
         into = {v for v in (prev.args.get("o"), prev.args.get("d")) if v in POUR_INTO}
         return into.pop() if len(into) == 1 else None
@@ -253,9 +260,10 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
     tasks, said = [f.task for f in frames], [f.task for f in whole.frames]
     if len(frames) < len(said) or not chain_ok(tuple(tasks)):
         return None
-    if len(frames) == len(said) and getattr(texts, "ordered", False) and tasks != said \
+    if len(frames) == len(said) and getattr(texts, "ordered", False) and frames != list(whole.frames) \
             and (sorted(tasks) == sorted(said) or plan_confidence(whole) < SURE):
-        pass   # "A; when you've finished, B" read as B first, or unsurely as other tasks: the lead splits A from B
+        pass   # "A; when you've finished, B" read as B first, or as other objects, or unsurely as other tasks:
+        # the lead splits A from B, and the clauses read alone are sure
     elif len(frames) == len(said) and (tasks != said or frames == list(whole.frames) or plan_confidence(whole) >= SURE):
         return None   # as many tasks: only an unsure whole reading's objects give way, never its tasks or order
     return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)

@@ -60,6 +60,31 @@ _CORRECTION = re.compile(rf"\b{_PREP}\s+{_NPW}{_FIX}(?P<place>{_PREP}\s+{_NPW}){
                          rf"|\b{_NPW}{_FIX}(?P<object>{_NPW}){_END}|\s+{_PREP}\b)", re.I)
 
 
+# a request said with what is not wanted first: the refused clause is dropped ("don't give me the
+# mug, give me the glass", "I don't need the apple, just hand me the can"); "don't forget to B" asks
+# for B ("A, but don't forget to wipe the table after"), as does "only then B"
+_REFUSED = re.compile(r"^(?:(?:no|oh|please)\s*,?\s*)?(?:(?:i|we)\s+)?(?:don't|do\s+not|dont)\s+(?!forget\b|hesitate\b|mind\b)"
+                      r"[^,.;!?]*?\s*[,.;]+\s*(?:just|instead|but|rather)?\s*(?=\S)", re.I)
+_NOT_FORGET = re.compile(r"(?:\s*,?\s*\bbut\b)?\s*,?\s*\b(?:don't|do\s+not|dont)\s+forget\s+to\s+", re.I)
+_ONLY_THEN = re.compile(r"\bonly\s+then\b", re.I)
+# a purpose said after the request ("hand me the sponge so I can clean up") asks for nothing more
+# (not the material's own "lift the tin so I can see it", a pick-up)
+_PURPOSE = re.compile(r"\s+so\s+(?:that\s+)?(?:i|we|he|she|they|you)\s+(?:can|could)\s+(?!see\b)[^,.;!?]*", re.I)
+
+
+_REFUSED_NP = re.compile(r"^\W*(?:\w+\W+){0,4}?(?:don't|do\s+not|dont)\s+[a-z]+(?:\s+(?:me|us|him|her|them))?\s+"
+                         r"(?P<np>(?:the|a|an|my|your|his|her|our|their)\s+[a-z'-]+)", re.I)
+
+
+def _unwanted(text: str) -> str:
+    m = _REFUSED.match(text)
+    if m:   # "do not put the apple on the plate, put it in the bowl": "it" is the object refused a place
+        rest, np = text[m.end():], _REFUSED_NP.match(text[:m.end()])
+        text = re.sub(r"\bit\b", np.group("np"), rest, count=1) if np else rest
+    text = _NOT_FORGET.sub(lambda m: "" if m.start() == 0 else ", then ", text)
+    return _PURPOSE.sub("", _ONLY_THEN.sub("then", text))
+
+
 def _corrected(m: re.Match) -> str:
     return m.group("place") or m.group("object")
 
@@ -68,9 +93,11 @@ def informal(text: str) -> str:
     """``text`` in the words the models were trained on: fused informal forms written out ("gimme
     the can" -> "give me the can"), a self-correction applied ("on the tray, no wait, on the plate"
     -> "on the plate"), fillers after a determiner dropped ("the, like, thing") or, alone, read as
-    "that" ("give me the um"), vague nouns as "thing", a pour's vessel said by what is in it as
+    "that" ("give me the um"), a clause saying what is not wanted or why dropped ("don't give me
+    the mug, give me the glass"; "... so I can clean up"), vague nouns as "thing", a pour's vessel said by what is in it as
     the vessel poured from ("the tea in the cup into the bowl" -> "the tea from the cup ...")."""
     text = _CORRECTION.sub(_corrected, _FUSED.sub(lambda m: FUSED[m.group(1).lower()], text), count=1)
+    text = _unwanted(text)
     text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(r"\1 ", text))
     return _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
 
@@ -280,7 +307,7 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "", top: int 
     so training and benchmarking embed each split once (a progress bar for large sets)."""
     # keyed by the words as read, too: a change to :func:`informal` is a new encoding
     read = "\0".join((_FUSED.pattern, VAGUE.pattern, _IN_VESSEL.pattern, _CORRECTION.pattern, _WRAPPED_FILLER.pattern,
-                      _FILLED_NP.pattern))
+                      _FILLED_NP.pattern, _REFUSED.pattern, _REFUSED_NP.pattern, _NOT_FORGET.pattern, _ONLY_THEN.pattern, _PURPOSE.pattern))
     h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path) + "\0" + read).encode()).hexdigest()[:16]
     f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():

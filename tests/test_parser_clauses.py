@@ -268,3 +268,14 @@ def test_it_is_the_table_wiped_or_the_one_of_a_put_that_holds_a_drink():
     # a glass put in a bowl: either may be poured into, the whole reading stays
     in_bowl = Frame("pick_place", {"o": "glass", "d": "bowl"})
     assert combine(read(in_bowl), [read(in_bowl), read(pour_it)], ["put the glass in the bowl", "pour water into it"]) is None
+
+
+def test_it_after_a_wipe_is_the_tool_only_where_the_wipe_named_it():
+    put_it = Frame("pick_place", {"o": "?", "d": "box"})
+    whole = read(WIPE, put_it, conf=0.5)
+    frames, _, _ = combine(whole, [read(WIPE), read(put_it)], ["wipe the table with the cloth", "put it in the box"])
+    assert frames == [WIPE, Frame("pick_place", {"o": "sponge", "d": "box"})]
+    assert combine(whole, [read(WIPE), read(put_it)], ["wipe the table", "put it in the box"]) is None
+    # a pick-up said in a list before the wipe stays out of the pick-up-and-"it" template
+    assert splits("pick up the sponge, wipe the table with it, then put it in the box")[-1] == \
+        ["pick up the sponge, wipe the table with it", "put it in the box"]

@@ -385,6 +385,24 @@ def test_vague_nouns_and_a_vessel_said_by_its_contents_are_read_as_the_material_
     assert p.parse("give me the um").plan == Frame("give", {"o": "?"}).steps()   # was the sponge
 
 
+def test_what_is_not_wanted_and_why_are_dropped_before_reading():
+    from instruct2act.parser.embedder import informal
+    from instruct2act.parser.inference import Parser
+
+    assert informal("don't give me the mug, give me the glass") == "give me the glass"
+    assert informal("I don't need the apple, just hand me the can") == "hand me the can"
+    assert informal("do not put the apple on the plate, put it in the bowl") == "put the apple in the bowl"
+    assert informal("put the can in the box, but don't forget to wipe the table") == "put the can in the box, then wipe the table"
+    assert informal("hand me the sponge so I can clean up") == "hand me the sponge"
+    assert informal("lift the tin so i can see it") == "lift the tin so i can see it"   # the material's own pick-up
+    assert informal("don't drop it") == "don't drop it" and informal("if you don't mind, wipe the table") == \
+        "if you don't mind, wipe the table"
+    p = Parser(threads=1)
+    assert p.parse("don't give me the mug, give me the glass").plan == Frame("give", {"o": "glass"}).steps()   # was both
+    assert p.parse("put the spoon in the mug so i can stir my tea").plan == \
+        Frame("pick_place", {"o": "spoon", "d": "mug"}).steps()   # was a stir
+
+
 def test_fast_encoder_matches_transformers():
     from instruct2act.parser.embedder import Embedder
 
