@@ -76,7 +76,14 @@ _REFUSED_NP = re.compile(r"^\W*(?:\w+\W+){0,4}?(?:don't|do\s+not|dont)\s+[a-z]+(
                          r"(?P<np>(?:the|a|an|my|your|his|her|our|their)\s+[a-z'-]+)", re.I)
 
 
+# the primitives' own words (plans.md): "tilt the bottle over the mug" is a pour; a closing "and release
+# it" is the end of the put said before it
+_TILT = re.compile(r"\btilt\s+(?P<o>(?:the|a|an|my|your|this|that)\s+[a-z'-]+(?:\s+[a-z'-]+)?)\s+(?:over|into)\s+", re.I)
+_RELEASE = re.compile(r"(?:\s*,\s*|\s+)(?:and\s+)?(?:then\s+)?(?:release|let\s+go\s+of)\s+(?:it|them)\s*[.!]?\s*$", re.I)
+
+
 def _unwanted(text: str) -> str:
+    text = _RELEASE.sub("", _TILT.sub(r"pour \g<o> into ", text))
     m = _REFUSED.match(text)
     if m:   # "do not put the apple on the plate, put it in the bowl": "it" is the object refused a place
         rest, np = text[m.end():], _REFUSED_NP.match(text[:m.end()])
@@ -307,7 +314,7 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "", top: int 
     so training and benchmarking embed each split once (a progress bar for large sets)."""
     # keyed by the words as read, too: a change to :func:`informal` is a new encoding
     read = "\0".join((_FUSED.pattern, VAGUE.pattern, _IN_VESSEL.pattern, _CORRECTION.pattern, _WRAPPED_FILLER.pattern,
-                      _FILLED_NP.pattern, _REFUSED.pattern, _REFUSED_NP.pattern, _NOT_FORGET.pattern, _ONLY_THEN.pattern, _PURPOSE.pattern))
+                      _FILLED_NP.pattern, _REFUSED.pattern, _REFUSED_NP.pattern, _NOT_FORGET.pattern, _ONLY_THEN.pattern, _PURPOSE.pattern, _TILT.pattern, _RELEASE.pattern))
     h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path) + "\0" + read).encode()).hexdigest()[:16]
     f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():
