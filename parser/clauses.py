@@ -134,8 +134,10 @@ ELLIPSIS_SLOT = {"pick_place": "o", "give": "o", "pick_up": "o", "stir": "c", "p
 
 class Clauses(list):
     """The clauses of one way to read an instruction; ``ordered`` when a later one's lead said the
-    one before is done ("..., when you've finished, B"): then their order is the words' order."""
+    one before is done ("..., when you've finished, B"): then their order is the words' order;
+    ``listed`` when a clause's list of objects was read as one clause for each."""
     ordered = False
+    listed = False
 
 
 def _clauses(parts: list[str]) -> Clauses | None:
@@ -192,13 +194,29 @@ def splits(text: str) -> list[list[str]]:
         out.append(lead)   # "once you've wiped the table, put the can in the box (and ...)": at the lead's comma
     if (plain := _clauses(base)) is not None:
         out.append(plain)
+    kept = _split_outside_lists(text.strip())
+    if kept != base and any(coordinated(c) for c in kept) and (listing := _clauses(kept)) is not None:
+        out.insert(0, listing)   # "put the pen and the spoon in the glass, then wipe the table": the list one clause
     return out
+
+
+def _split_outside_lists(text: str) -> list[str]:
+    """:data:`SPLIT`'s clauses of ``text``, not split inside a list of objects ("the pen and the spoon")."""
+    lists = [m.span("list") for m in COORDINATED.finditer(text)]
+    parts, start = [], 0
+    for m in SPLIT.finditer(text):
+        if any(a < m.start() and m.end() < b for a, b in lists):
+            continue
+        parts.append(text[start:m.start()])
+        start = m.end()
+    return _one_template(parts + [text[start:]])
 
 
 def wanted(text: str, whole) -> list[list[str]]:
     """The readings as clauses to try for ``text``, whose whole reading decoded to ``whole``."""
     n = len(whole.frames)
-    return [p for p in splits(text) if n < len(p) or n == len(p) and (p.ordered or plan_confidence(whole) < SURE)]
+    return [p for p in splits(text) if n < len(p) or n == len(p) and (p.ordered or plan_confidence(whole) < SURE)
+            or any(coordinated(c) for c in p)]   # a clause's list may be more tasks than its clauses
 
 
 def _it_is(prev: Frame, prev_text: str | None, task: str, slot: str) -> str | None:
@@ -260,10 +278,11 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
     tasks, said = [f.task for f in frames], [f.task for f in whole.frames]
     if len(frames) < len(said) or not chain_ok(tuple(tasks)):
         return None
-    if len(frames) == len(said) and getattr(texts, "ordered", False) and frames != list(whole.frames) \
+    if len(frames) == len(said) and (getattr(texts, "ordered", False) or getattr(texts, "listed", False)) \
+            and frames != list(whole.frames) \
             and (sorted(tasks) == sorted(said) or plan_confidence(whole) < SURE):
         pass   # "A; when you've finished, B" read as B first, or as other objects, or unsurely as other tasks:
-        # the lead splits A from B, and the clauses read alone are sure
+        # the lead splits A from B (or a clause's list of objects is one task each), the clauses read alone sure
     elif len(frames) == len(said) and (tasks != said or frames == list(whole.frames) or plan_confidence(whole) >= SURE):
         return None   # as many tasks: only an unsure whole reading's objects give way, never its tasks or order
     return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)
@@ -312,6 +331,24 @@ def list_frames(each: list, objects: list) -> list[Frame] | None:
     return frames if chain_ok(tuple(f.task for f in frames)) else None
 
 
+def _with_lists(p: Clauses, said: list[str], read: dict, inner: dict) -> tuple[Clauses, list]:
+    """The clauses ``p`` (read as ``said``) and their readings, a clause that lists objects for its verb
+    replaced by the clause said for each object where :func:`list_frames` holds."""
+    texts, parts = Clauses(), []
+    for c, r in zip(p, said):
+        if c in inner and r == c:
+            each, nps = inner[c]
+            if list_frames([read[e] for e in each], [read[f"pick up {np}"] for np in nps]):
+                texts.extend(each)
+                parts.extend(read[e] for e in each)
+                texts.listed = True
+                continue
+        texts.append(c)
+        parts.append(read[r])
+    texts.ordered = p.ordered
+    return texts, parts
+
+
 def check(model, embedder, texts: list[str], decoded: list) -> list:
     """``decoded`` (the whole readings of ``texts``) with the clause check applied."""
     from instruct2act.parser.decode import Decoded
@@ -322,14 +359,18 @@ def check(model, embedder, texts: list[str], decoded: list) -> list:
              if d.frames and (got := coordinated(t)) and len(d.frames) < len(got[1])]
     if not asks and not lists:
         return decoded
+    # a clause that lists objects for its verb ("put the pen and the spoon in the glass, then ..."): read
+    # for each object too
+    inner = {c: got for _, ways in asks for p in ways for c in p if (got := coordinated(c))}
     flat = sorted({c for _, ways in asks for p in ways for c in readings(p)}
-                  | {c for _, (each, nps) in lists for c in each + [f"pick up {np}" for np in nps]})
+                  | {c for each, nps in [*(g for _, g in lists), *inner.values()] for c in each + [f"pick up {np}" for np in nps]})
     E, toks = embedder.encode(flat, top=top_layers(model))
     read = dict(zip(flat, model.plans(collate(E, toks))))
     out = list(decoded)
     for i, ways in asks:
         for p in ways:   # the first way whose clauses make a chain
-            if got := combine(decoded[i], [read[c] for c in readings(p)], p):
+            texts, parts = _with_lists(p, readings(p), read, inner)
+            if got := combine(decoded[i], parts, texts):
                 frames, plan, conf = got
                 out[i] = Decoded(frames, plan, [conf] * len(plan), conf, True)
                 break

@@ -279,3 +279,32 @@ def test_it_after_a_wipe_is_the_tool_only_where_the_wipe_named_it():
     # a pick-up said in a list before the wipe stays out of the pick-up-and-"it" template
     assert splits("pick up the sponge, wipe the table with it, then put it in the box")[-1] == \
         ["pick up the sponge, wipe the table with it", "put it in the box"]
+
+
+def test_a_clause_that_lists_objects_is_one_clause_read_for_each():
+    from instruct2act.parser.clauses import _with_lists
+
+    text = "put the pen and the spoon in the glass, then wipe the table"
+    ways = splits(text)
+    assert ways[0] == ["put the pen and the spoon in the glass", "wipe the table"]   # not split inside the list
+    pen, spoon = (Frame("pick_place", {"o": o, "d": "glass"}) for o in ("marker", "spoon"))
+    each, nps = coordinated(ways[0][0])
+    read_ = {each[0]: read(pen), each[1]: read(spoon), "wipe the table": read(WIPE),
+             f"pick up {nps[0]}": read(Frame("pick_up", {"o": "marker"})), f"pick up {nps[1]}": read(Frame("pick_up", {"o": "spoon"}))}
+    inner = {ways[0][0]: (each, nps)}
+    texts, parts = _with_lists(ways[0], ways[0], {**read_, ways[0][0]: read(pen)}, inner)
+    assert texts == each + ["wipe the table"] and texts.listed
+    frames, _, _ = combine(read(pen, WIPE), parts, texts)
+    assert frames == [pen, spoon, WIPE]
+    # the objects must be what the list names: no list, the clause read whole
+    texts, _ = _with_lists(ways[0], ways[0], {**read_, f"pick up {nps[1]}": read(Frame("pick_up", {"o": "marker"})),
+                                               ways[0][0]: read(pen)}, inner)
+    assert texts == ways[0] and not texts.listed
+
+
+def test_the_shipped_parser_reads_a_list_inside_a_chain():
+    from instruct2act.parser.inference import Parser
+
+    p = Parser(threads=1)
+    want = [Frame("pick_place", {"o": o, "d": "box"}) for o in ("can", "apple")] + [Frame("give", {"o": "mug"})]
+    assert p.parse("put the can and the apple in the box, then give me the cup").plan == chain_steps(want)   # was a give of the apple
