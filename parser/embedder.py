@@ -56,7 +56,9 @@ _FIX = r"\s*[,;-]+\s*(?:no(?:\s*,?\s*wait)?|wait|sorry|oops|actually|make\s+that
 _PREP = r"(?:on\s+top\s+of|onto|on|into|in|inside|to)"
 _NPW = r"(?:the|a|an|my|your|his|her|our|their|that|this)(?:\s+(?!(?:one|ones|rush|hurry|problem)\b)[a-z'-]+){1,3}?"
 _END = r"(?=\s*[,.;!?]|\s*$|\s+(?:please|thanks|instead|then|and|for)\b"
-_CORRECTION = re.compile(rf"\b{_PREP}\s+{_NPW}{_FIX}(?P<place>{_PREP}\s+{_NPW}){_END}|\s+{_PREP}\b)"
+# said without commas, a filler between two places is the same correction ("on the tray uh on the plate")
+_FIX_SPOKEN = r"\s*,?\s+(?:uh+|um+|er+m?)\b\s*,?\s*"
+_CORRECTION = re.compile(rf"\b{_PREP}\s+{_NPW}(?:{_FIX}|{_FIX_SPOKEN})(?P<place>{_PREP}\s+{_NPW}){_END}|\s+{_PREP}\b)"
                          rf"|\b{_NPW}{_FIX}(?P<object>{_NPW}){_END}|\s+{_PREP}\b)", re.I)
 
 

@@ -373,6 +373,8 @@ def test_vague_nouns_and_a_vessel_said_by_its_contents_are_read_as_the_material_
     # a self-correction replaces what it corrects; an afterthought after "I mean", or "no rush", corrects nothing
     assert informal("put the can on the tray, no wait, on the plate") == "put the can on the plate"
     assert informal("put the mug, sorry, the glass on the tray") == "put the glass on the tray"
+    assert informal("put the can on the tray uh on the plate") == "put the can on the plate"   # said without commas
+    assert informal("put the tumbler on the left") == "put the tumbler on the left"
     assert informal("stir this bowl with your spoon, i mean the deep dish") == "stir this bowl with your spoon, i mean the deep dish"
     assert informal("put the can on the tray, no rush") == "put the can on the tray, no rush"
     # fillers between commas are dropped; a determiner with fillers alone names nothing
