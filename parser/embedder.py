@@ -84,8 +84,12 @@ _TILT = re.compile(r"\btilt\s+(?P<o>(?:the|a|an|my|your|this|that)\s+[a-z'-]+(?:
 _RELEASE = re.compile(r"(?:\s*,\s*|\s+)(?:and\s+)?(?:then\s+)?(?:release|let\s+go\s+of)\s+(?:it|them)\s*[.!]?\s*$", re.I)
 
 
+# "pour me a glass of water": the person poured for is no vessel ("pour a glass of water")
+_POUR_FOR = re.compile(r"\b(pour|fill)\s+(?:me|us|him|her|them)\s+(?=(?:a|an|some)\s)", re.I)
+
+
 def _unwanted(text: str) -> str:
-    text = _RELEASE.sub("", _TILT.sub(r"pour \g<o> into ", text))
+    text = _POUR_FOR.sub(r"\1 ", _RELEASE.sub("", _TILT.sub(r"pour \g<o> into ", text)))
     m = _REFUSED.match(text)
     if m:   # "do not put the apple on the plate, put it in the bowl": "it" is the object refused a place
         rest, np = text[m.end():], _REFUSED_NP.match(text[:m.end()])
@@ -316,7 +320,7 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "", top: int 
     so training and benchmarking embed each split once (a progress bar for large sets)."""
     # keyed by the words as read, too: a change to :func:`informal` is a new encoding
     read = "\0".join((_FUSED.pattern, VAGUE.pattern, _IN_VESSEL.pattern, _CORRECTION.pattern, _WRAPPED_FILLER.pattern,
-                      _FILLED_NP.pattern, _REFUSED.pattern, _REFUSED_NP.pattern, _NOT_FORGET.pattern, _ONLY_THEN.pattern, _PURPOSE.pattern, _TILT.pattern, _RELEASE.pattern))
+                      _FILLED_NP.pattern, _REFUSED.pattern, _REFUSED_NP.pattern, _NOT_FORGET.pattern, _ONLY_THEN.pattern, _PURPOSE.pattern, _TILT.pattern, _RELEASE.pattern, _POUR_FOR.pattern))
     h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path) + "\0" + read).encode()).hexdigest()[:16]
     f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():
