@@ -138,6 +138,7 @@ class Clauses(list):
     ``listed`` when a clause's list of objects was read as one clause for each."""
     ordered = False
     listed = False
+    comma = False   # split at a comma alone: a later clause on an object already said only describes it
 
 
 def _clauses(parts: list[str]) -> Clauses | None:
@@ -194,6 +195,9 @@ def splits(text: str) -> list[list[str]]:
         out.append(lead)   # "once you've wiped the table, put the can in the box (and ...)": at the lead's comma
     if (plain := _clauses(base)) is not None:
         out.append(plain)
+    if len(base) == 1 and len(pair := base[0].split(", ")) == 2 and (pair := _clauses(pair)) is not None:
+        pair.comma = True
+        out.append(pair)   # "can on tray, apple in bowl": two clauses said with a comma alone
     kept = _split_outside_lists(text.strip())
     if kept != base and any(coordinated(c) for c in kept) and (listing := _clauses(kept)) is not None:
         out.insert(0, listing)   # "put the pen and the spoon in the glass, then wipe the table": the list one clause
@@ -265,6 +269,10 @@ def _sure(d, prev: Frame | None, text: str | None, prev_text: str | None = None)
     return g if frame_ok(g) and MISSING not in g.args.values() else None
 
 
+def _objects(f: Frame) -> set[str]:
+    return {v for v in f.args.values() if v not in (MISSING, "table", "person")}
+
+
 def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Frame], list[str], float] | None:
     """The chain of the clauses read alone (decoded ``parts``, said as ``texts``), or None to keep ``whole``.
     Clauses said in an order their leads fix (``Clauses.ordered``) also put a whole reading's tasks in it."""
@@ -274,6 +282,8 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
                             texts[i - 1] if texts and i else None))
         if frames[-1] is None:
             return None
+    if getattr(texts, "comma", False) and _objects(frames[1]) & _objects(frames[0]):
+        return None   # "pour ... into the mixing bowl, I mean the soup bowl": no second task
     frames, _ = canonical(frames)   # "pour the bottle ..., then put the bottle on the tray": one template
     tasks, said = [f.task for f in frames], [f.task for f in whole.frames]
     if len(frames) < len(said) or not chain_ok(tuple(tasks)):
@@ -345,7 +355,7 @@ def _with_lists(p: Clauses, said: list[str], read: dict, inner: dict) -> tuple[C
                 continue
         texts.append(c)
         parts.append(read[r])
-    texts.ordered = p.ordered
+    texts.ordered, texts.comma = p.ordered, p.comma
     return texts, parts
 
 

@@ -308,3 +308,14 @@ def test_the_shipped_parser_reads_a_list_inside_a_chain():
     p = Parser(threads=1)
     want = [Frame("pick_place", {"o": o, "d": "box"}) for o in ("can", "apple")] + [Frame("give", {"o": "mug"})]
     assert p.parse("put the can and the apple in the box, then give me the cup").plan == chain_steps(want)   # was a give of the apple
+
+
+def test_two_clauses_said_with_a_comma_alone_unless_the_second_only_describes():
+    can, apple = Frame("pick_place", {"o": "can", "d": "tray"}), Frame("pick_place", {"o": "apple", "d": "bowl"})
+    ways = splits("can on tray, apple in bowl")
+    assert ways == [["can on tray", "apple in bowl"]] and ways[0].comma
+    frames, _, _ = combine(read(can), [read(can), read(apple)], ways[0])
+    assert frames == [can, apple]
+    pour = Frame("pour", {"o": "bottle", "c": "bowl"})
+    ways = splits("pour the juice into the mixing bowl, i mean the soup bowl")
+    assert combine(read(pour), [read(pour), read(Frame("give", {"o": "bowl"}))], ways[-1]) is None
