@@ -132,6 +132,10 @@ def elided(clause: str) -> str | None:
 ELLIPSIS_SLOT = {"pick_place": "o", "give": "o", "pick_up": "o", "stir": "c", "pour": "c"}
 
 
+# a clause saying what is not wanted ("don't give me the mug", "I don't need the apple"); not "don't forget to"
+NEGATED = re.compile(r"^(?:(?:no|oh|please|i|we|just)\s*,?\s+)*(?:don't|do\s+not|dont|never)\b(?!\s+forget\b)", re.I)
+
+
 class Clauses(list):
     """The clauses of one way to read an instruction; ``ordered`` when a later one's lead said the
     one before is done ("..., when you've finished, B"): then their order is the words' order;
@@ -151,6 +155,8 @@ def _clauses(parts: list[str]) -> Clauses | None:
     first = CONDITION.findall(parts[0])
     if first and not (FORWARD_LEAD.match(parts[0]) and len(first) == 1):
         return None   # a first clause said as a condition, other than one done first ("once you've wiped the table")
+    if any(NEGATED.match(p) for p in parts):
+        return None   # "don't give me the mug, give me the glass": no task (embedder.informal drops it)
     if any(points_back(p) and not it_only(p) and elided(p) is None for p in parts[1:]):
         return None   # a clause pointing back, other than by "it" or by naming only an object
     return parts
