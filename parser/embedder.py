@@ -88,7 +88,16 @@ _RELEASE = re.compile(r"(?:\s*,\s*|\s+)(?:and\s+)?(?:then\s+)?(?:release|let\s+g
 _POUR_FOR = re.compile(r"\b(pour|fill)\s+(?:me|us|him|her|them)\s+(?=(?:a|an|some)\s)", re.I)
 
 
+# a sentence that only says how things are, before the request ("the tray is on the table. put the mug on
+# the tray", "I'm making breakfast. pour ..."), is dropped when the request does not point back to it
+_CONTEXT = re.compile(r"^(?:there(?:'s|\s+is|\s+are)|i'm|i\s+am|we're|we\s+are|it's|the\s+[a-z]+\s+(?:is|are))\b"
+                      r"[^.!?;]*[.!?;]\s+(?=\S)", re.I)
+_POINTS_BACK = re.compile(r"\b(?:it|its|them|they|that|this|there|one|ones|same|those|these)\b", re.I)
+
+
 def _unwanted(text: str) -> str:
+    if (m := _CONTEXT.match(text)) and not _POINTS_BACK.search(text[m.end():]):
+        text = text[m.end():]
     text = _POUR_FOR.sub(r"\1 ", _RELEASE.sub("", _TILT.sub(r"pour \g<o> into ", text)))
     m = _REFUSED.match(text)
     if m:   # "do not put the apple on the plate, put it in the bowl": "it" is the object refused a place
@@ -320,7 +329,7 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "", top: int 
     so training and benchmarking embed each split once (a progress bar for large sets)."""
     # keyed by the words as read, too: a change to :func:`informal` is a new encoding
     read = "\0".join((_FUSED.pattern, VAGUE.pattern, _IN_VESSEL.pattern, _CORRECTION.pattern, _WRAPPED_FILLER.pattern,
-                      _FILLED_NP.pattern, _REFUSED.pattern, _REFUSED_NP.pattern, _NOT_FORGET.pattern, _ONLY_THEN.pattern, _PURPOSE.pattern, _TILT.pattern, _RELEASE.pattern, _POUR_FOR.pattern))
+                      _FILLED_NP.pattern, _REFUSED.pattern, _REFUSED_NP.pattern, _NOT_FORGET.pattern, _ONLY_THEN.pattern, _PURPOSE.pattern, _TILT.pattern, _RELEASE.pattern, _POUR_FOR.pattern, _CONTEXT.pattern))
     h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path) + "\0" + read).encode()).hexdigest()[:16]
     f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():

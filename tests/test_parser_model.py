@@ -399,6 +399,8 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     assert informal("lift the tin so i can see it") == "lift the tin so i can see it"   # the material's own pick-up
     assert informal("tilt the bottle over the mug") == "pour the bottle into the mug"   # the primitives' words
     assert informal("pour me a glass of water") == "pour a glass of water"   # the person poured for is no vessel
+    assert informal("the tray is on the table. put the mug on the tray") == "put the mug on the tray"   # context only
+    assert informal("there's a can on the table. put it in the box") == "there's a can on the table. put it in the box"
     assert informal("pour her drink bottle into the glass") == "pour her drink bottle into the glass"
     assert informal("grasp the mug, move it to the tray and release it") == "grasp the mug, move it to the tray"
     assert informal("don't drop it") == "don't drop it" and informal("if you don't mind, wipe the table") == \
