@@ -107,6 +107,18 @@ def _unwanted(text: str) -> str:
     return _PURPOSE.sub("", _ONLY_THEN.sub("then", text))
 
 
+# a relative clause that says where an object is ("the apple that's in the bowl", "the box with the apple
+# in it") only describes it: dropped, so its place is not read as where the object goes (descriptions
+# never change the object)
+_NP_ = r"(?:the|a|an|my|your|his|her|our|their)(?:\s+(?!(?:on|onto|in|into|to|and|then|please|over)\b)[a-z'-]+){1,2}?"
+_WHERE_IT_IS = re.compile(rf"\s+(?:that's|that\s+is|which\s+is|which's|that\s+are|that\s+were|that's\s+sitting)\s+"
+                          rf"(?:in|on|inside|on\s+top\s+of)\s+{_NP_}(?=\s+(?:on|onto|in|into|to|inside)\b|(?P<end>\s*[,.;!?]|\s*$))"
+                          rf"|\s+with\s+{_NP_}\s+(?:in|on)\s+(?:it|them)\b", re.I)
+
+
+_PUT_VERB = re.compile(r"\b(?:put|place|set|drop|move|stick|lay|leave|carry|take)\b", re.I)
+
+
 def _corrected(m: re.Match) -> str:
     return m.group("place") or m.group("object")
 
@@ -121,7 +133,10 @@ def informal(text: str) -> str:
     text = _CORRECTION.sub(_corrected, _FUSED.sub(lambda m: FUSED[m.group(1).lower()], text), count=1)
     text = _unwanted(text)
     text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(r"\1 ", text))
-    return _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
+    text = _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
+    # said last, the place is where the object goes for a put ("put the apple that's in the bowl"? it asks)
+    put = _PUT_VERB.search(text)
+    return _WHERE_IT_IS.sub(lambda m: m.group(0) if m.group("end") is not None and put else "", text)
 
 
 def _offline() -> None:
@@ -329,7 +344,7 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "", top: int 
     so training and benchmarking embed each split once (a progress bar for large sets)."""
     # keyed by the words as read, too: a change to :func:`informal` is a new encoding
     read = "\0".join((_FUSED.pattern, VAGUE.pattern, _IN_VESSEL.pattern, _CORRECTION.pattern, _WRAPPED_FILLER.pattern,
-                      _FILLED_NP.pattern, _REFUSED.pattern, _REFUSED_NP.pattern, _NOT_FORGET.pattern, _ONLY_THEN.pattern, _PURPOSE.pattern, _TILT.pattern, _RELEASE.pattern, _POUR_FOR.pattern, _CONTEXT.pattern))
+                      _FILLED_NP.pattern, _REFUSED.pattern, _REFUSED_NP.pattern, _NOT_FORGET.pattern, _ONLY_THEN.pattern, _PURPOSE.pattern, _TILT.pattern, _RELEASE.pattern, _POUR_FOR.pattern, _CONTEXT.pattern, _WHERE_IT_IS.pattern))
     h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path) + "\0" + read).encode()).hexdigest()[:16]
     f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():

@@ -400,6 +400,12 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     assert informal("tilt the bottle over the mug") == "pour the bottle into the mug"   # the primitives' words
     assert informal("pour me a glass of water") == "pour a glass of water"   # the person poured for is no vessel
     assert informal("the tray is on the table. put the mug on the tray") == "put the mug on the tray"   # context only
+    # where an object is, said in a relative clause, only describes it; said last in a put, it may be where it goes
+    assert informal("put the apple that's in the bowl on the plate") == "put the apple on the plate"
+    assert informal("hand me the box with the apple in it") == "hand me the box"
+    assert informal("pick up the can that's on the tray") == "pick up the can"
+    assert informal("put the apple that's in the bowl") == "put the apple that's in the bowl"
+    assert informal("pour the tea that's in the cup into the bowl") == "pour the tea from the cup into the bowl"
     assert informal("there's a can on the table. put it in the box") == "there's a can on the table. put it in the box"
     assert informal("pour her drink bottle into the glass") == "pour her drink bottle into the glass"
     assert informal("grasp the mug, move it to the tray and release it") == "grasp the mug, move it to the tray"
