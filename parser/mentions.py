@@ -170,6 +170,27 @@ def outside_place(text: str) -> str | None:
     return None
 
 
+LANDMARK = re.compile(r"\b(?:near|next\s+to|beside|behind|by|under|opposite|between|from|of|front\s+of|close\s+to)\s*$", re.I)
+
+
+def unknown_in_list(text: str) -> str | None:
+    """The head word of a list's member that names no object and no word the lexicon holds ("put the
+    can and the banana in the box": "banana"; the plan would do the rest, half the request), else None."""
+    from instruct2act.parser.clauses import COORDINATED, coordinated
+
+    if (got := coordinated(text)) is None or LANDMARK.search(text[:COORDINATED.search(text).start()]):
+        return None   # no list, or one said where something is ("near the oven and the spoon")
+    names, known = lexicon()
+    every = frozenset().union(*names.values())
+    for np in got[1]:
+        head = WORD.findall(np.lower())[-1]
+        if head in known or head in every or head.rstrip("s") in every \
+                or any(_names(head, k) for k in every if abs(len(head) - len(k)) <= 2):
+            continue
+        return head
+    return None
+
+
 def review(text: str, d) -> tuple[list[str], bool, str | None]:
     """(plan, doubtful, reason) for the decoded ``d`` of ``text``: the plan is emptied when it acts
     on an object no word names while the words name a thing the robot does not know, or when it
@@ -177,6 +198,8 @@ def review(text: str, d) -> tuple[list[str], bool, str | None]:
     the apple in the fridge"); doubtful when only an object is unnamed."""
     if any(OPEN_DEST.match(s) for s in d.plan) and (place := outside_place(text)):
         return [], False, f"names a place the robot does not have: {place!r}"
+    if d.plan and (thing := unknown_in_list(text)):
+        return [], False, f"names an object the robot does not know: {thing!r}"
     if not d.plan or not unnamed(text, d.frames):
         return d.plan, False, None
     if things := unknown(text):

@@ -64,3 +64,14 @@ def test_a_place_the_robot_does_not_have_empties_a_plan_that_leaves_out_where():
     assert review("put the apple over there", open_put) == (open_put.plan, False, None)   # the robot asks where
     put = read(Frame("pick_place", {"o": "apple", "d": "bowl"}))
     assert review("put the apple from the fridge in the bowl", put) == (put.plan, False, None)   # a place said, not left out
+
+
+def test_a_list_member_the_robot_does_not_know_empties_the_plan():
+    from instruct2act.parser.mentions import unknown_in_list
+
+    assert unknown_in_list("put the can and the banana in the box") == "banana"
+    assert unknown_in_list("put the can and the dented apple in the box") is None   # a description, a known object
+    assert unknown_in_list("hand me the cloth near the ovyn and the spoon") is None  # where the cloth is
+    put = read(Frame("pick_place", {"o": "can", "d": "box"}))
+    plan, _, why = review("put the can and the banana in the box", put)   # was the can alone: half the request
+    assert plan == [] and "banana" in why
