@@ -201,13 +201,26 @@ def splits(text: str) -> list[list[str]]:
         out.append(lead)   # "once you've wiped the table, put the can in the box (and ...)": at the lead's comma
     if (plain := _clauses(base)) is not None:
         out.append(plain)
-    if len(base) == 1 and len(pair := base[0].split(", ")) == 2 and (pair := _clauses(pair)) is not None:
+    if len(base) == 1 and len(pair := base[0].split(", ")) == 2 and all(map(_names_a_thing, pair)) \
+            and (pair := _clauses(pair)) is not None:
         pair.comma = True
         out.append(pair)   # "can on tray, apple in bowl": two clauses said with a comma alone
     kept = _split_outside_lists(text.strip())
     if kept != base and any(coordinated(c) for c in kept) and (listing := _clauses(kept)) is not None:
         out.insert(0, listing)   # "put the pen and the spoon in the glass, then wipe the table": the list one clause
     return out
+
+
+_SURFACE = frozenset("table counter bench desk surface tabletop countertop worktop".split())
+
+
+def _names_a_thing(clause: str) -> bool:
+    """Whether ``clause`` says one of the robot's objects or the table (else it is no task to read alone:
+    "..., i'd appreciate it", "bit of a mess in here, ...")."""
+    from instruct2act.parser.mentions import lexicon
+
+    words = set(re.findall(r"[a-z]+", clause.lower()))
+    return bool(words & _SURFACE) or any(words & v for v in lexicon()[0].values())
 
 
 def _split_outside_lists(text: str) -> list[str]:
