@@ -128,8 +128,12 @@ def informal(text: str) -> str:
     the can" -> "give me the can"), a self-correction applied ("on the tray, no wait, on the plate"
     -> "on the plate"), fillers after a determiner dropped ("the, like, thing") or, alone, read as
     "that" ("give me the um"), a clause saying what is not wanted or why dropped ("don't give me
-    the mug, give me the glass"; "... so I can clean up"), vague nouns as "thing", a pour's vessel said by what is in it as
-    the vessel poured from ("the tea in the cup into the bowl" -> "the tea from the cup ...")."""
+    the mug, give me the glass"; "... so I can clean up"), a context sentence before the request
+    dropped, the primitives' words read as the task ("tilt the bottle over the mug"), the person
+    poured for dropped ("pour me a glass of water"), vague nouns as "thing", a pour's vessel said
+    by what is in it as the vessel poured from ("the tea in the cup into the bowl" -> "the tea from
+    the cup ..."), and a relative clause saying where an object is dropped ("the apple that's in
+    the bowl")."""
     text = _CORRECTION.sub(_corrected, _FUSED.sub(lambda m: FUSED[m.group(1).lower()], text), count=1)
     text = _unwanted(text)
     text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(r"\1 ", text))

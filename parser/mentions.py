@@ -9,7 +9,10 @@ slip of one (a letter left out, added, changed or two swapped; two for longer wo
 bottle, a stir's spoon and a wipe's sponge are defaults the words need not say; `?`, the person
 and the table are not objects. An object no word names makes the plan doubtful (the executive asks
 before acting); where the instruction also names a thing the lexicon has no word for ("the
-stapler"), the request is for an object outside the robot's world and gets the empty plan.
+stapler"), the request is for an object outside the robot's world and gets the empty plan. So
+does a plan that leaves out where to put or pour while the words say a place the robot has none
+of ("put the apple in the fridge"), and one that drops a list member naming nothing the robot
+knows ("put the can and the banana in the box").
 """
 from __future__ import annotations
 
