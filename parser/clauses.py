@@ -211,16 +211,13 @@ def splits(text: str) -> list[list[str]]:
     return out
 
 
-_SURFACE = frozenset("table counter bench desk surface tabletop countertop worktop".split())
-
-
 def _names_a_thing(clause: str) -> bool:
     """Whether ``clause`` says one of the robot's objects or the table (else it is no task to read alone:
     "..., i'd appreciate it", "bit of a mess in here, ...")."""
-    from instruct2act.parser.mentions import lexicon
+    from instruct2act.parser.mentions import TABLE_WORDS, object_words
 
     words = set(re.findall(r"[a-z]+", clause.lower()))
-    return bool(words & _SURFACE) or any(words & v for v in lexicon()[0].values())
+    return bool(words & (TABLE_WORDS | object_words()))
 
 
 def _split_outside_lists(text: str) -> list[str]:

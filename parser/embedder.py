@@ -17,6 +17,7 @@ self-corrections and fillers that stand where an object is named.
 from __future__ import annotations
 
 import hashlib
+import inspect
 import os
 import re
 from pathlib import Path
@@ -346,9 +347,9 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "", top: int 
                   progress: bool = True) -> tuple[np.ndarray, list[np.ndarray]]:
     """``embedder.encode`` with an on-disk cache keyed by the embedder and the exact texts,
     so training and benchmarking embed each split once (a progress bar for large sets)."""
-    # keyed by the words as read, too: a change to :func:`informal` is a new encoding
-    read = "\0".join((_FUSED.pattern, VAGUE.pattern, _IN_VESSEL.pattern, _CORRECTION.pattern, _WRAPPED_FILLER.pattern,
-                      _FILLED_NP.pattern, _REFUSED.pattern, _REFUSED_NP.pattern, _NOT_FORGET.pattern, _ONLY_THEN.pattern, _PURPOSE.pattern, _TILT.pattern, _RELEASE.pattern, _POUR_FOR.pattern, _CONTEXT.pattern, _WHERE_IT_IS.pattern))
+    # keyed by the words as read, too: any change to :func:`informal` (its patterns, its code) is a new encoding
+    read = "\0".join([v.pattern for _, v in sorted(globals().items()) if isinstance(v, re.Pattern)]
+                     + [inspect.getsource(f) for f in (informal, _unwanted)])
     h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path) + "\0" + read).encode()).hexdigest()[:16]
     f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():

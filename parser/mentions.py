@@ -143,18 +143,32 @@ def unknown(text: str) -> list[str]:
 PLACE = re.compile(r"\b(?:in|into|on|onto|inside)\s+(?:the|a|an|my|your|his|her|our|their)\s+([a-z' -]+)")
 PLACE_STOP = frozenset("""please for me now then and or too also thanks thank with from by near next beside behind
     under over at of to in into on onto inside down up away there here it that this which so""".split())
+# the words for the table (the work surface is no object, but a place the robot has)
+TABLE_WORDS = frozenset("table counter bench desk surface tabletop countertop worktop".split())
 # words that say where on or in a thing, or stand for one (a `?` is due: the robot asks)
-NOT_A_PLACE = frozenset("""thing things stuff one ones other whatever something side left right top middle edge
-    corner front back end bottom centre center surface table counter bench desk tabletop countertop worktop""".split())
+NOT_A_PLACE = TABLE_WORDS | frozenset("""thing things stuff one ones other whatever something side left right top
+    middle edge corner front back end bottom centre center""".split())
 # a destination the instruction leaves out, or says as a place the robot has no word for
 OPEN_DEST = re.compile(r"^(?:move|tilt)\([^,]+, \?\)$|^stir\(\?\)$")
+
+
+@lru_cache(maxsize=1)
+def object_words() -> frozenset[str]:
+    """Every word that names one of the objects."""
+    return frozenset().union(*lexicon()[0].values())
+
+
+def names_an_object(word: str) -> bool:
+    """Whether ``word`` names one of the objects: as said, as a plural, or as a slip of one."""
+    every = object_words()
+    return word in every or word.rstrip("s") in every \
+        or any(_names(word, k) for k in every if abs(len(word) - len(k)) <= 2)
 
 
 def outside_place(text: str) -> str | None:
     """The head word of a place the words put something in or on that is none of the robot's
     objects nor a word for the table ("in the fridge", "on the shelf"), else None."""
-    names, known = lexicon()
-    every = frozenset().union(*names.values())
+    _, known = lexicon()
     things = thing_words()
     for m in PLACE.finditer(text.lower()):
         words = []
@@ -165,8 +179,7 @@ def outside_place(text: str) -> str | None:
         if not words or len(words) > 3:
             continue
         head = words[-1]
-        if head in NOT_A_PLACE or head in every or head.rstrip("s") in every \
-                or any(_names(head, k) for k in every if abs(len(head) - len(k)) <= 2):
+        if head in NOT_A_PLACE or names_an_object(head):
             continue   # an object, perhaps misspelt ("the obwl"), or where on one
         if head in things or head not in known and len(head) >= 4:
             return head
@@ -183,14 +196,11 @@ def unknown_in_list(text: str) -> str | None:
 
     if (got := coordinated(text)) is None or LANDMARK.search(text[:COORDINATED.search(text).start()]):
         return None   # no list, or one said where something is ("near the oven and the spoon")
-    names, known = lexicon()
-    every = frozenset().union(*names.values())
+    _, known = lexicon()
     for np in got[1]:
         head = WORD.findall(np.lower())[-1]
-        if head in known or head in every or head.rstrip("s") in every \
-                or any(_names(head, k) for k in every if abs(len(head) - len(k)) <= 2):
-            continue
-        return head
+        if head not in known and not names_an_object(head):
+            return head
     return None
 
 
