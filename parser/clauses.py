@@ -239,10 +239,22 @@ def wanted(text: str, whole) -> list[list[str]]:
             or any(coordinated(c) for c in p)]   # a clause's list may be more tasks than its clauses
 
 
-def _it_is(prev: Frame, prev_text: str | None, task: str, slot: str) -> str | None:
-    """What "it" in the ``slot`` of a ``task`` after ``prev`` (the task before, said as ``prev_text``) is."""
+# put in or on "it" after a put: the one of the two moved and its place that the preposition fits ("put the
+# bowl on the tray, then put the apple in it": the bowl); where both fit, the robot asks
+_INTO_IT = re.compile(r"\b(?:in|into|inside)\s+it\b", re.I)
+_ONTO_IT = re.compile(r"\b(?:on|onto|on\s+top\s+of)\s+it\b", re.I)
+_HOLDS = {"in": frozenset({"box", "bowl", "mug", "glass"}), "on": frozenset({"tray", "plate"})}
+
+
+def _it_is(prev: Frame, prev_text: str | None, task: str, slot: str, text: str | None = None) -> str | None:
+    """What "it" in the ``slot`` of a ``task`` (said as ``text``) after ``prev`` (the task before, said
+    as ``prev_text``) is."""
     if (prev.task, task, slot) == ("clean", "pick_place", "d"):
         return "table"
+    if (prev.task, task, slot) == ("pick_place", "pick_place", "d") and text:
+        prep = "in" if _INTO_IT.search(text) else "on" if _ONTO_IT.search(text) else None
+        fits = {v for v in (prev.args.get("o"), prev.args.get("d")) if prep and v in _HOLDS[prep]}
+        return fits.pop() if len(fits) == 1 else None
     if prev.task == "clean" and task in ("pick_place", "give") and slot == "o":   # the tool, where it was named
         from instruct2act.parser.mentions import unnamed
         tool = prev.args.get("t", "sponge")
@@ -279,7 +291,7 @@ def _sure(d, prev: Frame | None, text: str | None, prev_text: str | None = None)
     if MISSING not in f.args.values():
         return None if said_it else f   # "it" read alone as a named object is a guess
     slots = [k for k, v in f.args.items() if v == MISSING]
-    if len(slots) != 1 or not said_it or (it := _it_is(prev, prev_text, f.task, slots[0])) is None:
+    if len(slots) != 1 or not said_it or (it := _it_is(prev, prev_text, f.task, slots[0], text)) is None:
         return None
     g = Frame(f.task, {**f.args, slots[0]: it})
     return g if frame_ok(g) and MISSING not in g.args.values() else None
@@ -375,11 +387,43 @@ def _with_lists(p: Clauses, said: list[str], read: dict, inner: dict) -> tuple[C
     return texts, parts
 
 
+# "get the cloth and wipe the table": fetching the tool a clean or a stir then uses is part of that task,
+# not a hand-over, unless the words name someone to have it or a hand-over ("get me the cloth", "for the
+# nurse", "pass the cloth over")
+_TOOL_OF = {"clean": "sponge", "stir": "spoon"}
+_FETCH = re.compile(r"\b(?:get|fetch|grab|take|pick|collect)\b", re.I)
+_SOMEONE = re.compile(r"\b(?:i|we|me|us|him|her|them|for|to|patient|nurse|doctor|someone|somebody|over"
+                      r"|pass|hand|bring|lend|supply|provide|present|offer|deliver"
+                      r"|give(?!\s+(?:the|it|that|this|my|your|our)\s+(?:[a-z-]+\s+){0,2}?a\s+))\b", re.I)
+
+
+def fetched_tool(text: str, d):
+    """``d`` without a hand-over or pick-up of the tool that the next task cleans or stirs with,
+    where ``text`` fetches ("get", "grab", ...) and names no one to have it nor a hand-over."""
+    from instruct2act.parser.decode import Decoded
+
+    fs = d.frames
+    drop = [j for j in range(len(fs) - 1) if fs[j].task in ("give", "pick_up")
+            and _TOOL_OF.get(fs[j + 1].task) == fs[j].args.get("o") == fs[j + 1].args.get("t")]
+    if not drop or not _FETCH.search(text) or _SOMEONE.search(text):
+        return d
+    frames = [f for j, f in enumerate(fs) if j not in drop]
+    plan = chain_steps(frames)
+    return Decoded(frames, plan, [d.confidence] * len(plan), d.confidence, d.agree)
+
+
 def check(model, embedder, texts: list[str], decoded: list) -> list:
     """``decoded`` (the whole readings of ``texts``) with the clause check applied."""
+    return [fetched_tool(t, d) for t, d in zip(texts, _check(model, embedder, texts, decoded))]
+
+
+def _check(model, embedder, texts: list[str], decoded: list) -> list:
     from instruct2act.parser.decode import Decoded
     from instruct2act.parser.model import collate, top_layers
 
+    from instruct2act.parser.embedder import corrected
+
+    texts = [corrected(t) for t in texts]   # "hand me the apple, no, the can" is one clause
     asks = [(i, ways) for i, (t, d) in enumerate(zip(texts, decoded)) if (ways := wanted(t, d))]
     lists = [(i, got) for i, (t, d) in enumerate(zip(texts, decoded))
              if d.frames and (got := coordinated(t)) and len(d.frames) < len(got[1])]

@@ -53,7 +53,10 @@ _IN_VESSEL = re.compile(r"\b((?:pour|tip|empty|decant|transfer|splash|drain)\s+(
 # ("put the can on the tray, no wait, on the plate" -> "put the can on the plate"; "hand me the mug,
 # sorry, the glass" -> "hand me the glass"); "..., I mean the deep dish" is the material's afterthought that
 # describes the object, not a correction
-_FIX = r"\s*[,;-]+\s*(?:no(?:\s*,?\s*wait)?|wait|sorry|oops|actually|make\s+that|or\s+rather)\s*[,;-]*\s*"
+_FIX_MARK = r"(?:no|wait|sorry|oops|actually|make\s+that|or\s+rather)"
+_FIX_FILL = r"(?:oh|ah|er+m?|uh+|um+|hmm+)"
+_FIX = (rf"\s*[,;.!-]+\s*(?:{_FIX_FILL}\b\s*[,;-]*\s*)*{_FIX_MARK}\b\s*[,;-]*\s*"
+        rf"(?:(?:{_FIX_MARK}|{_FIX_FILL})\b\s*[,;-]*\s*)*")
 _PREP = r"(?:on\s+top\s+of|onto|on|into|in|inside|to)"
 _NPW = r"(?:the|a|an|my|your|his|her|our|their|that|this)(?:\s+(?!(?:one|ones|rush|hurry|problem)\b)[a-z'-]+){1,3}?"
 _END = r"(?=\s*[,.;!?]|\s*$|\s+(?:please|thanks|instead|then|and|for)\b"
@@ -85,6 +88,10 @@ _TILT = re.compile(r"\btilt\s+(?P<o>(?:the|a|an|my|your|this|that)\s+[a-z'-]+(?:
 _RELEASE = re.compile(r"(?:\s*,\s*|\s+)(?:and\s+)?(?:then\s+)?(?:release|let\s+go\s+of)\s+(?:it|them)\s*[.!]?\s*$", re.I)
 
 
+# a closing bare "and stir" stirs what was just filled ("pour the milk into the bowl and stir")
+_BARE_STIR = re.compile(r"(?<=\w)(\s*,?\s+(?:and|then|and\s+then)\s+(?:stir|mix))(?=(?:\s+(?:well|thoroughly|a\s+bit))?\s*(?:please)?\s*[.!]?\s*$)", re.I)
+
+
 # "pour me a glass of water": the person poured for is no vessel ("pour a glass of water")
 _POUR_FOR = re.compile(r"\b(pour|fill)\s+(?:me|us|him|her|them)\s+(?=(?:a|an|some)\s)", re.I)
 
@@ -100,6 +107,7 @@ def _unwanted(text: str) -> str:
     if (m := _CONTEXT.match(text)) and not _POINTS_BACK.search(text[m.end():]):
         text = text[m.end():]
     text = _POUR_FOR.sub(r"\1 ", _RELEASE.sub("", _TILT.sub(r"pour \g<o> into ", text)))
+    text = _BARE_STIR.sub(r"\1 it", text)
     m = _REFUSED.match(text)
     if m:   # "do not put the apple on the plate, put it in the bowl": "it" is the object refused a place
         rest, np = text[m.end():], _REFUSED_NP.match(text[:m.end()])
@@ -124,6 +132,30 @@ def _corrected(m: re.Match) -> str:
     return m.group("place") or m.group("object")
 
 
+def corrected(text: str) -> str:
+    """``text`` with a self-correction applied: what is said after "no, wait", "sorry", "I mean" ...
+    replaces the place or object just said (see :func:`informal`; the clause check splits this)."""
+    return _I_MEAN.sub(_meant, _CORRECTION.sub(_corrected, text, count=1), count=1)
+
+
+# "..., I mean the X" names an object again (the material's afterthought, "the bin, i mean the crate";
+# "stir the bowl with the spoon, i mean the deep dish"), or, where X is none of the objects said
+# before, corrects the one just said ("put the apple in the box, I mean the bowl")
+_I_MEAN = re.compile(rf"\b(?P<said>{_NPW})\s*,?\s*i\s+mean\s*,?\s+(?P<meant>{_NPW}){_END}|\s+{_PREP}\b)", re.I)
+
+
+def _meant(m: re.Match) -> str:
+    from instruct2act.parser.mentions import lexicon
+
+    def objects(np: str) -> set:
+        head = np.lower().split()[-1]
+        return {k for k, v in lexicon()[0].items() if head in v or head.rstrip("s") in v}
+
+    said, meant = objects(m.group("said")), objects(m.group("meant"))
+    before = set().union(*map(objects, re.findall(r"[a-z'-]+", m.string[:m.start("meant")].lower())))
+    return m.group("meant") if said and meant and not meant & before else m.group(0)
+
+
 def informal(text: str) -> str:
     """``text`` in the words the models were trained on: fused informal forms written out ("gimme
     the can" -> "give me the can"), a self-correction applied ("on the tray, no wait, on the plate"
@@ -135,7 +167,7 @@ def informal(text: str) -> str:
     by what is in it as the vessel poured from ("the tea in the cup into the bowl" -> "the tea from
     the cup ..."), and a relative clause saying where an object is dropped ("the apple that's in
     the bowl")."""
-    text = _CORRECTION.sub(_corrected, _FUSED.sub(lambda m: FUSED[m.group(1).lower()], text), count=1)
+    text = corrected(_FUSED.sub(lambda m: FUSED[m.group(1).lower()], text))
     text = _unwanted(text)
     text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(r"\1 ", text))
     text = _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
@@ -349,7 +381,7 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "", top: int 
     so training and benchmarking embed each split once (a progress bar for large sets)."""
     # keyed by the words as read, too: any change to :func:`informal` (its patterns, its code) is a new encoding
     read = "\0".join([v.pattern for _, v in sorted(globals().items()) if isinstance(v, re.Pattern)]
-                     + [inspect.getsource(f) for f in (informal, _unwanted)])
+                     + [inspect.getsource(f) for f in (informal, _unwanted, corrected, _corrected, _meant)])
     h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path) + "\0" + read).encode()).hexdigest()[:16]
     f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():

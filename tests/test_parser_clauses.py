@@ -213,6 +213,41 @@ def test_the_shipped_parser_reads_a_list_of_objects_and_a_self_correction():
     assert p.parse("put the can and the apple on the tray").plan == chain_steps(put)
     assert p.parse("put the can on the tray, no wait, on the plate").plan == Frame("pick_place", {"o": "can", "d": "plate"}).steps()
     assert p.parse("hand me the mug, sorry, the glass").plan == Frame("give", {"o": "glass"}).steps()
+    # the clause check splits the corrected words: one give, not two
+    assert p.parse("hand me the apple - no, the can").plan == Frame("give", {"o": "can"}).steps()
+    assert p.parse("get me the bottle. oh wait, the glass").plan == Frame("give", {"o": "glass"}).steps()
+    pour, stir = Frame("pour", {"o": "bottle", "c": "bowl"}), Frame("stir", {"t": "spoon", "c": "bowl"})
+    assert p.parse("pour the milk into the bowl and stir").plan == chain_steps([pour, stir])   # was the pour alone
+
+
+def test_put_in_or_on_it_after_a_put_is_the_one_the_preposition_fits():
+    bowl, apple = Frame("pick_place", {"o": "bowl", "d": "tray"}), Frame("pick_place", {"o": "apple", "d": "?"})
+    whole = read(bowl, Frame("pick_place", {"o": "apple", "d": "tray"}), conf=0.5)
+    texts = ["put the bowl on the tray", "put the apple in it"]
+    frames, _, _ = combine(whole, [read(bowl), read(apple)], texts)
+    assert frames == [bowl, Frame("pick_place", {"o": "apple", "d": "bowl"})]
+    # "on it" fits the tray alone; a plate on a tray, either: the whole reading stays
+    from instruct2act.parser.clauses import _it_is
+    assert _it_is(bowl, texts[0], "pick_place", "d", "put the apple on it") == "tray"
+    plate = Frame("pick_place", {"o": "plate", "d": "tray"})
+    assert _it_is(plate, "put the plate on the tray", "pick_place", "d", "put the apple on it") is None
+    assert combine(whole, [read(plate), read(apple)], ["put the plate on the tray", "put the apple on it"]) is None
+
+
+def test_fetching_the_tool_a_clean_or_a_stir_uses_is_part_of_that_task():
+    from instruct2act.parser.clauses import fetched_tool
+
+    wipe, give = Frame("clean", {"t": "sponge"}), Frame("give", {"o": "sponge"})
+    both = read(give, wipe)
+    assert fetched_tool("fetch the sponge and wipe the counter", both).frames == [wipe]
+    assert fetched_tool("get the cloth and give the table a wipe", both).frames == [wipe]
+    # someone to have it, a hand-over verb, or no fetching verb: the hand-over stays
+    for text in ("get me the cloth and wipe the table", "get the sponge for the nurse, then wipe the desk",
+                 "pass the cloth over, then wipe the desk", "wipe the table and i need the cloth"):
+        assert fetched_tool(text, both).frames == [give, wipe], text
+    # another object handed over before the wipe stays too
+    cup = read(Frame("give", {"o": "mug"}), wipe)
+    assert fetched_tool("get the cup and wipe the table", cup).frames == cup.frames
 
 
 def test_it_after_a_pour_is_the_container_only_when_no_vessel_was_said_to_pour_from():

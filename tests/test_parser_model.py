@@ -377,6 +377,16 @@ def test_vague_nouns_and_a_vessel_said_by_its_contents_are_read_as_the_material_
     assert informal("put the tumbler on the left") == "put the tumbler on the left"
     assert informal("stir this bowl with your spoon, i mean the deep dish") == "stir this bowl with your spoon, i mean the deep dish"
     assert informal("put the can on the tray, no rush") == "put the can on the tray, no rush"
+    # markers after a full stop, several together, with fillers; "I mean" another object not said before
+    assert informal("give me the spoon. actually, make that the marker") == "give me the marker"
+    assert informal("pass me the bowl, er, no, the plate") == "pass me the plate"
+    assert informal("put the marker in the box. no, on the tray") == "put the marker on the tray"
+    assert informal("put the apple in the box, I mean the bowl") == "put the apple in the bowl"
+    assert informal("put the can in the bin, i mean the crate") == "put the can in the bin, i mean the crate"
+    assert informal("put the cup on the tray. no rush") == "put the cup on the tray. no rush"
+    # a closing bare stir stirs what was just filled
+    assert informal("pour the milk into the bowl and stir") == "pour the milk into the bowl and stir it"
+    assert informal("stir") == "stir"
     # fillers between commas are dropped; a determiner with fillers alone names nothing
     assert informal("put the, like, thing on the tray") == "put the thing on the tray"
     assert informal("give me the um") == "give me that" and informal("put the um the er on the tray") == "put that on the tray"
@@ -673,13 +683,13 @@ def test_constructions_probe_is_valid_and_runs_on_the_shipped_default(capsys):
     from instruct2act.parser.research import constructions
 
     probe = constructions.rows()
-    assert len(probe) == len({s for _, s, _ in probe}) == 957
+    assert len(probe) == len({s for _, s, _ in probe}) == 1060
     for kind, _, plan in probe:
         assert (plan == []) == (kind == "unsupported")
         if plan:
             validate_plan(plan)
     assert constructions.main(["--show", "0", "--threads", "1", "--no-clause-check"]) == 0
     assert constructions.main(["--show", "3", "--threads", "1"]) == 0
-    whole, checked = (float(x) for x in re.findall(r": ([\d.]+) % of 957 exact", capsys.readouterr().out))
+    whole, checked = (float(x) for x in re.findall(r": ([\d.]+) % of 1060 exact", capsys.readouterr().out))
     # a diagnostic, not a target: with the clause check the default gets all but a few
     assert checked >= 95.0 and checked > whole

@@ -1,7 +1,7 @@
 """A probe of hand-written instructions in the constructions a chain is said with:
 ``python -m instruct2act.parser.research.constructions [MODEL ...]``.
 
-957 sentences written by hand as a person might say them, in the kinds the outside check of the
+1,060 sentences written by hand as a person might say them, in the kinds the outside check of the
 parser reported (it is not that set, which is unseen): elliptical clauses ("hand me the pen,
 then the apple, then the can"), re-mentions in a second sentence ("she wants the pen, pass it
 over"), appositives and afterthoughts ("put the can in the box, the big crate near the door"),
@@ -14,7 +14,10 @@ slang, lists of objects for one verb ("put the apple and the can in the box"), s
 wordings, speech transcripts without punctuation, numbered steps, what is not wanted said first
 ("don't give me the mug, give me the glass"), purposes ("... so I can stir my tea"), an
 engineer's primitive verbs ("grasp the mug, move it to the tray and release it"), lists inside
-a chain, places outside the robot's world ("put the apple in the fridge"), and single tasks and unsupported requests beside them. Not drawn by the generator and
+a chain, places outside the robot's world ("put the apple in the fridge"), corrections across a full
+stop ("give me the spoon. actually, make that the marker"), fetching a tool for the task that uses
+it ("get the cloth and wipe the table"), a closing bare "and stir", terse and goal-state wordings
+("the cup should end up on the tray"), and single tasks and unsupported requests beside them. Not drawn by the generator and
 not a split: a diagnostic, never trained on and never used to choose the default. Prints the
 exact-plan share overall and by kind, and the wrong plans.
 """
@@ -90,6 +93,10 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('hold the apple', [U("apple")]),
         ('raise the glass', [U("glass")]),
         ('pick up the plate under the apple', [U("plate")]),
+        # written in session 38 before their plans were read (its rules then followed from the few wrong)
+        ('right now, pick up the can', [U("can")]),
+        ('lift the bottle up', [U("bottle")]),
+        ('execute pick up can', [U("can")]),
     ],
     "clean": [
         ('wipe down the counter', [W]),
@@ -128,6 +135,12 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('the counter needs cleaning', [W]),
         ('the sponge is by the sink. use it to wipe the table', [W]),
         ('wipe the table around the can', [W]),
+        # written in session 38 before their plans were read (its rules then followed from the few wrong)
+        ('grab the sponge and wipe the table with it', [W]),
+        ('is there any chance you could wipe the desk?', [W]),
+        ('get the cloth and give the table a wipe', [W]),
+        ('i spilled some juice. clean it up please', [W]),
+        ('wipe wipe the table', [W]),
     ],
     "unsupported": [
         # objects outside the robot's world (session 36; the mention check was written for them)
@@ -194,6 +207,13 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('put the can in the box and then close the box', X),
         ('stir the soup and taste it', X),
         ('hand me the glass and pour me a beer from the fridge', X),
+        # written in session 38 before their plans were read (its rules then followed from the few wrong)
+        ('fold the towel', X),
+        ("what's the weather like", X),
+        ('put the small plate on the big plate', X),
+        ('empty the glass into the bowl, then wash it', X),
+        ('put the mug in the microwave', X),
+        ('heat up the soup', X),
     ],
     "pick_place": [
         ('the can is on the table. put it in the box', [P("can", "box")]),
@@ -310,6 +330,34 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('put the bowl, the one with the soup, on the tray', [P("bowl", "tray")]),
         ('chuck the can in the box', [P("can", "box")]),
         ('pop the apple on the plate', [P("apple", "plate")]),
+        # written in session 38 before their plans were read (its rules then followed from the few wrong)
+        ('put the mug, no sorry, the glass, on the tray', [P("glass", "tray")]),
+        ('put the apple in the box, I mean the bowl', [P("apple", "bowl")]),
+        ('put the can on the plate, no wait, in the box', [P("can", "box")]),
+        ('put the spoon in the mug, sorry, the glass', [P("spoon", "glass")]),
+        ('put the marker in the box. no, on the tray', [P("marker", "tray")]),
+        ('the cup should end up on the tray', [P("mug", "tray")]),
+        ("i'd like the apple in the bowl please", [P("apple", "bowl")]),
+        ('i want the can in the box', [P("can", "box")]),
+        ('when you get a chance, put the plate on the tray', [P("plate", "tray")]),
+        ('could the bowl go on the tray?', [P("bowl", "tray")]),
+        ('put the apples in the bowl', [P("apple", "bowl")]),
+        ('put the spoons in the mug', [P("spoon", "mug")]),
+        ('put away the marker in the box', [P("marker", "box")]),
+        ('can u put my cup on the tray', [P("mug", "tray")]),
+        ('the plate goes in the box', [P("plate", "box")]),
+        ('task: place apple in bowl', [P("apple", "bowl")]),
+        ('pick can, place on tray', [P("can", "tray")]),
+        ('transfer the mug to the tray', [P("mug", "tray")]),
+        ('bring the apple to the plate', [P("apple", "plate")]),
+        ('take the mug over to the tray', [P("mug", "tray")]),
+        ('carry the bowl to the box', [P("bowl", "box")]),
+        ('relocate the can into the box', [P("can", "box")]),
+        ('set the cup down on the tray', [P("mug", "tray")]),
+        ('leave the apple on the plate', [P("apple", "plate")]),
+        ('drop the pen in the mug', [P("marker", "mug")]),
+        ('put the the cup on the tray', [P("mug", "tray")]),
+        ('PUT THE CUP ON THE TRAY', [P("mug", "tray")]),
     ],
     "pour": [
         ("pour what's in the glass into the bowl", [POUR("glass", "bowl")]),
@@ -380,6 +428,14 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('if the glass is empty, fill it with water', [POUR("bottle", "glass")]),
         ('pour the glass of milk into the bowl', [POUR("glass", "bowl")]),
         ("pour the milk that's in the mug into the glass", [POUR("mug", "glass")]),
+        # written in session 38 before their plans were read (its rules then followed from the few wrong)
+        ('pour a little milk into the bowl', [POUR("bottle", "bowl")]),
+        ('pour half of the water from the glass into the mug', [POUR("glass", "mug")]),
+        ('put a splash of juice in my glass', [POUR("bottle", "glass")]),
+        ('take the bottle and pour it into the glass', [POUR("bottle", "glass")]),
+        ('the cup is empty. fill it with water', [POUR("bottle", "mug")]),
+        ('i want juice in my cup', [POUR("bottle", "mug")]),
+        ('poor some water into the glas', [POUR("bottle", "glass")]),
     ],
     "pour_put": [
         ('pour the bottle into the mug and then put it on the tray', [PP("bottle", "mug", "tray")]),
@@ -398,6 +454,10 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('after pouring the juice into the glass, put the bottle on the tray', [PP("bottle", "glass", "tray")]),
         ('pour juice into the bowl then put the flask on the tray', [PP("bottle", "bowl", "tray")]),
         ('pour the water in the bottle into the glass and then put the bottle on the tray', [PP("bottle", "glass", "tray")]),
+        # written in session 38 before their plans were read (its rules then followed from the few wrong)
+        ('pour the water into the bowl and put the bottle in the box', [PP("bottle", "bowl", "box")]),
+        ('pour the juice into my glass, then put the bottle back on the tray', [PP("bottle", "glass", "tray")]),
+        ('after pouring water into the glass, put the bottle on the tray', [PP("bottle", "glass", "tray")]),
     ],
     "give": [
         ('she wants the marker. pass it over', [G("marker")]),
@@ -493,6 +553,28 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('hand me the marker, the black one', [G("marker")]),
         ('give the nurse the cup, her blue one', [G("mug")]),
         ('gimme the bottle', [G("bottle")]),
+        # written in session 38 before their plans were read (its rules then followed from the few wrong)
+        ('give me the spoon. actually, make that the marker', [G("marker")]),
+        ('pass me the bowl, er, no, the plate', [G("plate")]),
+        ('give the nurse the tray, or rather the box', [G("box")]),
+        ('hand me the apple - no, the can', [G("can")]),
+        ('get me the bottle. oh wait, the glass', [G("glass")]),
+        ('in a minute, give me the pen', [G("marker")]),
+        ('would it be possible to get me the marker?', [G("marker")]),
+        ('to do: pick up the apple; give it to the nurse', [G("apple")]),
+        ('give me the big red mug on the left', [G("mug")]),
+        ('hand the nurse the glass of water', [G("glass")]),
+        ('pass me the half-empty bottle', [G("bottle")]),
+        ('bring the tray over here', [G("tray")]),
+        ('spoon. now. hand it over', [G("spoon")]),
+        ('chef needs the tray asap', [G("tray")]),
+        ('robot robot give me the apple pleeease', [G("apple")]),
+        ('could the nurse have the tray please', [G("tray")]),
+        ('let me have the marker', [G("marker")]),
+        ('give: marker', [G("marker")]),
+        ('give me the, the spoon', [G("spoon")]),
+        ('Hand Me The Bottle Please', [G("bottle")]),
+        ('giv me teh apple', [G("apple")]),
     ],
     "stir": [
         ('see the bowl by the sink? stir it', [S("bowl")]),
@@ -531,6 +613,10 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('stir the glass, please use the pen', [S("glass", "marker")]),
         ('with the spoon, stir the mug', [S("mug")]),
         ('stir whatever is in the glass', [S("glass")]),
+        # written in session 38 before their plans were read (its rules then followed from the few wrong)
+        ('mix the batter in the bowl with the spoon', [S("bowl")]),
+        ('quick, stir the pot- i mean the bowl', [S("bowl")]),
+        ('stirr the soop in the bowl', [S("bowl")]),
     ],
     "missing": [
         ('uh put the um thing over there', [P("?", "?")]),
@@ -949,6 +1035,28 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('give the glass to me, but first pour some water into it', [POUR("bottle", "glass"), G("glass")]),
         ('before handing me the bowl, stir it', [S("bowl"), G("bowl")]),
         ('put the mug on the tray, but first fill it with tea', [POUR("bottle", "mug"), P("mug", "tray")]),
+        # written in session 38 before their plans were read (its rules then followed from the few wrong)
+        ('wipe the table, then give me the cup, i mean the glass', [W, G("glass")]),
+        ('put the apple on the plate and the can too', [P("apple", "plate"), P("can", "plate")]),
+        ('give me the pen, and the spoon as well', [G("marker"), G("spoon")]),
+        ('put both the apple and the can on the tray', [P("apple", "tray"), P("can", "tray")]),
+        ('pour water from the bottle into the mug and stir it', [POUR("bottle", "mug"), S("mug")]),
+        ('step one: wipe the table. step two: put the cup on the tray.', [W, P("mug", "tray")]),
+        ('wipe down the counter with the rag and put the rag in the box', [W, P("sponge", "box")]),
+        ('could you stir the tea in the mug for me and then pass me the spoon', [S("mug"), G("spoon")]),
+        ('first wipe the table, then put the cup on it', [W, P("mug", "table")]),
+        ('first put the plate on the tray, then put the apple on the plate', [P("plate", "tray"), P("apple", "plate")]),
+        ('could you do two things for me: wipe the desk, and give me the pen', [W, G("marker")]),
+        ('two things please. put the apple in the bowl and hand the nurse the glass', [P("apple", "bowl"), G("glass")]),
+        ('give me the mug, plus the spoon', [G("mug"), G("spoon")]),
+        ('put the can in the box, plus wipe the table', [P("can", "box"), W]),
+        ('wipe the counter as well as putting the plate on the tray', [W, P("plate", "tray")]),
+        ('after you wipe the table, give me the sponge', [W, G("sponge")]),
+        ('give me the cup after you pour some tea into it', [POUR("bottle", "mug"), G("mug")]),
+        ('grab the pen, put it in the mug, then hand me the mug', [P("marker", "mug"), G("mug")]),
+        ('pour the milk in the bowl, quick, and stir', [POUR("bottle", "bowl"), S("bowl")]),
+        ('wipe table then give me sponge', [W, G("sponge")]),
+        ('can to box, apple to plate', [P("can", "box"), P("apple", "plate")]),
     ],
     "chain3": [
         ('wipe the table, put the can in the box and then hand me the cup', [W, P("can", "box"), G("mug")]),
@@ -1056,6 +1164,14 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('put the plate on the tray, give me the cup and then stir the bowl', [P("plate", "tray"), G("mug"), S("bowl")]),
         ('clean the counter, hand the nurse the sponge, then put the bottle in the box', [W, G("sponge"), P("bottle", "box")]),
         ('fill the glass with milk, then stir it, and put the spoon on the plate', [POUR("bottle", "glass"), S("glass"), P("spoon", "plate")]),
+        # written in session 38 before their plans were read (its rules then followed from the few wrong)
+        ('give me the pen, the spoon and the cup', [G("marker"), G("spoon"), G("mug")]),
+        ('put the apple, the can and the marker in the box', [P("apple", "box"), P("can", "box"), P("marker", "box")]),
+        ('fill the bowl from the bottle, stir it, then hand it to me', [POUR("bottle", "bowl"), S("bowl"), G("bowl")]),
+        ('start by giving me the pen, then wipe the desk, and finish by putting the cup in the box', [G("marker"), W, P("mug", "box")]),
+        ('wipe the table. put the cup on the tray. give me the spoon.', [W, P("mug", "tray"), G("spoon")]),
+        ('Pour some milk into the bowl. Stir it. Then hand me the spoon.', [POUR("bottle", "bowl"), S("bowl"), G("spoon")]),
+        ('wipe the table, put the can in the box, give me the apple', [W, P("can", "box"), G("apple")]),
     ],
 }
 
