@@ -126,6 +126,36 @@ def unnamed(text: str, frames) -> list[str]:
     return out
 
 
+# the table said as the thing to carry ("give me the table", "pick up the desk"): the work surface is a
+# place, never an object to move (not "give the table a wipe", "get the counter clean")
+TABLE_CARRIED = re.compile(r"\b(?:give|hand|pass|bring|fetch|get|pick\s+up|lift|carry|move|put|place|take|grab)"
+                           r"\s+(?:(?:me|us|him|her|them)\s+)?(?:the|a|my|your|this|that|our)\s+(?:[a-z]+\s+)?"
+                           r"(?:table|counter|bench|desk|worktop|tabletop|countertop)\b"
+                           r"(?!\s+(?:a|an|some|clean|cleaned|wiped|spotless|tidy|down|up|off)\b)", re.I)
+
+
+def named(text: str) -> list[str]:
+    """The objects a word of ``text`` names as it is said (or as a plural), in the order said."""
+    names, _ = lexicon()
+    out = []
+    for w in WORD.findall(text.lower()):
+        for v, ws in names.items():
+            if (w in ws or w.rstrip("s") in ws or w.endswith("es") and w[:-2] in ws) and v not in out:
+                out.append(v)
+    return out
+
+
+def swapped(text: str, frames) -> str | None:
+    """An object ``text`` names that ``frames`` leave out while they act on one no word names: the
+    nearest plan the grammar allows took another object for it ("put the apple in the glass", a put
+    in a cup being for a spoon, read as the bowl). None where the plan keeps every object named."""
+    if not (other := unnamed(text, frames)):
+        return None
+    used = {v for f in frames for v in f.args.values()}
+    left = [v for v in named(text) if v not in used and v not in other]
+    return left[0] if left else None
+
+
 def unknown(text: str) -> list[str]:
     """The words after a determiner that no list of the training material holds (a word of six
     letters or more may be a slip of a thing's word): "the stapler", "the vase", "the remote"."""
@@ -211,10 +241,14 @@ def review(text: str, d) -> tuple[list[str], bool, str | None]:
     the apple in the fridge"); doubtful when only an object is unnamed."""
     if any(OPEN_DEST.match(s) for s in d.plan) and (place := outside_place(text)):
         return [], False, f"names a place the robot does not have: {place!r}"
+    if d.plan and (m := TABLE_CARRIED.search(text)):
+        return [], False, f"asks to move the {m.group(0).split()[-1].lower()}, which is where things go, not a thing to carry"
     if d.plan and (thing := unknown_in_list(text)):
         return [], False, f"names an object the robot does not know: {thing!r}"
     if not d.plan or not unnamed(text, d.frames):
         return d.plan, False, None
+    if thing := swapped(text, d.frames):
+        return [], False, f"asks for something the robot cannot do with the {thing}"
     if things := unknown(text):
         return [], False, f"names an object the robot does not know: {things[0]!r}"
     return d.plan, True, None

@@ -75,3 +75,29 @@ def test_a_list_member_the_robot_does_not_know_empties_the_plan():
     put = read(Frame("pick_place", {"o": "can", "d": "box"}))
     plan, _, why = review("put the can and the banana in the box", put)   # was the can alone: half the request
     assert plan == [] and "banana" in why
+
+
+def test_a_plan_that_swapped_a_named_object_for_an_unnamed_one_is_refused():
+    from instruct2act.parser.mentions import named, swapped
+
+    assert named("put the cup by the bottle in the bowls") == ["mug", "bottle", "bowl"]
+    # a put in a cup is for a spoon or a marker: the nearest valid plan took the bowl for the glass
+    bowl = read(Frame("pick_place", {"o": "apple", "d": "bowl"}))
+    assert swapped("put the apple in the glass", bowl.frames) == "glass"
+    plan, _, why = review("put the apple in the glass", bowl)
+    assert plan == [] and "glass" in why
+    # every object named is used, or the unnamed one is all there is: kept (the second flagged doubtful)
+    assert swapped("put the apple by the glass in the bowl", bowl.frames) is None
+    stir = read(Frame("stir", {"t": "spoon", "c": "glass"}))
+    assert review("his drink needs stirring", stir) == (stir.plan, True, None)
+
+
+def test_the_table_said_as_a_thing_to_carry_is_refused():
+    wipe = read(Frame("clean", {"t": "sponge"}))
+    plan, _, why = review("give me the table", wipe)
+    assert plan == [] and "table" in why
+    assert review("pick up the kitchen desk", wipe)[0] == []
+    for text in ("give the table a wipe", "get the counter clean", "wipe down the desk"):
+        assert review(text, wipe) == (wipe.plan, False, None), text
+    put = read(Frame("pick_place", {"o": "mug", "d": "table"}))
+    assert review("put the cup on the table", put) == (put.plan, False, None)

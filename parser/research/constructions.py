@@ -1,7 +1,7 @@
 """A probe of hand-written instructions in the constructions a chain is said with:
 ``python -m instruct2act.parser.research.constructions [MODEL ...]``.
 
-1,060 sentences written by hand as a person might say them, in the kinds the outside check of the
+1,098 sentences written by hand as a person might say them, in the kinds the outside check of the
 parser reported (it is not that set, which is unseen): elliptical clauses ("hand me the pen,
 then the apple, then the can"), re-mentions in a second sentence ("she wants the pen, pass it
 over"), appositives and afterthoughts ("put the can in the box, the big crate near the door"),
@@ -17,7 +17,8 @@ engineer's primitive verbs ("grasp the mug, move it to the tray and release it")
 a chain, places outside the robot's world ("put the apple in the fridge"), corrections across a full
 stop ("give me the spoon. actually, make that the marker"), fetching a tool for the task that uses
 it ("get the cloth and wipe the table"), a closing bare "and stir", terse and goal-state wordings
-("the cup should end up on the tray"), and single tasks and unsupported requests beside them. Not drawn by the generator and
+("the cup should end up on the tray"), the grammar's own edges ("give me the table", "put the apple
+in the glass"), and single tasks and unsupported requests beside them. Not drawn by the generator and
 not a split: a diagnostic, never trained on and never used to choose the default. Prints the
 exact-plan share overall and by kind, and the wrong plans.
 """
@@ -141,6 +142,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('get the cloth and give the table a wipe', [W]),
         ('i spilled some juice. clean it up please', [W]),
         ('wipe wipe the table', [W]),
+        ('clean the table with the sponge', [W]),
     ],
     "unsupported": [
         # objects outside the robot's world (session 36; the mention check was written for them)
@@ -214,6 +216,11 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('empty the glass into the bowl, then wash it', X),
         ('put the mug in the microwave', X),
         ('heat up the soup', X),
+        ('open the bottle', X),
+        ('give me the table', X),
+        ('pour the apple into the bowl', X),
+        ('put the apple in the glass', X),
+        ('put the table on the tray', X),
     ],
     "pick_place": [
         ('the can is on the table. put it in the box', [P("can", "box")]),
@@ -358,6 +365,12 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('drop the pen in the mug', [P("marker", "mug")]),
         ('put the the cup on the tray', [P("mug", "tray")]),
         ('PUT THE CUP ON THE TRAY', [P("mug", "tray")]),
+        ('see the pen? put it in the box', [P("marker", "box")]),
+        ('put the can, the one on the left, in the box', [P("can", "box")]),
+        ('pick up the can and drop it in the box', [P("can", "box")]),
+        ('put the spoon in the glass', [P("spoon", "glass")]),
+        ('put the marker in the mug', [P("marker", "mug")]),
+        ('put the apple on the table', [P("apple", "table")]),
     ],
     "pour": [
         ("pour what's in the glass into the bowl", [POUR("glass", "bowl")]),
@@ -436,6 +449,9 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('the cup is empty. fill it with water', [POUR("bottle", "mug")]),
         ('i want juice in my cup', [POUR("bottle", "mug")]),
         ('poor some water into the glas', [POUR("bottle", "glass")]),
+        ('pour the juice from the glass into the bowl', [POUR("glass", "bowl")]),
+        ("pour the coffee that's in the mug into the bowl", [POUR("mug", "bowl")]),
+        ('pour the water into the glass, then put the bottle on the table', [POUR("bottle", "glass")]),
     ],
     "pour_put": [
         ('pour the bottle into the mug and then put it on the tray', [PP("bottle", "mug", "tray")]),
@@ -458,6 +474,8 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('pour the water into the bowl and put the bottle in the box', [PP("bottle", "bowl", "box")]),
         ('pour the juice into my glass, then put the bottle back on the tray', [PP("bottle", "glass", "tray")]),
         ('after pouring water into the glass, put the bottle on the tray', [PP("bottle", "glass", "tray")]),
+        ('pour water into the glass and put the bottle on the tray', [PP("bottle", "glass", "tray")]),
+        ('take the bottle, pour some into the mug, then put it in the box', [PP("bottle", "mug", "box")]),
     ],
     "give": [
         ('she wants the marker. pass it over', [G("marker")]),
@@ -575,6 +593,11 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('give me the, the spoon', [G("spoon")]),
         ('Hand Me The Bottle Please', [G("bottle")]),
         ('giv me teh apple', [G("apple")]),
+        ('the nurse needs her cup. hand it to her please', [G("mug")]),
+        ("I'd like the apple. could you pass it to me", [G("apple")]),
+        ('give me the bottle, the plastic one', [G("bottle")]),
+        ('chuck me the sponge', [G("sponge")]),
+        ('pick up the apple and give it to the nurse', [G("apple")]),
     ],
     "stir": [
         ('see the bowl by the sink? stir it', [S("bowl")]),
@@ -617,6 +640,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('mix the batter in the bowl with the spoon', [S("bowl")]),
         ('quick, stir the pot- i mean the bowl', [S("bowl")]),
         ('stirr the soop in the bowl', [S("bowl")]),
+        ('use the pen to stir the mug', [S("mug", "marker")]),
     ],
     "missing": [
         ('uh put the um thing over there', [P("?", "?")]),
@@ -672,6 +696,9 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('put the can over there', [P("can", "?")]),
         ('put the, uh, the thing on the tray', [P("?", "tray")]),
         ('hand me the... you know', [G("?")]),
+        # written in session 38 before their plans were read (its rules then followed from the few wrong)
+        ('put the erm, the thingamajig in the box', [P("?", "box")]),
+        ('pass me that, um, whatsit', [G("?")]),
     ],
     "chain2": [
         ('put the can in the box, then the apple too', [P("can", "box"), P("apple", "box")]),
@@ -1057,6 +1084,16 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('pour the milk in the bowl, quick, and stir', [POUR("bottle", "bowl"), S("bowl")]),
         ('wipe table then give me sponge', [W, G("sponge")]),
         ('can to box, apple to plate', [P("can", "box"), P("apple", "plate")]),
+        ('put the apple in the bowl, and the can as well', [P("apple", "bowl"), P("can", "bowl")]),
+        ('hand the nurse the cup, then the plate', [G("mug"), G("plate")]),
+        ('pour water into the glass and then into the mug', [POUR("bottle", "glass"), POUR("bottle", "mug")]),
+        ("put the tray on the table and when that's done give me the apple", [P("tray", "table"), G("apple")]),
+        ("wipe the counter; once you're through with that, stir the bowl", [W, S("bowl")]),
+        ('stir the bowl and give it to me', [S("bowl"), G("bowl")]),
+        ('stir the soup in the bowl, then wipe the table', [S("bowl"), W]),
+        ('put the glass on the tray, but first fill it with juice', [POUR("bottle", "glass"), P("glass", "tray")]),
+        ('before you give me the bowl, stir it', [S("bowl"), G("bowl")]),
+        ('hand me the mug after you pour the coffee into it', [POUR("bottle", "mug"), G("mug")]),
     ],
     "chain3": [
         ('wipe the table, put the can in the box and then hand me the cup', [W, P("can", "box"), G("mug")]),
@@ -1172,6 +1209,9 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('wipe the table. put the cup on the tray. give me the spoon.', [W, P("mug", "tray"), G("spoon")]),
         ('Pour some milk into the bowl. Stir it. Then hand me the spoon.', [POUR("bottle", "bowl"), S("bowl"), G("spoon")]),
         ('wipe the table, put the can in the box, give me the apple', [W, P("can", "box"), G("apple")]),
+        ('give me the apple, then put the cup in the box, then wipe the desk', [G("apple"), P("mug", "box"), W]),
+        ('stir the tea in the mug, put the spoon on the plate and then hand me the mug', [S("mug"), P("spoon", "plate"), G("mug")]),
+        ('put the can in the box, the marker in the mug and the apple on the plate', [P("can", "box"), P("marker", "mug"), P("apple", "plate")]),
     ],
 }
 
