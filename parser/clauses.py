@@ -23,7 +23,10 @@ for its objects: its tasks and their order stay, unless a later clause's lead fi
 ("A; when you've finished, B", an afterthought "A. oh, and B"), which then puts the same tasks
 in it. A list of objects for one verb ("put the apple and the can in the box") is one task for
 each object, where the sentence said for each alone is one sure task naming it
-(:func:`coordinated`, :func:`list_frames`). Everything else keeps the whole reading.
+(:func:`coordinated`, :func:`list_frames`). The clauses are split from the words with a
+self-correction applied ("hand me the apple, no, the can" is one give), and a hand-over of the tool
+the next task cleans or stirs with, fetched for no one ("get the cloth and wipe the table"), is
+part of that task (:func:`fetched_tool`). Everything else keeps the whole reading.
 """
 from __future__ import annotations
 

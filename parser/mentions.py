@@ -134,6 +134,15 @@ TABLE_CARRIED = re.compile(r"\b(?:give|hand|pass|bring|fetch|get|pick\s+up|lift|
                            r"(?!\s+(?:a|an|some|clean|cleaned|wiped|spotless|tidy|down|up|off)\b)", re.I)
 
 
+def table_carried(text: str) -> str | None:
+    """The word for the table that ``text`` asks to carry, else None ("the table spoon" is a spoon)."""
+    for m in TABLE_CARRIED.finditer(text):
+        after = WORD.findall(text[m.end():].lower())[:1]
+        if not (after and names_an_object(after[0])):
+            return m.group(0).split()[-1].lower()
+    return None
+
+
 def named(text: str) -> list[str]:
     """The objects a word of ``text`` names as it is said (or as a plural), in the order said."""
     names, _ = lexicon()
@@ -145,14 +154,20 @@ def named(text: str) -> list[str]:
     return out
 
 
+# where an object is, said by another ("the tea by the bottle"): the other only describes it
+WHERE_BY = re.compile(r"\b(?:next\s+to|beside|behind|near|by|from|left\s+of|right\s+of|in\s+front\s+of|close\s+to"
+                      r"|with|of)\s+(?:the|a|an|my|your|his|her|our|their|that|this)\s+(?:[a-z'-]+\s+){0,2}?[a-z'-]+", re.I)
+
+
 def swapped(text: str, frames) -> str | None:
     """An object ``text`` names that ``frames`` leave out while they act on one no word names: the
     nearest plan the grammar allows took another object for it ("put the apple in the glass", a put
-    in a cup being for a spoon, read as the bowl). None where the plan keeps every object named."""
+    in a cup being for a spoon, read as the bowl). None where the plan keeps every object named, or
+    the one left out only says where another is ("stir the tea by the bottle")."""
     if not (other := unnamed(text, frames)):
         return None
     used = {v for f in frames for v in f.args.values()}
-    left = [v for v in named(text) if v not in used and v not in other]
+    left = [v for v in named(WHERE_BY.sub(" ", text)) if v not in used and v not in other]
     return left[0] if left else None
 
 
@@ -241,8 +256,8 @@ def review(text: str, d) -> tuple[list[str], bool, str | None]:
     the apple in the fridge"); doubtful when only an object is unnamed."""
     if any(OPEN_DEST.match(s) for s in d.plan) and (place := outside_place(text)):
         return [], False, f"names a place the robot does not have: {place!r}"
-    if d.plan and (m := TABLE_CARRIED.search(text)):
-        return [], False, f"asks to move the {m.group(0).split()[-1].lower()}, which is where things go, not a thing to carry"
+    if d.plan and (table := table_carried(text)):
+        return [], False, f"asks to move the {table}, which is where things go, not a thing to carry"
     if d.plan and (thing := unknown_in_list(text)):
         return [], False, f"names an object the robot does not know: {thing!r}"
     if not d.plan or not unnamed(text, d.frames):

@@ -90,6 +90,7 @@ def test_a_plan_that_swapped_a_named_object_for_an_unnamed_one_is_refused():
     assert swapped("put the apple by the glass in the bowl", bowl.frames) is None
     stir = read(Frame("stir", {"t": "spoon", "c": "glass"}))
     assert review("his drink needs stirring", stir) == (stir.plan, True, None)
+    assert review("his drink by the bottle needs stirring", stir) == (stir.plan, True, None)   # where it is
 
 
 def test_the_table_said_as_a_thing_to_carry_is_refused():
@@ -97,7 +98,7 @@ def test_the_table_said_as_a_thing_to_carry_is_refused():
     plan, _, why = review("give me the table", wipe)
     assert plan == [] and "table" in why
     assert review("pick up the kitchen desk", wipe)[0] == []
-    for text in ("give the table a wipe", "get the counter clean", "wipe down the desk"):
+    for text in ("give the table a wipe", "get the counter clean", "wipe down the desk", "hand me the table spoon"):
         assert review(text, wipe) == (wipe.plan, False, None), text
     put = read(Frame("pick_place", {"o": "mug", "d": "table"}))
     assert review("put the cup on the table", put) == (put.plan, False, None)
