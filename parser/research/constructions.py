@@ -1,7 +1,7 @@
 """A probe of hand-written instructions in the constructions a chain is said with:
 ``python -m instruct2act.parser.research.constructions [MODEL ...]``.
 
-1,098 sentences written by hand as a person might say them, in the kinds the outside check of the
+1,116 sentences written by hand as a person might say them, in the kinds the outside check of the
 parser reported (it is not that set, which is unseen): elliptical clauses ("hand me the pen,
 then the apple, then the can"), re-mentions in a second sentence ("she wants the pen, pass it
 over"), appositives and afterthoughts ("put the can in the box, the big crate near the door"),
@@ -221,6 +221,14 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('pour the apple into the bowl', X),
         ('put the apple in the glass', X),
         ('put the table on the tray', X),
+        ('make me a coffee', X),
+        ('clean the floor', X),
+        ('wipe the window', X),
+        ('put the phone on the tray', X),
+        ('hand me my keys', X),
+        ('put the rubbish in the bin', X),
+        ('dance', X),
+        ('pour the water on the floor', X),
     ],
     "pick_place": [
         ('the can is on the table. put it in the box', [P("can", "box")]),
@@ -699,6 +707,15 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         # written in session 38 before their plans were read (its rules then followed from the few wrong)
         ('put the erm, the thingamajig in the box', [P("?", "box")]),
         ('pass me that, um, whatsit', [G("?")]),
+        ('give that to me', [G("?")]),
+        ('stir it please', [S("?")]),
+        ('pour this into the mug', [POUR("?", "mug")]),
+        ('put the can down somewhere', [P("can", "?")]),
+        ('pick that one up', [U("?")]),
+        ('put the glass on that', [P("glass", "?")]),
+        ('put this on the, uh, on the tray', [P("?", "tray")]),
+        ('can you grab it', [U("?")]),
+        ('put the thing in the other thing', [P("?", "?")]),
     ],
     "chain2": [
         ('put the can in the box, then the apple too', [P("can", "box"), P("apple", "box")]),
@@ -1094,6 +1111,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('put the glass on the tray, but first fill it with juice', [POUR("bottle", "glass"), P("glass", "tray")]),
         ('before you give me the bowl, stir it', [S("bowl"), G("bowl")]),
         ('hand me the mug after you pour the coffee into it', [POUR("bottle", "mug"), G("mug")]),
+        ('wipe the table, then give me that', [W, G("?")]),
     ],
     "chain3": [
         ('wipe the table, put the can in the box and then hand me the cup', [W, P("can", "box"), G("mug")]),
