@@ -152,6 +152,12 @@ def _clauses(parts: list[str]) -> Clauses | None:
     parts = [p.strip(" ,.;!?") for p in parts]
     ordered = any(DONE.match(p) or AFTERTHOUGHT.match(p) and not said_first(p) for p in parts[1:])
     parts = Clauses(parts[:1] + [AFTERTHOUGHT.sub(r"\g<b>", DONE.sub("", p, count=1)) for p in parts[1:]])
+    if len(parts) >= 2 and said_first(parts[-1]) and not any(said_first(p) for p in parts[:-1]) \
+            and not re.search(r"\b(?:it|them|there|one|ones)\b", parts[-1], re.I):
+        # "A, and B first", "A. oh, and B first": B is done first (where B points back to A, "fill it
+        # first", the whole reading stays)
+        parts = Clauses([parts[-1].rsplit(None, 1)[0].rstrip(" ,")] + parts[:-1])
+        ordered = True
     parts.ordered = ordered
     if not 2 <= len(parts) <= 3 or any(len(p.split()) < 2 for p in parts):
         return None

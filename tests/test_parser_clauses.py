@@ -220,6 +220,16 @@ def test_the_shipped_parser_reads_a_list_of_objects_and_a_self_correction():
     assert p.parse("pour the milk into the bowl and stir").plan == chain_steps([pour, stir])   # was the pour alone
 
 
+def test_a_last_clause_said_first_is_done_first():
+    from instruct2act.parser.clauses import split
+
+    parts = split("put the can in the box, and wipe the table first")
+    assert parts == ["wipe the table", "put the can in the box"] and parts.ordered
+    assert split("give me the cup. oh, and wipe the table first") == ["wipe the table", "give me the cup"]
+    # pointing back to the clause it would precede ("fill it first"): no split, the whole reading stays
+    assert split("stir the mug. oh, and fill it with tea first") is None
+
+
 def test_put_in_or_on_it_after_a_put_is_the_one_the_preposition_fits():
     bowl, apple = Frame("pick_place", {"o": "bowl", "d": "tray"}), Frame("pick_place", {"o": "apple", "d": "?"})
     whole = read(bowl, Frame("pick_place", {"o": "apple", "d": "tray"}), conf=0.5)
@@ -263,7 +273,8 @@ def test_an_afterthought_is_done_after_unless_said_first():
     parts = split("put the can in the box. oh and hand me the apple")
     assert parts == ["put the can in the box", "hand me the apple"] and parts.ordered
     assert split("I need the apple. oh, and wipe the table too") == ["I need the apple", "wipe the table"]
-    assert split("give me the mug. oh, and wipe the table first") is None   # the material's "B. oh, and A first"
+    # the material's "B. oh, and A first": A is done first
+    assert split("give me the mug. oh, and wipe the table first") == ["wipe the table", "give me the mug"]
 
 
 def test_a_pick_up_and_a_clause_on_it_are_one_template():

@@ -1,7 +1,7 @@
 """A probe of hand-written instructions in the constructions a chain is said with:
 ``python -m instruct2act.parser.research.constructions [MODEL ...]``.
 
-1,116 sentences written by hand as a person might say them, in the kinds the outside check of the
+1,139 sentences written by hand as a person might say them, in the kinds the outside check of the
 parser reported (it is not that set, which is unseen): elliptical clauses ("hand me the pen,
 then the apple, then the can"), re-mentions in a second sentence ("she wants the pen, pass it
 over"), appositives and afterthoughts ("put the can in the box, the big crate near the door"),
@@ -98,6 +98,8 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('right now, pick up the can', [U("can")]),
         ('lift the bottle up', [U("bottle")]),
         ('execute pick up can', [U("can")]),
+        ('lift up the tray', [U("tray")]),
+        ('pick the can up off the table', [U("can")]),
     ],
     "clean": [
         ('wipe down the counter', [W]),
@@ -143,6 +145,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('i spilled some juice. clean it up please', [W]),
         ('wipe wipe the table', [W]),
         ('clean the table with the sponge', [W]),
+        ('if the table is dirty, wipe it', [W]),
     ],
     "unsupported": [
         # objects outside the robot's world (session 36; the mention check was written for them)
@@ -229,6 +232,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('put the rubbish in the bin', X),
         ('dance', X),
         ('pour the water on the floor', X),
+        ('pass the salt', X),
     ],
     "pick_place": [
         ('the can is on the table. put it in the box', [P("can", "box")]),
@@ -379,6 +383,9 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('put the spoon in the glass', [P("spoon", "glass")]),
         ('put the marker in the mug', [P("marker", "mug")]),
         ('put the apple on the table', [P("apple", "table")]),
+        ('put the can back in the box', [P("can", "box")]),
+        ('return the mug to the tray', [P("mug", "tray")]),
+        ('stack the plate on the tray', [P("plate", "tray")]),
     ],
     "pour": [
         ("pour what's in the glass into the bowl", [POUR("glass", "bowl")]),
@@ -460,6 +467,10 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('pour the juice from the glass into the bowl', [POUR("glass", "bowl")]),
         ("pour the coffee that's in the mug into the bowl", [POUR("mug", "bowl")]),
         ('pour the water into the glass, then put the bottle on the table', [POUR("bottle", "glass")]),
+        ('top up my glass', [POUR("bottle", "glass")]),
+        ('top up the mug with milk', [POUR("bottle", "mug")]),
+        ('fill the glass up', [POUR("bottle", "glass")]),
+        ('add some water to the bowl', [POUR("bottle", "bowl")]),
     ],
     "pour_put": [
         ('pour the bottle into the mug and then put it on the tray', [PP("bottle", "mug", "tray")]),
@@ -606,6 +617,10 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('give me the bottle, the plastic one', [G("bottle")]),
         ('chuck me the sponge', [G("sponge")]),
         ('pick up the apple and give it to the nurse', [G("apple")]),
+        ("right, so, the apple, could you give it to the nurse, she's been waiting", [G("apple")]),
+        ('if you can, give me the pen', [G("marker")]),
+        ('may I have the cup please', [G("mug")]),
+        ('hand over the pen', [G("marker")]),
     ],
     "stir": [
         ('see the bowl by the sink? stir it', [S("bowl")]),
@@ -649,6 +664,9 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('quick, stir the pot- i mean the bowl', [S("bowl")]),
         ('stirr the soop in the bowl', [S("bowl")]),
         ('use the pen to stir the mug', [S("mug", "marker")]),
+        ('stir my tea', [S("mug")]),
+        ('mix up the batter in the bowl', [S("bowl")]),
+        ('give the coffee in the mug a stir', [S("mug")]),
     ],
     "missing": [
         ('uh put the um thing over there', [P("?", "?")]),
@@ -1112,6 +1130,11 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('before you give me the bowl, stir it', [S("bowl"), G("bowl")]),
         ('hand me the mug after you pour the coffee into it', [POUR("bottle", "mug"), G("mug")]),
         ('wipe the table, then give me that', [W, G("?")]),
+        ('ok so um I was thinking, could you maybe put the cup on the tray and then, uh, wipe the table? thanks a lot', [P("mug", "tray"), W]),
+        ('put the can in the box, and wipe the table first', [W, P("can", "box")]),
+        ('Wipe the table. After that, give me the cup.', [W, G("mug")]),
+        ('Put the can on the tray. Then the apple.', [P("can", "tray"), P("apple", "tray")]),
+        ('Give me the mug. And the spoon.', [G("mug"), G("spoon")]),
     ],
     "chain3": [
         ('wipe the table, put the can in the box and then hand me the cup', [W, P("can", "box"), G("mug")]),
