@@ -310,6 +310,11 @@ def _objects(f: Frame) -> set[str]:
     return {v for v in f.args.values() if v not in (MISSING, "table", "person")}
 
 
+# the verbs a request starts with (an afterthought that only describes an object never does)
+TASK_VERB = re.compile(r"^(?:then\s+)?(?:put|place|set|move|give|hand|pass|bring|pour|fill|stir|mix|wipe|clean|"
+                       r"pick|take|grab|get|drop|lay|leave|stick|carry|lift|empty|tip)\b", re.I)
+
+
 def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Frame], list[str], float] | None:
     """The chain of the clauses read alone (decoded ``parts``, said as ``texts``), or None to keep ``whole``.
     Clauses said in an order their leads fix (``Clauses.ordered``) also put a whole reading's tasks in it."""
@@ -319,8 +324,10 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
                             texts[i - 1] if texts and i else None))
         if frames[-1] is None:
             return None
-    if getattr(texts, "comma", False) and _objects(frames[1]) & _objects(frames[0]):
-        return None   # "pour ... into the mixing bowl, I mean the soup bowl": no second task
+    if getattr(texts, "comma", False) and _objects(frames[1]) & _objects(frames[0]) \
+            and not (texts and TASK_VERB.match(texts[1])):
+        return None   # "pour ... into the mixing bowl, I mean the soup bowl": no second task; a second
+        # clause that starts with a verb is one ("fill the mug with coffee, put the mug on the tray")
     frames, _ = canonical(frames)   # "pour the bottle ..., then put the bottle on the tray": one template
     tasks, said = [f.task for f in frames], [f.task for f in whole.frames]
     if len(frames) < len(said) or not chain_ok(tuple(tasks)):

@@ -365,3 +365,10 @@ def test_two_clauses_said_with_a_comma_alone_unless_the_second_only_describes():
     pour = Frame("pour", {"o": "bottle", "c": "bowl"})
     ways = splits("pour the juice into the mixing bowl, i mean the soup bowl")
     assert combine(read(pour), [read(pour), read(Frame("give", {"o": "bowl"}))], ways[-1]) is None
+    # the second clause starts with a verb: a task of its own, on the same object or not
+    fill, put = Frame("pour", {"o": "bottle", "c": "mug"}), Frame("pick_place", {"o": "mug", "d": "tray"})
+    ways = splits("fill the mug with coffee, put the mug on the tray")
+    assert ways[-1].comma
+    whole = read(Frame("pour_put", {"o": "bottle", "c": "mug", "d": "tray"}))
+    frames, _, _ = combine(whole, [read(fill), read(put)], ways[-1])
+    assert frames == [fill, put]

@@ -1,7 +1,7 @@
 """A probe of hand-written instructions in the constructions a chain is said with:
 ``python -m instruct2act.parser.research.constructions [MODEL ...]``.
 
-1,139 sentences written by hand as a person might say them, in the kinds the outside check of the
+1,152 sentences written by hand as a person might say them, in the kinds the outside check of the
 parser reported (it is not that set, which is unseen): elliptical clauses ("hand me the pen,
 then the apple, then the can"), re-mentions in a second sentence ("she wants the pen, pass it
 over"), appositives and afterthoughts ("put the can in the box, the big crate near the door"),
@@ -386,6 +386,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('put the can back in the box', [P("can", "box")]),
         ('return the mug to the tray', [P("mug", "tray")]),
         ('stack the plate on the tray', [P("plate", "tray")]),
+        ('get the cup off the tray and put it on the table', [P("mug", "table")]),
     ],
     "pour": [
         ("pour what's in the glass into the bowl", [POUR("glass", "bowl")]),
@@ -1135,6 +1136,17 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('Wipe the table. After that, give me the cup.', [W, G("mug")]),
         ('Put the can on the tray. Then the apple.', [P("can", "tray"), P("apple", "tray")]),
         ('Give me the mug. And the spoon.', [G("mug"), G("spoon")]),
+        ('bring me the apple and the pen', [G("apple"), G("marker")]),
+        ('put the apple and the can away in the box', [P("apple", "box"), P("can", "box")]),
+        ('the apple goes on the plate and the can goes in the box', [P("apple", "plate"), P("can", "box")]),
+        ('put the plate in the box and the tray on the table', [P("plate", "box"), P("tray", "table")]),
+        ('give both the apple and the can to the doctor', [G("apple"), G("can")]),
+        ('wipe the table with the sponge and then put the sponge in the box', [W, P("sponge", "box")]),
+        ('clean up the desk, then hand the sponge to the nurse', [W, G("sponge")]),
+        ('stir the bowl, then put the spoon on the plate', [S("bowl"), P("spoon", "plate")]),
+        ('pour the juice into the glass, then hand the glass to me', [POUR("bottle", "glass"), G("glass")]),
+        ('fill the mug with coffee, put the mug on the tray', [POUR("bottle", "mug"), P("mug", "tray")]),
+        ('pour some milk in the bowl and then give the bowl to the patient', [POUR("bottle", "bowl"), G("bowl")]),
     ],
     "chain3": [
         ('wipe the table, put the can in the box and then hand me the cup', [W, P("can", "box"), G("mug")]),
@@ -1253,6 +1265,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('give me the apple, then put the cup in the box, then wipe the desk', [G("apple"), P("mug", "box"), W]),
         ('stir the tea in the mug, put the spoon on the plate and then hand me the mug', [S("mug"), P("spoon", "plate"), G("mug")]),
         ('put the can in the box, the marker in the mug and the apple on the plate', [P("can", "box"), P("marker", "mug"), P("apple", "plate")]),
+        ('put the spoon and the marker in the mug, then wipe the table', [P("spoon", "mug"), P("marker", "mug"), W]),
     ],
 }
 
