@@ -1,7 +1,7 @@
 """A probe of hand-written instructions in the constructions a chain is said with:
 ``python -m instruct2act.parser.research.constructions [MODEL ...]``.
 
-1,152 sentences written by hand as a person might say them, in the kinds the outside check of the
+1,168 sentences written by hand as a person might say them, in the kinds the outside check of the
 parser reported (it is not that set, which is unseen): elliptical clauses ("hand me the pen,
 then the apple, then the can"), re-mentions in a second sentence ("she wants the pen, pass it
 over"), appositives and afterthoughts ("put the can in the box, the big crate near the door"),
@@ -100,6 +100,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('execute pick up can', [U("can")]),
         ('lift up the tray', [U("tray")]),
         ('pick the can up off the table', [U("can")]),
+        ('robot, pick up the marker', [U("marker")]),
     ],
     "clean": [
         ('wipe down the counter', [W]),
@@ -146,6 +147,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('wipe wipe the table', [W]),
         ('clean the table with the sponge', [W]),
         ('if the table is dirty, wipe it', [W]),
+        ('it would be lovely if you could wipe the counter', [W]),
     ],
     "unsupported": [
         # objects outside the robot's world (session 36; the mention check was written for them)
@@ -387,6 +389,9 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('return the mug to the tray', [P("mug", "tray")]),
         ('stack the plate on the tray', [P("plate", "tray")]),
         ('get the cup off the tray and put it on the table', [P("mug", "table")]),
+        ('i was wondering if you could put the plate on the tray', [P("plate", "tray")]),
+        ('kindly place the can in the box', [P("can", "box")]),
+        ('put please the spoon in the mug', [P("spoon", "mug")]),
     ],
     "pour": [
         ("pour what's in the glass into the bowl", [POUR("glass", "bowl")]),
@@ -472,6 +477,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('top up the mug with milk', [POUR("bottle", "mug")]),
         ('fill the glass up', [POUR("bottle", "glass")]),
         ('add some water to the bowl', [POUR("bottle", "bowl")]),
+        ('arm, pour the water into the glass', [POUR("bottle", "glass")]),
     ],
     "pour_put": [
         ('pour the bottle into the mug and then put it on the tray', [PP("bottle", "mug", "tray")]),
@@ -622,6 +628,11 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('if you can, give me the pen', [G("marker")]),
         ('may I have the cup please', [G("mug")]),
         ('hand over the pen', [G("marker")]),
+        ('would you mind handing the doctor the bottle', [G("bottle")]),
+        ('hey there robot could you pass me the mug', [G("mug")]),
+        ('pick up the glass and give it to her', [G("glass")]),
+        ('take the tray to the patient', [G("tray")]),
+        ('bring the cup over to the doctor', [G("mug")]),
     ],
     "stir": [
         ('see the bowl by the sink? stir it', [S("bowl")]),
@@ -668,6 +679,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('stir my tea', [S("mug")]),
         ('mix up the batter in the bowl', [S("bowl")]),
         ('give the coffee in the mug a stir', [S("mug")]),
+        ('do you think you could stir the soup in the bowl', [S("bowl")]),
     ],
     "missing": [
         ('uh put the um thing over there', [P("?", "?")]),
@@ -1147,6 +1159,7 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('pour the juice into the glass, then hand the glass to me', [POUR("bottle", "glass"), G("glass")]),
         ('fill the mug with coffee, put the mug on the tray', [POUR("bottle", "mug"), P("mug", "tray")]),
         ('pour some milk in the bowl and then give the bowl to the patient', [POUR("bottle", "bowl"), G("bowl")]),
+        ('wipe the table, please, and then put the bottle in the box', [W, P("bottle", "box")]),
     ],
     "chain3": [
         ('wipe the table, put the can in the box and then hand me the cup', [W, P("can", "box"), G("mug")]),
@@ -1266,6 +1279,9 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('stir the tea in the mug, put the spoon on the plate and then hand me the mug', [S("mug"), P("spoon", "plate"), G("mug")]),
         ('put the can in the box, the marker in the mug and the apple on the plate', [P("can", "box"), P("marker", "mug"), P("apple", "plate")]),
         ('put the spoon and the marker in the mug, then wipe the table', [P("spoon", "mug"), P("marker", "mug"), W]),
+        ('first put the apple in the bowl, after that wipe the table and then give me the sponge', [P("apple", "bowl"), W, G("sponge")]),
+        ('pour tea into the mug, then stir it and then hand it to me', [POUR("bottle", "mug"), S("mug"), G("mug")]),
+        ('give the nurse the plate. then put the can on the tray. then wipe the desk', [G("plate"), P("can", "tray"), W]),
     ],
 }
 
