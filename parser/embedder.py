@@ -132,12 +132,6 @@ def _corrected(m: re.Match) -> str:
     return m.group("place") or m.group("object")
 
 
-def corrected(text: str) -> str:
-    """``text`` with a self-correction applied: what is said after "no, wait", "sorry", "I mean" ...
-    replaces the place or object just said (see :func:`informal`; the clause check splits this)."""
-    return _I_MEAN.sub(_meant, _CORRECTION.sub(_corrected, text, count=1), count=1)
-
-
 # "..., I mean the X" names an object again (the material's afterthought, "the bin, i mean the crate";
 # "stir the bowl with the spoon, i mean the deep dish"), or, where X is none of the objects said
 # before, corrects the one just said ("put the apple in the box, I mean the bowl")
@@ -156,10 +150,17 @@ def _meant(m: re.Match) -> str:
     return m.group("meant") if said and meant and not meant & before else m.group(0)
 
 
+def corrected(text: str) -> str:
+    """``text`` with a self-correction applied: what is said after "no, wait", "sorry", "I mean" ...
+    replaces the place or object just said (see :func:`informal`; the clause check splits this)."""
+    return _I_MEAN.sub(_meant, _CORRECTION.sub(_corrected, text, count=1), count=1)
+
+
 def informal(text: str) -> str:
     """``text`` in the words the models were trained on: fused informal forms written out ("gimme
     the can" -> "give me the can"), a self-correction applied ("on the tray, no wait, on the plate"
-    -> "on the plate"), fillers after a determiner dropped ("the, like, thing") or, alone, read as
+    -> "on the plate"; :func:`corrected`), a closing bare "and stir" read as "and stir it", fillers
+    after a determiner dropped ("the, like, thing") or, alone, read as
     "that" ("give me the um"), a clause saying what is not wanted or why dropped ("don't give me
     the mug, give me the glass"; "... so I can clean up"), a context sentence before the request
     dropped, the primitives' words read as the task ("tilt the bottle over the mug"), the person
