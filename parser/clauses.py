@@ -33,7 +33,7 @@ from __future__ import annotations
 import re
 from difflib import SequenceMatcher
 
-from instruct2act.parser.grammar import MISSING, POUR_INTO, Frame, canonical, chain_ok, chain_steps, frame_ok
+from instruct2act.parser.grammar import DEFAULT_TOOL, MISSING, POUR_INTO, Frame, canonical, chain_ok, chain_steps, frame_ok
 from instruct2act.parser.inference import plan_confidence
 
 SURE = 0.9   # a clause read alone counts only when its least likely step is at least this likely
@@ -406,7 +406,6 @@ def _with_lists(p: Clauses, said: list[str], read: dict, inner: dict) -> tuple[C
 # "get the cloth and wipe the table": fetching the tool a clean or a stir then uses is part of that task,
 # not a hand-over, unless the words name someone to have it or a hand-over ("get me the cloth", "for the
 # nurse", "pass the cloth over")
-_TOOL_OF = {"clean": "sponge", "stir": "spoon"}
 _FETCH = re.compile(r"\b(?:get|fetch|grab|take|pick|collect)\b", re.I)
 _SOMEONE = re.compile(r"\b(?:i|we|me|us|him|her|them|for|to|patient|nurse|doctor|someone|somebody|over"
                       r"|pass|hand|bring|lend|supply|provide|present|offer|deliver"
@@ -420,7 +419,7 @@ def fetched_tool(text: str, d):
 
     fs = d.frames
     drop = [j for j in range(len(fs) - 1) if fs[j].task in ("give", "pick_up")
-            and _TOOL_OF.get(fs[j + 1].task) == fs[j].args.get("o") == fs[j + 1].args.get("t")]
+            and DEFAULT_TOOL.get(fs[j + 1].task) == fs[j].args.get("o") == fs[j + 1].args.get("t")]
     if not drop or not _FETCH.search(text) or _SOMEONE.search(text):
         return d
     frames = [f for j, f in enumerate(fs) if j not in drop]

@@ -17,7 +17,6 @@ self-corrections and fillers that stand where an object is named.
 from __future__ import annotations
 
 import hashlib
-import inspect
 import os
 import re
 from pathlib import Path
@@ -139,15 +138,10 @@ _I_MEAN = re.compile(rf"\b(?P<said>{_NPW})\s*,?\s*i\s+mean\s*,?\s+(?P<meant>{_NP
 
 
 def _meant(m: re.Match) -> str:
-    from instruct2act.parser.mentions import lexicon
+    from instruct2act.parser.mentions import named, objects_of
 
-    def objects(np: str) -> set:
-        head = np.lower().split()[-1]
-        return {k for k, v in lexicon()[0].items() if head in v or head.rstrip("s") in v}
-
-    said, meant = objects(m.group("said")), objects(m.group("meant"))
-    before = set().union(*map(objects, re.findall(r"[a-z'-]+", m.string[:m.start("meant")].lower())))
-    return m.group("meant") if said and meant and not meant & before else m.group(0)
+    said, meant = (set(objects_of(m.group(g).lower().split()[-1])) for g in ("said", "meant"))
+    return m.group("meant") if said and meant and not meant & set(named(m.string[:m.start("meant")])) else m.group(0)
 
 
 def corrected(text: str) -> str:
@@ -380,9 +374,9 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "", top: int 
                   progress: bool = True) -> tuple[np.ndarray, list[np.ndarray]]:
     """``embedder.encode`` with an on-disk cache keyed by the embedder and the exact texts,
     so training and benchmarking embed each split once (a progress bar for large sets)."""
-    # keyed by the words as read, too: any change to :func:`informal` (its patterns, its code) is a new encoding
-    read = "\0".join([v.pattern for _, v in sorted(globals().items()) if isinstance(v, re.Pattern)]
-                     + [inspect.getsource(f) for f in (informal, _unwanted, corrected, _corrected, _meant)])
+    # keyed by the words as read (:func:`informal`'s output, which is what is embedded): any change to
+    # the normalisation that rewrites one of the texts is a new encoding, and no other change is
+    read = "\n".join(informal(t) for t in texts)
     h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path) + "\0" + read).encode()).hexdigest()[:16]
     f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():

@@ -126,11 +126,13 @@ def unnamed(text: str, frames) -> list[str]:
     return out
 
 
+# the words for the table (the work surface is no object, but a place the robot has)
+TABLE_WORDS = frozenset("table counter bench desk surface tabletop countertop worktop".split())
 # the table said as the thing to carry ("give me the table", "pick up the desk"): the work surface is a
 # place, never an object to move (not "give the table a wipe", "get the counter clean")
 TABLE_CARRIED = re.compile(r"\b(?:give|hand|pass|bring|fetch|get|pick\s+up|lift|carry|move|put|place|take|grab)"
                            r"\s+(?:(?:me|us|him|her|them)\s+)?(?:the|a|my|your|this|that|our)\s+(?:[a-z]+\s+)?"
-                           r"(?:table|counter|bench|desk|worktop|tabletop|countertop)\b"
+                           rf"(?:{'|'.join(sorted(TABLE_WORDS))})\b"
                            r"(?!\s+(?:a|an|some|clean|cleaned|wiped|spotless|tidy|down|up|off)\b)", re.I)
 
 
@@ -143,14 +145,17 @@ def table_carried(text: str) -> str | None:
     return None
 
 
+def objects_of(word: str) -> list[str]:
+    """The objects ``word`` names as it is said or as a plural (no slips)."""
+    forms = {word, word.rstrip("s")} | ({word[:-2]} if word.endswith("es") else set())
+    return [v for v, ws in lexicon()[0].items() if forms & ws]
+
+
 def named(text: str) -> list[str]:
-    """The objects a word of ``text`` names as it is said (or as a plural), in the order said."""
-    names, _ = lexicon()
-    out = []
+    """The objects the words of ``text`` name as said (or as plurals), in the order said."""
+    out: list[str] = []
     for w in WORD.findall(text.lower()):
-        for v, ws in names.items():
-            if (w in ws or w.rstrip("s") in ws or w.endswith("es") and w[:-2] in ws) and v not in out:
-                out.append(v)
+        out += [v for v in objects_of(w) if v not in out]
     return out
 
 
@@ -159,15 +164,16 @@ WHERE_BY = re.compile(r"\b(?:next\s+to|beside|behind|near|by|from|left\s+of|righ
                       r"|with|of)\s+(?:the|a|an|my|your|his|her|our|their|that|this)\s+(?:[a-z'-]+\s+){0,2}?[a-z'-]+", re.I)
 
 
-def swapped(text: str, frames) -> str | None:
+def swapped(text: str, frames, other: list[str] | None = None) -> str | None:
     """An object ``text`` names that ``frames`` leave out while they act on one no word names: the
     nearest plan the grammar allows took another object for it ("put the apple in the glass", a put
     in a cup being for a spoon, read as the bowl). None where the plan keeps every object named, or
-    the one left out only says where another is ("stir the tea by the bottle")."""
-    if not (other := unnamed(text, frames)):
+    the one left out only says where another is ("stir the tea by the bottle"). ``other``: the
+    plan's unnamed objects (:func:`unnamed`), where already known."""
+    if not (unnamed(text, frames) if other is None else other):
         return None
     used = {v for f in frames for v in f.args.values()}
-    left = [v for v in named(WHERE_BY.sub(" ", text)) if v not in used and v not in other]
+    left = [v for v in named(WHERE_BY.sub(" ", text)) if v not in used]
     return left[0] if left else None
 
 
@@ -188,8 +194,6 @@ def unknown(text: str) -> list[str]:
 PLACE = re.compile(r"\b(?:in|into|on|onto|inside)\s+(?:the|a|an|my|your|his|her|our|their)\s+([a-z' -]+)")
 PLACE_STOP = frozenset("""please for me now then and or too also thanks thank with from by near next beside behind
     under over at of to in into on onto inside down up away there here it that this which so""".split())
-# the words for the table (the work surface is no object, but a place the robot has)
-TABLE_WORDS = frozenset("table counter bench desk surface tabletop countertop worktop".split())
 # words that say where on or in a thing, or stand for one (a `?` is due: the robot asks)
 NOT_A_PLACE = TABLE_WORDS | frozenset("""thing things stuff one ones other whatever something side left right top
     middle edge corner front back end bottom centre center""".split())
@@ -260,9 +264,9 @@ def review(text: str, d) -> tuple[list[str], bool, str | None]:
         return [], False, f"asks to move the {table}, which is where things go, not a thing to carry"
     if d.plan and (thing := unknown_in_list(text)):
         return [], False, f"names an object the robot does not know: {thing!r}"
-    if not d.plan or not unnamed(text, d.frames):
+    if not d.plan or not (other := unnamed(text, d.frames)):
         return d.plan, False, None
-    if thing := swapped(text, d.frames):
+    if thing := swapped(text, d.frames, other):
         return [], False, f"asks for something the robot cannot do with the {thing}"
     if things := unknown(text):
         return [], False, f"names an object the robot does not know: {things[0]!r}"
