@@ -124,6 +124,17 @@ _WHERE_IT_IS = re.compile(rf"\s+(?:that's|that\s+is|which\s+is|which's|that\s+ar
                           rf"|\s+with\s+{_NP_}\s+(?:in|on)\s+(?:it|them)\b", re.I)
 
 
+# an object said first as the topic, with where it is, then the request that points back to it ("the can on
+# the tray, put it in the box", "the mug that's by the bowl - give it to me"): where it is only says which
+# one, so it is dropped ("the can, put it in the box"); a terse list of puts ("the can on the tray, the apple
+# in the bowl") has no pointing back and is left alone
+_TOPIC_WHERE = re.compile(rf"^(?P<np>\W*(?:the|that|this|my|your|his|her|our|their)(?:\s+(?!(?:that|which|that's|which's|is|are|was|were|be|been|should|must|needs?|has|have|goes|go|belongs?|sits?|stays?|will|would|could|may|might)\b)[a-z'-]+){{1,3}}?)"
+                          r"(?:\s+(?:that's|that\s+is|which\s+is|which's|that\s+was))?(?:\s+(?:lying|sitting|standing))?"
+                          r"\s+(?:on\s+top\s+of|in\s+front\s+of|next\s+to|close\s+to|on|in|inside|by|near|beside|behind|at|from)"
+                          rf"\s+{_NP_}(?=\s*[,;:-]+\s*(?:(?:please|now|then|so|could\s+you|can\s+you|would\s+you)\s+)?"
+                          r"[a-z]+\s+(?:(?:me|us|him|her)\s+)?(?:it|them)\b)", re.I)
+
+
 _PUT_VERB = re.compile(r"\b(?:put|place|set|drop|move|stick|lay|leave|carry|take)\b", re.I)
 
 
@@ -167,6 +178,7 @@ def informal(text: str) -> str:
     text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(r"\1 ", text))
     text = _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
     # said last, the place is where the object goes for a put ("put the apple that's in the bowl"? it asks)
+    text = _TOPIC_WHERE.sub(r"\g<np>", text, count=1)
     put = _PUT_VERB.search(text)
     return _WHERE_IT_IS.sub(lambda m: m.group(0) if m.group("end") is not None and put else "", text)
 

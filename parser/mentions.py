@@ -22,6 +22,8 @@ from pathlib import Path
 
 import yaml
 
+from instruct2act.parser.grammar import Frame, chain_steps
+
 LEXICON = Path(__file__).resolve().parent / "data" / "lexicon.yaml"
 # a synonym's words that name no object alone ("water bottle", "tea tray", "soup bowl")
 MODIFIERS = frozenset("""of water drink plastic green red metal cleaning soup cereal mixing storage cardboard
@@ -177,6 +179,20 @@ def swapped(text: str, frames, other: list[str] | None = None) -> str | None:
     return left[0] if left else None
 
 
+POINTER = re.compile(r"\b(?:it|them)\b", re.I)
+
+
+def same_unknown(text: str, frames, other: list[str]) -> list | None:
+    """``frames`` with their unnamed objects asked for (`?`) where the plan already asks for one the
+    words point to and another pointing word is left for them: in "pour water into it and then stir
+    it" both say the same unknown vessel, so the stir's is `?` too, not a cup no word names. None
+    where that does not hold ("put it on the tray and stir his tea" keeps the tea's mug)."""
+    if not any(v == "?" for f in frames for v in f.args.values()) or len(POINTER.findall(text)) < 2:
+        return None
+    return [Frame(f.task, {k: "?" if v in other and DEFAULTS.get((f.task, k)) != v else v for k, v in f.args.items()})
+            for f in frames]
+
+
 def unknown(text: str) -> list[str]:
     """The words after a determiner that no list of the training material holds (a word of six
     letters or more may be a slip of a thing's word): "the stapler", "the vase", "the remote"."""
@@ -268,6 +284,8 @@ def review(text: str, d) -> tuple[list[str], bool, str | None]:
         return d.plan, False, None
     if thing := swapped(text, d.frames, other):
         return [], False, f"asks for something the robot cannot do with the {thing}"
+    if frames := same_unknown(text, d.frames, other):
+        return chain_steps(frames), False, None
     if things := unknown(text):
         return [], False, f"names an object the robot does not know: {things[0]!r}"
     return d.plan, True, None

@@ -102,3 +102,16 @@ def test_the_table_said_as_a_thing_to_carry_is_refused():
         assert review(text, wipe) == (wipe.plan, False, None), text
     put = read(Frame("pick_place", {"o": "mug", "d": "table"}))
     assert review("put the cup on the table", put) == (put.plan, False, None)
+
+
+def test_an_unnamed_object_pointed_to_again_is_asked_for_like_the_first():
+    pour_stir = read(Frame("pour", {"o": "bottle", "c": "?"}), Frame("stir", {"t": "spoon", "c": "mug"}))
+    plan, doubtful, why = review("pour water into it and then stir it", pour_stir)
+    assert plan == chain_steps([Frame("pour", {"o": "bottle", "c": "?"}), Frame("stir", {"t": "spoon", "c": "?"})])
+    assert not doubtful and why is None
+    # one pointing word, for the put: the tea's cup stays (flagged, as no word names it)
+    put_stir = read(Frame("pick_place", {"o": "?", "d": "tray"}), Frame("stir", {"t": "spoon", "c": "mug"}))
+    assert review("put it on the tray and stir his tea", put_stir) == (put_stir.plan, True, None)
+    # nothing asked for: the plan stays as read
+    stir = read(Frame("stir", {"t": "spoon", "c": "mug"}))
+    assert review("stir it, then stir it again", stir) == (stir.plan, True, None)

@@ -416,6 +416,11 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     assert informal("pick up the can that's on the tray") == "pick up the can"
     assert informal("put the apple that's in the bowl") == "put the apple that's in the bowl"
     assert informal("pour the tea that's in the cup into the bowl") == "pour the tea from the cup into the bowl"
+    # an object said first with where it is, then pointed back to: where it is says which one, not where it goes
+    assert informal("the can on the tray, put it in the box") == "the can, put it in the box"
+    assert informal("the mug that's by the bowl - could you give it to me") == "the mug - could you give it to me"
+    assert informal("the can on the tray, the apple in the bowl") == "the can on the tray, the apple in the bowl"
+    assert informal("my cup should be on the tray, then give it to me") == "my cup should be on the tray, then give it to me"
     assert informal("there's a can on the table. put it in the box") == "there's a can on the table. put it in the box"
     assert informal("pour her drink bottle into the glass") == "pour her drink bottle into the glass"
     assert informal("grasp the mug, move it to the tray and release it") == "grasp the mug, move it to the tray"
@@ -423,6 +428,7 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
         "if you don't mind, wipe the table"
     p = Parser(threads=1)
     assert p.parse("don't give me the mug, give me the glass").plan == Frame("give", {"o": "glass"}).steps()   # was both
+    assert p.parse("the mug on the tray, give it to me").plan == Frame("give", {"o": "mug"}).steps()   # was a put
     assert p.parse("put the spoon in the mug so i can stir my tea").plan == \
         Frame("pick_place", {"o": "spoon", "d": "mug"}).steps()   # was a stir
 
