@@ -201,7 +201,7 @@ def splits(text: str) -> list[list[str]]:
     """The ways to read ``text`` as clauses, most clauses first: a list of three, "A, B and then C",
     split at its commas too; then :func:`split`'s."""
     out = []
-    base = _one_template(SPLIT.split(text.strip()))
+    base = _one_template(_with_lead(SPLIT.split(text.strip())))
     listed = _clauses([q for p in base for q in p.split(", ")])
     if listed and len(listed) == 3 and len(base) == 2:
         out.append(listed)
@@ -218,6 +218,15 @@ def splits(text: str) -> list[list[str]]:
     if kept != base and any(coordinated(c) for c in kept) and (listing := _clauses(kept)) is not None:
         out.insert(0, listing)   # "put the pen and the spoon in the glass, then wipe the table": the list one clause
     return out
+
+
+def _with_lead(parts: list[str]) -> list[str]:
+    """``parts`` with a first one that only leads into the request, naming nothing ("go ahead and ...",
+    "can you go ahead and ...", "try and ..."), said with the clause it leads into: no task of its own."""
+    if len(parts) > 1 and len(parts[0].split()) <= 5 and not re.search(r"[,.;:!?]", parts[0]) \
+            and not _names_a_thing(re.sub(r"\bcan\s+(?:you|u|i|we)\b", "", parts[0], flags=re.I)) and not re.search(r"\b(?:it|them|that|this)\b", parts[0], re.I):
+        return [f"{parts[0].strip()} and {parts[1].strip()}"] + parts[2:]
+    return parts
 
 
 def _names_a_thing(clause: str) -> bool:
@@ -436,9 +445,9 @@ def _check(model, embedder, texts: list[str], decoded: list) -> list:
     from instruct2act.parser.decode import Decoded
     from instruct2act.parser.model import collate, top_layers
 
-    from instruct2act.parser.embedder import corrected
+    from instruct2act.parser.embedder import corrected, untopic
 
-    texts = [corrected(t) for t in texts]   # "hand me the apple, no, the can" is one clause
+    texts = [untopic(corrected(t)) for t in texts]   # "hand me the apple, no, the can" is one clause
     asks = [(i, ways) for i, (t, d) in enumerate(zip(texts, decoded)) if (ways := wanted(t, d))]
     lists = [(i, got) for i, (t, d) in enumerate(zip(texts, decoded))
              if d.frames and (got := coordinated(t)) and len(d.frames) < len(got[1])]

@@ -134,6 +134,12 @@ _TOPIC_WHERE = re.compile(rf"^(?P<np>\W*(?:the|that|this|my|your|his|her|our|the
                           rf"\s+{_NP_}(?=\s*[,;:-]+\s*(?:(?:please|now|then|so|could\s+you|can\s+you|would\s+you)\s+)?"
                           r"[a-z]+\s+(?:(?:me|us|him|her)\s+)?(?:it|them)\b)", re.I)
 
+# two objects said first, then "them" ("the apple and the can, put them in the box"): the list for the verb
+_TOPIC_THEM = re.compile(r"^\W*(?P<np>(?:the|my|your|his|her|our|their|that|this)(?:\s+[a-z'-]+){1,3}?\s+and\s+"
+                         r"(?:the|my|your|his|her|our|their|that|this)(?:\s+[a-z'-]+){1,3}?)\s*[,;:-]+\s*"
+                         r"(?P<verb>(?:(?:please|now|then|could\s+you|can\s+you|would\s+you)\s+)?[a-z]+\s+(?:(?:me|us|him|her)\s+)?)"
+                         r"them\b", re.I)
+
 
 _PUT_VERB = re.compile(r"\b(?:put|place|set|drop|move|stick|lay|leave|carry|take)\b", re.I)
 
@@ -161,6 +167,14 @@ def corrected(text: str) -> str:
     return _I_MEAN.sub(_meant, _CORRECTION.sub(_corrected, text, count=1), count=1)
 
 
+def untopic(text: str) -> str:
+    """``text`` with an object said first as its topic read as the request says it: where the object is
+    dropped ("the can on the tray, put it in the box" -> "the can, put it in the box") and two objects
+    put in the place of "them" ("the apple and the can, put them in the box" -> "put the apple and the
+    can in the box"; the clause check reads that list too)."""
+    return _TOPIC_THEM.sub(r"\g<verb>\g<np>", _TOPIC_WHERE.sub(r"\g<np>", text, count=1), count=1)
+
+
 def informal(text: str) -> str:
     """``text`` in the words the models were trained on: fused informal forms written out ("gimme
     the can" -> "give me the can"), a self-correction applied ("on the tray, no wait, on the plate"
@@ -178,7 +192,7 @@ def informal(text: str) -> str:
     text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(r"\1 ", text))
     text = _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
     # said last, the place is where the object goes for a put ("put the apple that's in the bowl"? it asks)
-    text = _TOPIC_WHERE.sub(r"\g<np>", text, count=1)
+    text = untopic(text)
     put = _PUT_VERB.search(text)
     return _WHERE_IT_IS.sub(lambda m: m.group(0) if m.group("end") is not None and put else "", text)
 

@@ -372,3 +372,13 @@ def test_two_clauses_said_with_a_comma_alone_unless_the_second_only_describes():
     whole = read(Frame("pour_put", {"o": "bottle", "c": "mug", "d": "tray"}))
     frames, _, _ = combine(whole, [read(fill), read(put)], ways[-1])
     assert frames == [fill, put]
+
+
+def test_a_lead_that_names_nothing_goes_with_the_clause_it_leads_into():
+    assert [list(p) for p in splits("go ahead and pour water into the glass, then give it to me")] == \
+        [["go ahead and pour water into the glass", "give it to me"]]
+    assert [list(p) for p in splits("can you go ahead and wipe the table and then hand me the sponge")] == \
+        [["can you go ahead and wipe the table", "hand me the sponge"]]
+    # a first part that names a thing is a clause of its own
+    assert [list(p) for p in splits("wipe the table and then give me the sponge")] == \
+        [["wipe the table", "give me the sponge"]]

@@ -9,7 +9,7 @@ import torch
 
 from instruct2act.parser.bench import dev_set_path
 from instruct2act.parser.decode import decode
-from instruct2act.parser.grammar import Frame, validate_plan
+from instruct2act.parser.grammar import Frame, chain_steps, validate_plan
 from instruct2act.parser.model import (ARCHS, ENSEMBLE_SUFFIX, Instruct2Act, ParserConfig, build, collate,
                                        load_checkpoint, model_names, save_checkpoint, weights_file,
                                        write_ensemble)
@@ -420,6 +420,7 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     assert informal("the can on the tray, put it in the box") == "the can, put it in the box"
     assert informal("the mug that's by the bowl - could you give it to me") == "the mug - could you give it to me"
     assert informal("the can on the tray, the apple in the bowl") == "the can on the tray, the apple in the bowl"
+    assert informal("the apple and the can, put them in the box") == "put the apple and the can in the box"
     assert informal("my cup should be on the tray, then give it to me") == "my cup should be on the tray, then give it to me"
     assert informal("there's a can on the table. put it in the box") == "there's a can on the table. put it in the box"
     assert informal("pour her drink bottle into the glass") == "pour her drink bottle into the glass"
@@ -429,6 +430,8 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     p = Parser(threads=1)
     assert p.parse("don't give me the mug, give me the glass").plan == Frame("give", {"o": "glass"}).steps()   # was both
     assert p.parse("the mug on the tray, give it to me").plan == Frame("give", {"o": "mug"}).steps()   # was a put
+    assert p.parse("the apple and the can, put them in the box").plan == chain_steps(   # was the apple alone
+        [Frame("pick_place", {"o": "apple", "d": "box"}), Frame("pick_place", {"o": "can", "d": "box"})])
     assert p.parse("put the spoon in the mug so i can stir my tea").plan == \
         Frame("pick_place", {"o": "spoon", "d": "mug"}).steps()   # was a stir
 
