@@ -140,6 +140,20 @@ _TOPIC_THEM = re.compile(r"^\W*(?P<np>(?:the|my|your|his|her|our|their|that|this
                          r"(?P<verb>(?:(?:please|now|then|could\s+you|can\s+you|would\s+you)\s+)?[a-z]+\s+(?:(?:me|us|him|her)\s+)?)"
                          r"them\b", re.I)
 
+# the object said after the request that points to it ("put it in the box, the can"): read in the place of "it"
+_TAIL_TOPIC = re.compile(r"^(?P<head>[^,;.]*?)\b(?:it|them)\b(?P<rest>[^,;.]*),\s*(?P<np>(?:the|that|this|my|your|his|her)"
+                         r"(?:\s+[a-z'-]+){1,3}?)(?:\s*,?\s*(?:i\s+mean|please))?\s*[.!]?\s*$", re.I)
+# what is not meant, said first as a bare object ("not the glass, the mug, hand it to me")
+_NOT_TOPIC = re.compile(r"^\W*not\s+(?:the|that|this|my|your)(?:\s+[a-z'-]+){1,3}?\s*,\s*(?=(?:the|that|this|my|your)\s)", re.I)
+
+
+def _tail_topic(m: re.Match) -> str:
+    from instruct2act.parser.mentions import named, objects_of
+
+    if named(m.group("head")) or not objects_of(m.group("np").lower().split()[-1]):
+        return m.group(0)   # "it" points back to an object said before it, or the tail names none
+    return f"{m.group('head')}{m.group('np')}{m.group('rest')}"
+
 
 _PUT_VERB = re.compile(r"\b(?:put|place|set|drop|move|stick|lay|leave|carry|take)\b", re.I)
 
@@ -171,8 +185,11 @@ def untopic(text: str) -> str:
     """``text`` with an object said first as its topic read as the request says it: where the object is
     dropped ("the can on the tray, put it in the box" -> "the can, put it in the box") and two objects
     put in the place of "them" ("the apple and the can, put them in the box" -> "put the apple and the
-    can in the box"; the clause check reads that list too)."""
-    return _TOPIC_THEM.sub(r"\g<verb>\g<np>", _TOPIC_WHERE.sub(r"\g<np>", text, count=1), count=1)
+    can in the box"; the clause check reads that list too), an object said after the "it" of the request
+    read in its place ("put it in the box, the can"), and what is not meant, said first, dropped ("not
+    the glass, the mug, hand it to me")."""
+    text = _TOPIC_THEM.sub(r"\g<verb>\g<np>", _TOPIC_WHERE.sub(r"\g<np>", _NOT_TOPIC.sub("", text, count=1), count=1), count=1)
+    return _TAIL_TOPIC.sub(_tail_topic, text, count=1)
 
 
 def informal(text: str) -> str:

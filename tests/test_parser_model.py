@@ -421,6 +421,10 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     assert informal("the mug that's by the bowl - could you give it to me") == "the mug - could you give it to me"
     assert informal("the can on the tray, the apple in the bowl") == "the can on the tray, the apple in the bowl"
     assert informal("the apple and the can, put them in the box") == "put the apple and the can in the box"
+    assert informal("put it in the box, the can") == "put the can in the box"   # the object said after "it"
+    assert informal("pick up the can and put it in the box, the big one") == \
+        "pick up the can and put it in the box, the big one"   # "it" is the can; the tail only describes it
+    assert informal("not the glass, the mug, hand it to me") == "the mug, hand it to me"
     assert informal("my cup should be on the tray, then give it to me") == "my cup should be on the tray, then give it to me"
     assert informal("there's a can on the table. put it in the box") == "there's a can on the table. put it in the box"
     assert informal("pour her drink bottle into the glass") == "pour her drink bottle into the glass"
