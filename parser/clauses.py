@@ -150,7 +150,10 @@ class Clauses(list):
 
 def _clauses(parts: list[str]) -> Clauses | None:
     parts = [p.strip(" ,.;!?") for p in parts]
-    ordered = any(DONE.match(p) or AFTERTHOUGHT.match(p) and not said_first(p) for p in parts[1:])
+    # a first clause said as what is done first ("once you've wiped the table, ...") fixes the order too,
+    # unless its "it" points forward ("after putting the spoon in it, hand me the mug": the whole reading)
+    ordered = bool(FORWARD_LEAD.match(parts[0]) and not re.search(r"\b(?:it|them|there)\b", parts[0], re.I)) or any(DONE.match(p) or AFTERTHOUGHT.match(p) and not said_first(p)
+                                                       for p in parts[1:])
     parts = Clauses(parts[:1] + [AFTERTHOUGHT.sub(r"\g<b>", DONE.sub("", p, count=1)) for p in parts[1:]])
     if len(parts) >= 2 and said_first(parts[-1]) and not any(said_first(p) for p in parts[:-1]) \
             and not re.search(r"\b(?:it|them|there|one|ones)\b", parts[-1], re.I):

@@ -382,3 +382,14 @@ def test_a_lead_that_names_nothing_goes_with_the_clause_it_leads_into():
     # a first part that names a thing is a clause of its own
     assert [list(p) for p in splits("wipe the table and then give me the sponge")] == \
         [["wipe the table", "give me the sponge"]]
+
+
+def test_a_first_clause_said_as_done_first_fixes_the_order_of_an_unsure_whole_reading():
+    put_on_it = Frame("pick_place", {"o": "bowl", "d": "?"})
+    wrong = read(Frame("pick_place", {"o": "bowl", "d": "table"}), Frame("give", {"o": "bowl"}), conf=0.4)
+    texts = splits("once you've wiped the table, put the bowl on it")[0]
+    assert texts.ordered
+    frames, _, _ = combine(wrong, [read(WIPE), read(put_on_it)], texts)
+    assert frames == [WIPE, Frame("pick_place", {"o": "bowl", "d": "table"})]
+    # its "it" pointing forward: not an order fixed ("after putting the spoon in it, hand me the mug")
+    assert not splits("after putting the spoon in it, hand me the mug")[0].ordered
