@@ -420,6 +420,7 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     assert informal("the can on the tray, put it in the box") == "the can, put it in the box"
     assert informal("the mug that's by the bowl - could you give it to me") == "the mug - could you give it to me"
     assert informal("the can on the tray, the apple in the bowl") == "the can on the tray, the apple in the bowl"
+    assert informal("the can on the tray, then hand it to me") == "the can on the tray, then hand it to me"   # a put first
     assert informal("the apple and the can, put them in the box") == "put the apple and the can in the box"
     assert informal("put it in the box, the can") == "put the can in the box"   # the object said after "it"
     assert informal("pick up the can and put it in the box, the big one") == \
