@@ -155,6 +155,18 @@ def _tail_topic(m: re.Match) -> str:
         return m.group(0)   # "it" points back to an object said before it, or the tail names none
     return f"{m.group('head')}{m.group('np')}{m.group('rest')}"
 
+# where the object moved is, said before where it goes ("move the marker on the plate to the box"): it only
+# says which one (not "to the left of ...", which says where it goes; "on the left" is left as said)
+_SIDE = r"(?:left|right|side|front|back|middle|centre|center|edge|end|corner|top|bottom)"
+_FROM_WHERE = re.compile(rf"\b(?P<head>(?:move|put|place|take|carry|shift|transfer|bring)\s+{_NP_})\s+(?:on|in|inside|on\s+top\s+of)"
+                         rf"\s+(?!(?:the|a|an|my|your|his|her|our|their)\s+(?:\w+\s+)?{_SIDE}\b)"
+                         r"(?:the|a|an|my|your|his|her|our|their)(?:\s+(?!(?:next|close|near|back|over|on|in|to)\b)[a-z'-]+){1,2}?"
+                         rf"(?=\s+(?:to|into|onto|over\s+to)\s+(?:the|a|an|my|your|his|her|our|their)\s+"
+                         rf"(?!{_SIDE}\b))", re.I)
+
+# "grab me the apple": grabbed for someone, as "get me the apple" (not "grab her mug", whose "her" is hers)
+_GRAB_FOR = re.compile(r"\bgrab\s+(?=(?:me|us|him|her|them)\s+(?:the|a|an|that|this|some|my|your|his|our|their)\b)", re.I)
+
 
 _PUT_VERB = re.compile(r"\b(?:put|place|set|drop|move|stick|lay|leave|carry|take)\b", re.I)
 
@@ -210,7 +222,7 @@ def informal(text: str) -> str:
     text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(r"\1 ", text))
     text = _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
     # said last, the place is where the object goes for a put ("put the apple that's in the bowl"? it asks)
-    text = untopic(text)
+    text = _GRAB_FOR.sub("get ", _FROM_WHERE.sub(r"\g<head>", untopic(text)))
     put = _PUT_VERB.search(text)
     return _WHERE_IT_IS.sub(lambda m: m.group(0) if m.group("end") is not None and put else "", text)
 

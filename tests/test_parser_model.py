@@ -426,6 +426,10 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     assert informal("pick up the can and put it in the box, the big one") == \
         "pick up the can and put it in the box, the big one"   # "it" is the can; the tail only describes it
     assert informal("not the glass, the mug, hand it to me") == "the mug, hand it to me"
+    assert informal("move the marker on the plate to the box") == "move the marker to the box"
+    assert informal("move the bottle on the left to the bowl") == "move the bottle on the left to the bowl"
+    assert informal("put the mug on the tray to the left of the bowl") == "put the mug on the tray to the left of the bowl"
+    assert informal("grab me the apple") == "get me the apple" and informal("grab her mug") == "grab her mug"
     assert informal("my cup should be on the tray, then give it to me") == "my cup should be on the tray, then give it to me"
     assert informal("there's a can on the table. put it in the box") == "there's a can on the table. put it in the box"
     assert informal("pour her drink bottle into the glass") == "pour her drink bottle into the glass"
