@@ -145,6 +145,7 @@ class Clauses(list):
     ``listed`` when a clause's list of objects was read as one clause for each."""
     ordered = False
     listed = False
+    elliptic = False   # a later clause names only an object for the verb before ("..., then the glass")
     comma = False   # split at a comma alone: a later clause on an object already said only describes it
 
 
@@ -162,6 +163,7 @@ def _clauses(parts: list[str]) -> Clauses | None:
         parts = Clauses([parts[-1].rsplit(None, 1)[0].rstrip(" ,")] + parts[:-1])
         ordered = True
     parts.ordered = ordered
+    parts.elliptic = any(elided(p) is not None for p in parts[1:])
     if not 2 <= len(parts) <= 3 or any(len(p.split()) < 2 for p in parts):
         return None
     first = CONDITION.findall(parts[0])
@@ -256,7 +258,7 @@ def _split_outside_lists(text: str) -> list[str]:
 def wanted(text: str, whole) -> list[list[str]]:
     """The readings as clauses to try for ``text``, whose whole reading decoded to ``whole``."""
     n = len(whole.frames)
-    return [p for p in splits(text) if n < len(p) or n == len(p) and (p.ordered or plan_confidence(whole) < SURE)
+    return [p for p in splits(text) if n < len(p) or n == len(p) and (p.ordered or p.elliptic or plan_confidence(whole) < SURE)
             or any(coordinated(c) for c in p)]   # a clause's list may be more tasks than its clauses
 
 
@@ -344,11 +346,13 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
     tasks, said = [f.task for f in frames], [f.task for f in whole.frames]
     if len(frames) < len(said) or not chain_ok(tuple(tasks)):
         return None
-    if len(frames) == len(said) and (getattr(texts, "ordered", False) or getattr(texts, "listed", False)) \
+    if len(frames) == len(said) and any(getattr(texts, k, False) for k in ("ordered", "listed", "elliptic")) \
             and frames != list(whole.frames) \
-            and (sorted(tasks) == sorted(said) or plan_confidence(whole) < SURE):
+            and (sorted(tasks) == sorted(said) or plan_confidence(whole) < SURE or texts.elliptic):
         pass   # "A; when you've finished, B" read as B first, or as other objects, or unsurely as other tasks:
-        # the lead splits A from B (or a clause's list of objects is one task each), the clauses read alone sure
+        # the lead splits A from B (or a clause's list of objects is one task each, or an elided clause
+        # repeats the verb before, however sure the whole reading: "stir the bowl, then the mug please"),
+        # the clauses read alone sure
     elif len(frames) == len(said) and (tasks != said or frames == list(whole.frames) or plan_confidence(whole) >= SURE):
         return None   # as many tasks: only an unsure whole reading's objects give way, never its tasks or order
     return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)
@@ -411,7 +415,7 @@ def _with_lists(p: Clauses, said: list[str], read: dict, inner: dict) -> tuple[C
                 continue
         texts.append(c)
         parts.append(read[r])
-    texts.ordered, texts.comma = p.ordered, p.comma
+    texts.ordered, texts.comma, texts.elliptic = p.ordered, p.comma, p.elliptic
     return texts, parts
 
 
@@ -448,9 +452,10 @@ def _check(model, embedder, texts: list[str], decoded: list) -> list:
     from instruct2act.parser.decode import Decoded
     from instruct2act.parser.model import collate, top_layers
 
-    from instruct2act.parser.embedder import corrected, untopic
+    from instruct2act.parser.embedder import corrected, untopic, unwrapped
 
-    texts = [untopic(corrected(t)) for t in texts]   # "hand me the apple, no, the can" is one clause
+    # read inside what wraps the request ("okay, ...", "... please"); "hand me the apple, no, the can" is one clause
+    texts = [untopic(corrected(unwrapped(t)[1])) for t in texts]
     asks = [(i, ways) for i, (t, d) in enumerate(zip(texts, decoded)) if (ways := wanted(t, d))]
     lists = [(i, got) for i, (t, d) in enumerate(zip(texts, decoded))
              if d.frames and (got := coordinated(t)) and len(d.frames) < len(got[1])]

@@ -205,6 +205,23 @@ def untopic(text: str) -> str:
     return _TAIL_TOPIC.sub(_tail_topic, text, count=1)
 
 
+# what wraps a request without changing it: a lead ("okay, ", "please ", "um ", "hey robot, ") and a tail
+# ("please", "thanks", the closing stop or question mark); the rules that read where a sentence starts or
+# ends read the request inside them ("okay, the can on the tray, put it in the box")
+_WRAP_LEAD = re.compile(r"^(?:\W*(?:(?:please|okay|ok|so|now|um+|uh+|er+m?|hmm+|hey\s+robot|robot)\b\s*[,;:-]?"
+                        r"|(?:right|well|alright|oh|hey|look)\s*[,;:-])\s*)+", re.I)
+_WRAP_TAIL = re.compile(r"(?:\s*[,;-]?\s*\b(?:please|thanks|thank\s+you)\b)*\s*[.!?]*\s*$", re.I)
+
+
+def unwrapped(text: str) -> tuple[str, str, str]:
+    """(lead, request, tail) of ``text``, which they make up as said ("okay, ", "put it in the box", " please.")."""
+    m = _WRAP_LEAD.match(text)
+    a = m.end() if m else 0
+    t = _WRAP_TAIL.search(text, a)
+    b = t.start() if t else len(text)
+    return ("", text, "") if b <= a else (text[:a], text[a:b], text[b:])
+
+
 def informal(text: str) -> str:
     """``text`` in the words the models were trained on: fused informal forms written out ("gimme
     the can" -> "give me the can"), a self-correction applied ("on the tray, no wait, on the plate"
@@ -215,8 +232,11 @@ def informal(text: str) -> str:
     dropped, the primitives' words read as the task ("tilt the bottle over the mug"), the person
     poured for dropped ("pour me a glass of water"), vague nouns as "thing", a pour's vessel said
     by what is in it as the vessel poured from ("the tea in the cup into the bowl" -> "the tea from
-    the cup ..."), and a relative clause saying where an object is dropped ("the apple that's in
-    the bowl")."""
+    the cup ..."), a relative clause saying where an object is dropped ("the apple that's in the
+    bowl"; "move the marker on the plate to the box"), an object said first as the topic read in
+    its place (:func:`untopic`), and "grab me the X" read as "get me the X". The request is read
+    inside what wraps it (:func:`unwrapped`: "okay, ...", "... please")."""
+    lead, text, tail = unwrapped(text)
     text = corrected(_FUSED.sub(lambda m: FUSED[m.group(1).lower()], text))
     text = _unwanted(text)
     text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(r"\1 ", text))
@@ -224,7 +244,7 @@ def informal(text: str) -> str:
     # said last, the place is where the object goes for a put ("put the apple that's in the bowl"? it asks)
     text = _GRAB_FOR.sub("get ", _FROM_WHERE.sub(r"\g<head>", untopic(text)))
     put = _PUT_VERB.search(text)
-    return _WHERE_IT_IS.sub(lambda m: m.group(0) if m.group("end") is not None and put else "", text)
+    return lead + _WHERE_IT_IS.sub(lambda m: m.group(0) if m.group("end") is not None and put else "", text) + tail
 
 
 def _offline() -> None:

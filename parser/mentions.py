@@ -108,7 +108,8 @@ def slips(a: str, b: str) -> int:
 
 
 def _names(word: str, key: str) -> bool:
-    return word == key or len(word) >= 3 and slips(word, key) <= (1 if len(key) <= 4 else 2)
+    # a word the lexicon knows is itself, not a slip of another ("please" is no slip of "plate")
+    return word == key or len(word) >= 3 and word not in lexicon()[1] and slips(word, key) <= (1 if len(key) <= 4 else 2)
 
 
 def unnamed(text: str, frames) -> list[str]:
@@ -217,6 +218,16 @@ NOT_A_PLACE = TABLE_WORDS | frozenset("""thing things stuff one ones other whate
 OPEN_DEST = re.compile(r"^(?:move|tilt)\([^,]+, \?\)$|^stir\(\?\)$")
 
 
+# a put on the table that no word says: where the words say a place the robot has none of, the table
+# is the nearest the decoder found for it ("could you put the apple in the oven?")
+UNSAID_TABLE = re.compile(r"^move\([^,]+, table\)$")
+
+
+def table_said(text: str) -> bool:
+    """Whether a word of ``text`` says the table (or "down"), as said or as a slip ("the edsk")."""
+    return any(w == "down" or any(_names(w, k) for k in TABLE_WORDS) for w in WORD.findall(text.lower()))
+
+
 @lru_cache(maxsize=1)
 def object_words() -> frozenset[str]:
     """Every word that names one of the objects."""
@@ -274,7 +285,8 @@ def review(text: str, d) -> tuple[list[str], bool, str | None]:
     on an object no word names while the words name a thing the robot does not know, or when it
     leaves out where to put or pour while the words say a place that is none of the robot's ("put
     the apple in the fridge"); doubtful when only an object is unnamed."""
-    if any(OPEN_DEST.match(s) for s in d.plan) and (place := outside_place(text)):
+    if any(OPEN_DEST.match(s) or UNSAID_TABLE.match(s) and not table_said(text) for s in d.plan) \
+            and (place := outside_place(text)):
         return [], False, f"names a place the robot does not have: {place!r}"
     if d.plan and (table := table_carried(text)):
         return [], False, f"asks to move the {table}, which is where things go, not a thing to carry"

@@ -393,3 +393,12 @@ def test_a_first_clause_said_as_done_first_fixes_the_order_of_an_unsure_whole_re
     assert frames == [WIPE, Frame("pick_place", {"o": "bowl", "d": "table"})]
     # its "it" pointing forward: not an order fixed ("after putting the spoon in it, hand me the mug")
     assert not splits("after putting the spoon in it, hand me the mug")[0].ordered
+
+
+def test_an_elided_clause_repeats_the_verb_before_even_with_a_please():
+    texts = splits("stir the mug, then the glass")[0]
+    assert texts.elliptic and readings(texts) == ["stir the mug", "pick up the glass"]
+    stir = Frame("stir", {"t": "spoon", "c": "mug"})
+    unsure = read(stir, Frame("give", {"o": "glass"}), conf=0.5)
+    frames, _, _ = combine(unsure, [read(stir), read(Frame("pick_up", {"o": "glass"}))], texts)
+    assert frames == [stir, Frame("stir", {"t": "spoon", "c": "glass"})]

@@ -115,3 +115,18 @@ def test_an_unnamed_object_pointed_to_again_is_asked_for_like_the_first():
     # nothing asked for: the plan stays as read
     stir = read(Frame("stir", {"t": "spoon", "c": "mug"}))
     assert review("stir it, then stir it again", stir) == (stir.plan, True, None)
+
+
+def test_a_word_the_lexicon_knows_is_no_slip_of_an_object():
+    # "please" is two edits from "plate", "top" one from "tip" (a felt tip): neither names it
+    assert unnamed("hand me the stapler please", [Frame("give", {"o": "plate"})]) == ["plate"]
+    assert unnamed("put the bowl on the table top", [Frame("give", {"o": "marker"})]) == ["marker"]
+    assert review("hand me the stapler please", read(Frame("give", {"o": "plate"})))[0] == []
+    assert unnamed("put the cup on the plaet please", [Frame("pick_place", {"o": "mug", "d": "plate"})]) == []
+
+
+def test_a_put_on_a_table_no_word_says_where_the_words_say_a_place_the_robot_lacks():
+    on_table = read(Frame("pick_place", {"o": "apple", "d": "table"}))
+    plan, _, why = review("could you put the apple in the oven?", on_table)
+    assert plan == [] and "oven" in why
+    assert review("put the apple down on the counter", on_table) == (on_table.plan, False, None)

@@ -398,7 +398,7 @@ def test_vague_nouns_and_a_vessel_said_by_its_contents_are_read_as_the_material_
 
 
 def test_what_is_not_wanted_and_why_are_dropped_before_reading():
-    from instruct2act.parser.embedder import informal
+    from instruct2act.parser.embedder import informal, unwrapped
     from instruct2act.parser.inference import Parser
 
     assert informal("don't give me the mug, give me the glass") == "give me the glass"
@@ -430,6 +430,11 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     assert informal("move the bottle on the left to the bowl") == "move the bottle on the left to the bowl"
     assert informal("put the mug on the tray to the left of the bowl") == "put the mug on the tray to the left of the bowl"
     assert informal("grab me the apple") == "get me the apple" and informal("grab her mug") == "grab her mug"
+    # the request is read inside what wraps it
+    assert unwrapped("okay, put it in the box, the can please.") == ("okay, ", "put it in the box, the can", " please.")
+    assert unwrapped("put the can in the box") == ("", "put the can in the box", "")
+    assert informal("okay, the can on the tray, put it in the box") == "okay, the can, put it in the box"
+    assert informal("please put it in the box, the can please") == "please put the can in the box please"
     assert informal("my cup should be on the tray, then give it to me") == "my cup should be on the tray, then give it to me"
     assert informal("there's a can on the table. put it in the box") == "there's a can on the table. put it in the box"
     assert informal("pour her drink bottle into the glass") == "pour her drink bottle into the glass"
