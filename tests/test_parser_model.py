@@ -706,13 +706,13 @@ def test_constructions_probe_is_valid_and_runs_on_the_shipped_default(capsys):
     from instruct2act.parser.research import constructions
 
     probe = constructions.rows()
-    assert len(probe) == len({s for _, s, _ in probe}) == 1348
+    assert len(probe) == len({s for _, s, _ in probe}) == 1399
     for kind, _, plan in probe:
         assert (plan == []) == (kind == "unsupported")
         if plan:
             validate_plan(plan)
     assert constructions.main(["--show", "0", "--threads", "1", "--no-clause-check"]) == 0
     assert constructions.main(["--show", "3", "--threads", "1"]) == 0
-    whole, checked = (float(x) for x in re.findall(r": ([\d.]+) % of 1348 exact", capsys.readouterr().out))
+    whole, checked = (float(x) for x in re.findall(r": ([\d.]+) % of 1399 exact", capsys.readouterr().out))
     # a diagnostic, not a target: with the clause check the default gets all but a few
     assert checked >= 95.0 and checked > whole

@@ -1,7 +1,7 @@
 """A probe of hand-written instructions in the constructions a chain is said with:
 ``python -m instruct2act.parser.research.constructions [MODEL ...]``.
 
-1,348 sentences written by hand as a person might say them, in the kinds the outside check of the
+1,399 sentences written by hand as a person might say them, in the kinds the outside check of the
 parser reported (it is not that set, which is unseen): elliptical clauses ("hand me the pen,
 then the apple, then the can"), re-mentions in a second sentence ("she wants the pen, pass it
 over"), appositives and afterthoughts ("put the can in the box, the big crate near the door"),
@@ -162,6 +162,9 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('make the table clean', [W]),
         ('wipe teh tabel', [W]),
         ('look, the sponge. wipe the table with it', [W]),
+        ('wipe down the bench', [W]),
+        ('give the bench a wipe', [W]),
+        ("the table's all sticky, can you clean it", [W]),
     ],
     "unsupported": [
         # objects outside the robot's world (session 36; the mention check was written for them)
@@ -251,6 +254,18 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('pass the salt', X),
         ('put the apple in the oven', X),
         ('open the box and give me the apple', X),
+        ('put the can in the box and then sing a song', X),
+        ('pour water into the glass and drink it', X),
+        ('hand me the mug and tell me a joke', X),
+        ('stir the soup in the bowl and heat it up', X),
+        ('put the apple in the bowl and slice it', X),
+        ('wipe the table, then open the window', X),
+        ('close the box after you put the can in it', X),
+        ('close the box', X),
+        ('clean the glass', X),
+        ('break the glass', X),
+        ('eat the apple', X),
+        ('drink the water', X),
     ],
     "pick_place": [
         ('the can is on the table. put it in the box', [P("can", "box")]),
@@ -446,6 +461,10 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('return the can to the box', [P("can", "box")]),
         ('put the glass away in the box', [P("glass", "box")]),
         ('leave the mug on the tray', [P("mug", "tray")]),
+        ('set the beaker on the tray', [P("glass", "tray")]),
+        ('place the specimen box on the tray', [P("box", "tray")]),
+        ('put my cereal bowl on the tray', [P("bowl", "tray")]),
+        ('put the pen back in the pencil box', [P("marker", "box")]),
     ],
     "pour": [
         ("pour what's in the glass into the bowl", [POUR("glass", "bowl")]),
@@ -547,6 +566,9 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('pour out the water from the glass into the bowl', [POUR("glass", "bowl")]),
         ('pur water in to the mug', [POUR("bottle", "mug")]),
         ('pour the water into the glass and not the mug', [POUR("bottle", "glass")]),
+        ("the patient's glass needs filling", [POUR("bottle", "glass")]),
+        ('pour the flask into the beaker', [POUR("bottle", "glass")]),
+        ('empty the flask into the beaker and put it back on the bench', [POUR("bottle", "glass")]),
     ],
     "pour_put": [
         ('pour the bottle into the mug and then put it on the tray', [PP("bottle", "mug", "tray")]),
@@ -574,6 +596,8 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('pour water into the glass and then put the bottle on the tray', [PP("bottle", "glass", "tray")]),
         ('pour the juice into the mug, then set the bottle down on the plate', [PP("bottle", "mug", "plate")]),
         ('fill the glass and leave the bottle in the box', [PP("bottle", "glass", "box")]),
+        ('pour the glass into the bowl, then put the glass on the tray', [PP("glass", "bowl", "tray")]),
+        ('put the flask in the crate after pouring it into the beaker', [PP("bottle", "glass", "box")]),
     ],
     "give": [
         ('she wants the marker. pass it over', [G("marker")]),
@@ -731,6 +755,12 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('give me the one on the left, the mug', [G("mug")]),
         ('not the glass, the mug, hand it to me', [G("mug")]),
         ('hand me the mug instead of the glass', [G("mug")]),
+        ('could you bring the patient her cup', [G("mug")]),
+        ('pass the doctor the tray, please', [G("tray")]),
+        ('hand the technician the flask', [G("bottle")]),
+        ('can you give my little brother the apple', [G("apple")]),
+        ('grandma wants her tea, hand her the mug', [G("mug")]),
+        ('dad needs a spoon for his soup', [G("spoon")]),
     ],
     "stir": [
         ('see the bowl by the sink? stir it', [S("bowl")]),
@@ -1333,6 +1363,17 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('once you have given me the mug, wipe the table', [G("mug"), W]),
         ("as soon as you've put the bowl on the tray, pour some water into it", [P("bowl", "tray"), POUR("bottle", "bowl")]),
         ("after you've handed me the glass, put the plate on the tray", [G("glass"), P("plate", "tray")]),
+        ('put the mug on the tray and then put the spoon in the mug', [P("mug", "tray"), P("spoon", "mug")]),
+        ('pour water into the bowl and then put the bowl on the tray', [POUR("bottle", "bowl"), P("bowl", "tray")]),
+        ('stir the mug with the marker, then put the marker in the box', [S("mug", "marker"), P("marker", "box")]),
+        ('wipe the table with the cloth and then give me the cloth', [W, G("sponge")]),
+        ('put the can in the box and then give me the box', [P("can", "box"), G("box")]),
+        ('give me the mug, and then after that wipe the table', [G("mug"), W]),
+        ('put the bowl on the tray, then afterwards stir it', [P("bowl", "tray"), S("bowl")]),
+        ('fill the glass with water and then put the glass on the tray', [POUR("bottle", "glass"), P("glass", "tray")]),
+        ('pour some juice into the mug and then hand me the bottle', [POUR("bottle", "mug"), G("bottle")]),
+        ('hand me the spoon after you stir the mug with it', [S("mug"), G("spoon")]),
+        ('hand the nurse the water bottle and then wipe the bench', [G("bottle"), W]),
     ],
     "chain3": [
         ('wipe the table, put the can in the box and then hand me the cup', [W, P("can", "box"), G("mug")]),
@@ -1465,6 +1506,16 @@ ROWS: dict[str, list[tuple[str, list[Frame] | None]]] = {
         ('put the can in the box, then the apple in the bowl, then wipe the table', [P("can", "box"), P("apple", "bowl"), W]),
         ('wipe the table, then put the can on it and the apple in the bowl', [W, P("can", "table"), P("apple", "bowl")]),
         ('when you have wiped the counter, put the mug on it and hand me the sponge', [W, P("mug", "table"), G("sponge")]),
+        ('wipe the table, put the mug on it, then pour coffee into the mug', [W, P("mug", "table"), POUR("bottle", "mug")]),
+        ('put the bowl on the tray, fill it with milk and stir it', [P("bowl", "tray"), POUR("bottle", "bowl"), S("bowl")]),
+        ('hand me the apple, then the can, then wipe the table', [G("apple"), G("can"), W]),
+        ('pour water in the glass, give it to the nurse, and then wipe the table', [POUR("bottle", "glass"), G("glass"), W]),
+        ('first stir the mug, second hand it to me, third wipe the table', [S("mug"), G("mug"), W]),
+        ('put the can in the box, put the apple in the bowl, and put the marker in the mug', [P("can", "box"), P("apple", "bowl"), P("marker", "mug")]),
+        ('stir the bowl, stir the mug and stir the glass', [S("bowl"), S("mug"), S("glass")]),
+        ('clean the desk, then put the tray on it, then put the bowl on the tray', [W, P("tray", "table"), P("bowl", "tray")]),
+        ('give me the sponge, the spoon and then the marker', [G("sponge"), G("spoon"), G("marker")]),
+        ('pour milk into the mug and stir it, then put the spoon in the box', [POUR("bottle", "mug"), S("mug"), P("spoon", "box")]),
     ],
 }
 
