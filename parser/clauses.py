@@ -401,6 +401,12 @@ def list_frames(each: list, objects: list) -> list[Frame] | None:
     return frames if chain_ok(tuple(f.task for f in frames)) else None
 
 
+def _mixed(d, nps: list[str]) -> bool:
+    """Whether the reading ``d`` holds one task for each of a list's objects but not the same task for
+    all ("put both the apple and the can in the box" read as a give and a put)."""
+    return len(d.frames) == len(nps) and len({f.task for f in d.frames}) > 1
+
+
 def _with_lists(p: Clauses, said: list[str], read: dict, inner: dict) -> tuple[Clauses, list]:
     """The clauses ``p`` (read as ``said``) and their readings, a clause that lists objects for its verb
     replaced by the clause said for each object where :func:`list_frames` holds."""
@@ -458,7 +464,7 @@ def _check(model, embedder, texts: list[str], decoded: list) -> list:
     texts = [untopic(corrected(unwrapped(t)[1])) for t in texts]
     asks = [(i, ways) for i, (t, d) in enumerate(zip(texts, decoded)) if (ways := wanted(t, d))]
     lists = [(i, got) for i, (t, d) in enumerate(zip(texts, decoded))
-             if d.frames and (got := coordinated(t)) and len(d.frames) < len(got[1])]
+             if (got := coordinated(t)) and (len(d.frames) < len(got[1]) or _mixed(d, got[1]))]
     if not asks and not lists:
         return decoded
     # a clause that lists objects for its verb ("put the pen and the spoon in the glass, then ..."): read
@@ -479,7 +485,8 @@ def _check(model, embedder, texts: list[str], decoded: list) -> list:
     for i, (each, nps) in lists:
         objects = [read[f"pick up {np}"] for np in nps]
         frames = list_frames([read[c] for c in each], objects)
-        if frames and len(frames) > len(out[i].frames):   # each object its task, whatever the clauses gave
+        if frames and (len(frames) > len(out[i].frames) or _mixed(out[i], nps) and frames != list(out[i].frames)):
+            # each object its task, whatever the clauses gave
             conf = min(plan_confidence(d) for d in [read[c] for c in each] + objects)
             plan = chain_steps(frames)
             out[i] = Decoded(frames, plan, [conf] * len(plan), conf, True)

@@ -402,3 +402,12 @@ def test_an_elided_clause_repeats_the_verb_before_even_with_a_please():
     unsure = read(stir, Frame("give", {"o": "glass"}), conf=0.5)
     frames, _, _ = combine(unsure, [read(stir), read(Frame("pick_up", {"o": "glass"}))], texts)
     assert frames == [stir, Frame("stir", {"t": "spoon", "c": "glass"})]
+
+
+def test_a_list_read_as_different_tasks_for_its_objects_is_one_task_each():
+    from instruct2act.parser.clauses import _mixed
+
+    mixed = read(Frame("give", {"o": "apple"}), Frame("pick_place", {"o": "can", "d": "box"}))
+    same = read(Frame("pick_place", {"o": "apple", "d": "box"}), Frame("pick_place", {"o": "can", "d": "box"}))
+    assert _mixed(mixed, ["the apple", "the can"]) and not _mixed(same, ["the apple", "the can"])
+    assert not _mixed(mixed, ["the apple", "the can", "the pen"])
