@@ -205,10 +205,12 @@ def untopic(text: str) -> str:
     return _TAIL_TOPIC.sub(_tail_topic, text, count=1)
 
 
-# what wraps a request without changing it: a lead ("okay, ", "please ", "um ", "hey robot, ") and a tail
+# what wraps a request without changing it: a lead ("okay, ", "please ", "um ", "hey robot, ", "could you ",
+# "i need you to ") and a tail
 # ("please", "thanks", the closing stop or question mark); the rules that read where a sentence starts or
 # ends read the request inside them ("okay, the can on the tray, put it in the box")
-_WRAP_LEAD = re.compile(r"^(?:\W*(?:(?:please|okay|ok|so|now|um+|uh+|er+m?|hmm+|hey\s+robot|robot)\b\s*[,;:-]?"
+_WRAP_LEAD = re.compile(r"^(?:\W*(?:(?:please|okay|ok|so|now|um+|uh+|er+m?|hmm+|hey\s+robot|robot"
+                        r"|(?:could|can|would|will)\s+you|i\s+(?:need|want)\s+you\s+to|i(?:'d|\s+would)\s+like\s+you\s+to)\b\s*[,;:-]?"
                         r"|(?:right|well|alright|oh|hey|look)\s*[,;:-])\s*)+", re.I)
 _WRAP_TAIL = re.compile(r"(?:\s*[,;-]?\s*\b(?:please|thanks|thank\s+you)\b)*\s*[.!?]*\s*$", re.I)
 

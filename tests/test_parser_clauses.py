@@ -411,3 +411,4 @@ def test_a_list_read_as_different_tasks_for_its_objects_is_one_task_each():
     same = read(Frame("pick_place", {"o": "apple", "d": "box"}), Frame("pick_place", {"o": "can", "d": "box"}))
     assert _mixed(mixed, ["the apple", "the can"]) and not _mixed(same, ["the apple", "the can"])
     assert not _mixed(mixed, ["the apple", "the can", "the pen"])
+

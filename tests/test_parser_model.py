@@ -433,6 +433,7 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     # the request is read inside what wraps it
     assert unwrapped("okay, put it in the box, the can please.") == ("okay, ", "put it in the box, the can", " please.")
     assert unwrapped("put the can in the box") == ("", "put the can in the box", "")
+    assert unwrapped("i need you to wipe the table") == ("i need you to ", "wipe the table", "")
     assert informal("okay, the can on the tray, put it in the box") == "okay, the can, put it in the box"
     assert informal("please put it in the box, the can please") == "please put the can in the box please"
     assert informal("my cup should be on the tray, then give it to me") == "my cup should be on the tray, then give it to me"
