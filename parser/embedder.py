@@ -155,6 +155,7 @@ def _tail_topic(m: re.Match) -> str:
         return m.group(0)   # "it" points back to an object said before it, or the tail names none
     return f"{m.group('head')}{m.group('np')}{m.group('rest')}"
 
+
 # where the object moved is, said before where it goes ("move the marker on the plate to the box"): it only
 # says which one (not "to the left of ...", which says where it goes; "on the left" is left as said)
 _SIDE = r"(?:left|right|side|front|back|middle|centre|center|edge|end|corner|top|bottom)"
@@ -206,9 +207,8 @@ def untopic(text: str) -> str:
 
 
 # what wraps a request without changing it: a lead ("okay, ", "please ", "um ", "hey robot, ", "could you ",
-# "i need you to ") and a tail
-# ("please", "thanks", the closing stop or question mark); the rules that read where a sentence starts or
-# ends read the request inside them ("okay, the can on the tray, put it in the box")
+# "i need you to ") and a tail (" please", ", thanks", the closing stop or question mark); the rules that read
+# where a sentence starts or ends read the request inside them ("okay, the can on the tray, put it in the box")
 _WRAP_LEAD = re.compile(r"^(?:\W*(?:(?:please|okay|ok|so|now|um+|uh+|er+m?|hmm+|hey\s+robot|robot"
                         r"|(?:could|can|would|will)\s+you|i\s+(?:need|want)\s+you\s+to|i(?:'d|\s+would)\s+like\s+you\s+to)\b\s*[,;:-]?"
                         r"|(?:right|well|alright|oh|hey|look)\s*[,;:-])\s*)+", re.I)
