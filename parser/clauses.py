@@ -153,8 +153,8 @@ def _clauses(parts: list[str]) -> Clauses | None:
     parts = [p.strip(" ,.;!?") for p in parts]
     # a first clause said as what is done first ("once you've wiped the table, ...") fixes the order too,
     # unless its "it" points forward ("after putting the spoon in it, hand me the mug": the whole reading)
-    ordered = bool(FORWARD_LEAD.match(parts[0]) and not re.search(r"\b(?:it|them|there)\b", parts[0], re.I)) or any(DONE.match(p) or AFTERTHOUGHT.match(p) and not said_first(p)
-                                                       for p in parts[1:])
+    done_first = bool(FORWARD_LEAD.match(parts[0])) and not re.search(r"\b(?:it|them|there)\b", parts[0], re.I)
+    ordered = done_first or any(DONE.match(p) or AFTERTHOUGHT.match(p) and not said_first(p) for p in parts[1:])
     parts = Clauses(parts[:1] + [AFTERTHOUGHT.sub(r"\g<b>", DONE.sub("", p, count=1)) for p in parts[1:]])
     if len(parts) >= 2 and said_first(parts[-1]) and not any(said_first(p) for p in parts[:-1]) \
             and not re.search(r"\b(?:it|them|there|one|ones)\b", parts[-1], re.I):
@@ -228,8 +228,10 @@ def splits(text: str) -> list[list[str]]:
 def _with_lead(parts: list[str]) -> list[str]:
     """``parts`` with a first one that only leads into the request, naming nothing ("go ahead and ...",
     "can you go ahead and ...", "try and ..."), said with the clause it leads into: no task of its own."""
-    if len(parts) > 1 and len(parts[0].split()) <= 5 and not re.search(r"[,.;:!?]", parts[0]) \
-            and not _names_a_thing(re.sub(r"\bcan\s+(?:you|u|i|we)\b", "", parts[0], flags=re.I)) and not re.search(r"\b(?:it|them|that|this)\b", parts[0], re.I):
+    lead = parts[0]
+    if len(parts) > 1 and len(lead.split()) <= 5 and not re.search(r"[,.;:!?]", lead) \
+            and not _names_a_thing(re.sub(r"\bcan\s+(?:you|u|i|we)\b", "", lead, flags=re.I)) \
+            and not re.search(r"\b(?:it|them|that|this)\b", lead, re.I):
         return [f"{parts[0].strip()} and {parts[1].strip()}"] + parts[2:]
     return parts
 

@@ -129,7 +129,9 @@ _WHERE_IT_IS = re.compile(rf"\s+(?:that's|that\s+is|which\s+is|which's|that\s+ar
 # one, so it is dropped ("the can, put it in the box"); a terse list of puts ("the can on the tray, the apple
 # in the bowl") has no pointing back and is left alone, nor is a put said tersely before "then" ("the can on
 # the tray, then hand it to me")
-_TOPIC_WHERE = re.compile(rf"^(?P<np>\W*(?:the|that|this|my|your|his|her|our|their)(?:\s+(?!(?:that|which|that's|which's|is|are|was|were|be|been|should|must|needs?|has|have|goes|go|belongs?|sits?|stays?|will|would|could|may|might)\b)[a-z'-]+){{1,3}}?)"
+_NOT_TOPIC_WORD = (r"(?:that|which|that's|which's|is|are|was|were|be|been|should|must|needs?|has|have|goes|go|belongs?"
+                   r"|sits?|stays?|will|would|could|may|might)")   # a verb: the topic is a clause ("my cup should be ...")
+_TOPIC_WHERE = re.compile(rf"^(?P<np>\W*(?:the|that|this|my|your|his|her|our|their)(?:\s+(?!{_NOT_TOPIC_WORD}\b)[a-z'-]+){{1,3}}?)"
                           r"(?:\s+(?:that's|that\s+is|which\s+is|which's|that\s+was))?(?:\s+(?:lying|sitting|standing))?"
                           r"\s+(?:on\s+top\s+of|in\s+front\s+of|next\s+to|close\s+to|on|in|inside|by|near|beside|behind|at|from)"
                           rf"\s+{_NP_}(?=\s*[,;:-]+\s*(?:(?:please|now|so|could\s+you|can\s+you|would\s+you)\s+)?"
