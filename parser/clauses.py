@@ -230,7 +230,7 @@ def _with_lead(parts: list[str]) -> list[str]:
     "can you go ahead and ...", "try and ..."), said with the clause it leads into: no task of its own."""
     lead = parts[0]
     if len(parts) > 1 and len(lead.split()) <= 5 and not re.search(r"[,.;:!?]", lead) \
-            and not _names_a_thing(re.sub(r"\bcan\s+(?:you|u|i|we)\b", "", lead, flags=re.I)) \
+            and not _names_a_thing(lead) \
             and not re.search(r"\b(?:it|them|that|this)\b", lead, re.I):
         return [f"{parts[0].strip()} and {parts[1].strip()}"] + parts[2:]
     return parts
@@ -241,7 +241,8 @@ def _names_a_thing(clause: str) -> bool:
     "..., i'd appreciate it", "bit of a mess in here, ...")."""
     from instruct2act.parser.mentions import TABLE_WORDS, object_words
 
-    words = set(re.findall(r"[a-z]+", clause.lower()))
+    # "can you ...", "can i ...": the modal, not the tin
+    words = set(re.findall(r"[a-z]+", re.sub(r"\bcan\s+(?:you|u|i|we)\b", "", clause.lower())))
     return bool(words & (TABLE_WORDS | object_words()))
 
 
