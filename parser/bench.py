@@ -230,7 +230,7 @@ def flag_metrics(gold_plans: list[list[str]], pred_plans: list[list[str]], uncer
             "exact_when_confident": (sum(not w and c for w, c in zip(wrong, sure)) / sum(sure)) if any(sure) else None}
 
 
-def timing(model_name: str, weights: Path, texts: list[str]) -> dict:
+def timing(model_name: str, weights: Path, texts: list[str], half: bool = True) -> dict:
     """Median parse latency after load (one instruction at a time, with the parser's default
     threads and with one) and start-up to first plan (`instruct2act parse`, its defaults)."""
     from instruct2act.parser.inference import DEFAULT_THREADS, Parser
@@ -240,7 +240,7 @@ def timing(model_name: str, weights: Path, texts: list[str]) -> dict:
     path = weights_file(model_name, weights)
     out: dict = {"threads": DEFAULT_THREADS}
     for threads in sorted({1, DEFAULT_THREADS}):
-        p = Parser(path, threads=threads)
+        p = Parser(path, threads=threads, half=half)
         p.parse(texts[0])
         lat = []
         for t in texts:
@@ -273,6 +273,9 @@ def main(argv: list[str], prog: str) -> int:
     ap.add_argument("--no-clause-check", action="store_true",
                     help="score the models' whole-sentence readings alone, without the clause check "
                     "that `instruct2act parse` applies to every model (instruct2act.parser.clauses)")
+    ap.add_argument("--fp32", action="store_true",
+                    help="run the networks and the embedder with fp32 weight matrices, as trained, instead of "
+                    "the fp16 matrices `instruct2act parse` uses (parser.model.HalfLinear)")
     ap.add_argument("--threads", type=int, default=2)
     args = ap.parse_args(argv)
 
@@ -281,7 +284,8 @@ def main(argv: list[str], prog: str) -> int:
     from instruct2act.parser.embedder import Embedder, encode_cached
     from instruct2act.parser.errors import InputError
     from instruct2act.parser.inference import default_model
-    from instruct2act.parser.model import load_checkpoint, model_names, top_layers, train_seconds, weights_file
+    from instruct2act.parser.model import (half_weights, load_checkpoint, model_names, top_layers, train_seconds,
+                                           weights_file)
 
     torch.set_num_threads(args.threads)
     names = args.models or model_names(args.weights)
@@ -294,16 +298,20 @@ def main(argv: list[str], prog: str) -> int:
     log = read_train_log(args.weights)
     embedders: dict[str, Embedder] = {}
     result = {"test_set": str(args.data / "test.jsonl"), "dev_set": str(dev), "models": {}, "dev": {},
-              "clause_check": not args.no_clause_check}
+              "clause_check": not args.no_clause_check, "weights": "fp32" if args.fp32 else "fp16"}
     preds_all: dict[str, dict[str, list]] = {}
     for name in names:
         path = weights_file(name, args.weights)
         if not path.exists():
             raise InputError(f"no weights {path} (available: {', '.join(model_names(args.weights))})")
         model, meta = load_checkpoint(path)
+        n_params = model.n_params()   # HalfLinear's matrices are no longer parameters
+        if not args.fp32:   # every model as `instruct2act parse` runs it
+            half_weights(model)
         emb_name = meta.get("embedder")
         if emb_name not in embedders:
-            embedders[emb_name] = Embedder(None if emb_name == "all-MiniLM-L6-v2" else emb_name)
+            embedders[emb_name] = Embedder(None if emb_name == "all-MiniLM-L6-v2" else emb_name,
+                                           fast=not args.fp32, half=not args.fp32)
         e = embedders[emb_name]
         preds_all[name] = {}
         for split, rows in sets.items():
@@ -315,7 +323,7 @@ def main(argv: list[str], prog: str) -> int:
             m.update(flag_metrics([r["plan"] for r in rows], preds, flags))
             # a model continued from another (--init) counts that one's training too
             logged = {**log.get(name, {}), **meta}
-            m.update(params=model.n_params(), train_s=train_seconds(logged) if "train_s" in logged else None)
+            m.update(params=n_params, train_s=train_seconds(logged) if "train_s" in logged else None)
             if split == "test":
                 m["holdout_groups"] = group_metrics(rows, preds)
             result["models" if split == "test" else "dev"][name] = m
@@ -328,10 +336,13 @@ def main(argv: list[str], prog: str) -> int:
     result["default_model"] = best
     result["errors"] = {k: error_table(rows, preds_all[best][k]) for k, rows in sets.items()}
     if not args.no_timing:
-        result["timing"] = timing(best, args.weights, [r["instruction"] for r in sets["test"][:100]])
+        result["timing"] = timing(best, args.weights, [r["instruction"] for r in sets["test"][:100]],
+                                  half=not args.fp32)
     # the table
     w = max([20] + [len(n) + 2 for n in names])  # names as long as "i2a_frames_ft_pv2_ens" keep a gap
     hdr = f"{'model':<{w}}{'set':<6}{'step acc':>9}{'exact':>8}{'w. F1':>8}{'w. recall':>10}{'params':>9}{'train':>8}"
+    print(f"weight matrices: {result['weights']}" + ("" if args.fp32 else " (as `instruct2act parse` runs them; "
+                                                            "--fp32: as trained)"))
     print(hdr)
     print("-" * len(hdr))
     for split, key in (("test", "models"), ("dev", "dev")):

@@ -362,9 +362,12 @@ class Embedder:
     """A frozen transformer encoder on the CPU. ``encode(texts)`` -> (sentences, tokens).
 
     ``fast=True`` runs a BERT-family model through :class:`_FastBert` instead of
-    ``transformers.AutoModel`` (same weights, same numbers to float precision)."""
+    ``transformers.AutoModel`` (same weights, same numbers to float precision); ``half=True``
+    also holds its weight matrices in fp16 (:class:`~instruct2act.parser.model.HalfLinear`:
+    what ``instruct2act parse`` runs, sentence vectors within about 1e-3 of fp32's)."""
 
-    def __init__(self, name_or_path: str | None = None, threads: int | None = None, fast: bool = False):
+    def __init__(self, name_or_path: str | None = None, threads: int | None = None, fast: bool = False,
+                 half: bool = False):
         _offline()
         import json
 
@@ -378,6 +381,10 @@ class Embedder:
         if fast and cfg.get("model_type") == "bert" and (self.path / "model.safetensors").exists() \
                 and (self.path / "tokenizer.json").exists():
             self.fast = _FastBert(self.path)
+            if half:
+                from instruct2act.parser.model import half_weights
+
+                self.fast.layers = [half_weights(layer) for layer in self.fast.layers]
         else:
             from transformers import AutoModel, AutoTokenizer
             from transformers.utils import logging as hf_logging
@@ -389,6 +396,8 @@ class Embedder:
                 self.model = AutoModel.from_pretrained(self.path, local_files_only=True).eval()
             except Exception as exc:  # noqa: BLE001
                 raise EmbedderError(f"cannot load embedder from {self.path}: {exc}".splitlines()[0]) from exc
+        # how the numbers are computed, where that differs from the fp32 model's (cache keys)
+        self.variant = "fp16w" if self.fast is not None and half else ""
         self.dim = int(cfg["hidden_size"])
         self.n_layers = int(cfg["num_hidden_layers"])
         window = int(cfg.get("max_position_embeddings", 512))
@@ -457,7 +466,9 @@ def encode_cached(embedder: Embedder, texts: list[str], tag: str = "", top: int 
     # keyed by the words as read (:func:`informal`'s output, which is what is embedded): any change to
     # the normalisation that rewrites one of the texts is a new encoding, and no other change is
     read = "\n".join(informal(t) for t in texts)
-    h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path) + "\0" + read).encode()).hexdigest()[:16]
+    variant = getattr(embedder, "variant", "")
+    h = hashlib.sha1(("\n".join(texts) + "\0" + str(embedder.path) + "\0" + read
+                      + (f"\0{variant}" if variant else "")).encode()).hexdigest()[:16]
     f = cache_dir() / f"{embedder.name}-{tag}{f'-top{top}' if top else ''}-{h}.npz"
     if f.exists():
         z = np.load(f)

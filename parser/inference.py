@@ -13,6 +13,9 @@ empty, ``unsupported``, with a ``reason``); the executive asks the person to con
 uncertain plan instead of guessing. A chain said
 plainly whose whole reading holds fewer tasks than its clauses is read clause by clause
 (:mod:`instruct2act.parser.clauses`; ``clause_check=False`` turns that off).
+The networks and the embedder run with their weight matrices in fp16 (sums in fp32,
+:class:`~instruct2act.parser.model.HalfLinear`), which halves what a parse reads from
+memory; ``half=False`` runs them in fp32 as trained.
 
 Input the models cannot read is answered before they run: no words (punctuation only)
 and non-Latin script are ``unsupported`` with a ``reason``; text longer than the
@@ -92,11 +95,13 @@ class Parser:
     """The embedder plus one trained model; ``parse`` / ``parse_many`` give :class:`ParseResult`."""
 
     def __init__(self, model: str | Path | None = None, embedder: str | None = None,
-                 threads: int | None = None, threshold: float = UNCERTAIN_BELOW, clause_check: bool = True):
+                 threads: int | None = None, threshold: float = UNCERTAIN_BELOW, clause_check: bool = True,
+                 half: bool = True):
         import torch
 
         from instruct2act.parser.embedder import DEFAULT, Embedder, EmbedderError
-        from instruct2act.parser.model import load_checkpoint, model_name, model_names, top_layers, weights_file
+        from instruct2act.parser.model import (half_weights, load_checkpoint, model_name, model_names, top_layers,
+                                               weights_file)
 
         path = weights_file(model or default_model(), WEIGHTS)
         if not path.exists():
@@ -107,7 +112,9 @@ class Parser:
         self.model, self.meta = load_checkpoint(path)
         self.top = top_layers(self.model)  # embedder layers the model fine-tuned and runs itself
         self.name = model_name(path)
-        self.embedder = Embedder(embedder, fast=True)
+        if half:  # fp16 weight matrices: the parse reads half the bytes (model.HalfLinear)
+            half_weights(self.model)
+        self.embedder = Embedder(embedder, fast=True, half=half)
         trained = self.meta.get("embedder", DEFAULT)
         if self.embedder.name != trained:
             raise EmbedderError(f"weights {path.name} were trained with embedder {trained!r}, not "

@@ -95,7 +95,7 @@ class BiLSTM(nn.Module):
         self.rnn = nn.LSTM(n_in, n_hidden, batch_first=True, bidirectional=bidirectional)
 
     def forward(self, x: torch.Tensor, lengths: torch.Tensor | None = None) -> torch.Tensor:
-        if lengths is None:
+        if lengths is None or bool((lengths == x.shape[1]).all()):   # no padding: packing changes nothing
             return self.rnn(x)[0]
         packed = pack_padded_sequence(x, lengths.cpu(), batch_first=True, enforce_sorted=False)
         return pad_packed_sequence(self.rnn(packed)[0], batch_first=True, total_length=x.shape[1])[0]
@@ -359,13 +359,79 @@ class EncoderLayer(nn.Module):
                 getattr(self, mod).weight.copy_(w[f"{prefix}{name}.weight"])
                 getattr(self, mod).bias.copy_(w[f"{prefix}{name}.bias"])
 
+    def fuse_half(self) -> None:
+        """Inference only: every matrix as a :class:`HalfLinear`, q, k and v as one (one pass
+        over the input instead of three)."""
+        self.qkv = HalfLinear(torch.cat([self.query.weight, self.key.weight, self.value.weight]),
+                              torch.cat([self.query.bias, self.key.bias, self.value.bias]))
+        del self.query, self.key, self.value
+        for name in ("attn_out", "ff_in", "ff_out"):
+            lin = getattr(self, name)
+            setattr(self, name, HalfLinear(lin.weight, lin.bias))
+
     def forward(self, x: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
         B, T, d = x.shape
-        q, k, v = (f(x).view(B, T, self.n_head, d // self.n_head).transpose(1, 2)
-                   for f in (self.query, self.key, self.value))
+        if hasattr(self, "qkv"):
+            q, k, v = self.qkv(x).view(B, T, 3, self.n_head, d // self.n_head).permute(2, 0, 3, 1, 4)
+        else:
+            q, k, v = (f(x).view(B, T, self.n_head, d // self.n_head).transpose(1, 2)
+                       for f in (self.query, self.key, self.value))
         a = F.scaled_dot_product_attention(q, k, v, attn_mask=mask[:, None, None, :])
         x = self.ln1(x + self.attn_out(a.transpose(1, 2).reshape(B, T, d)))
         return self.ln2(x + self.ff_out(F.gelu(self.ff_in(x))))
+
+
+def _prepack_fp16(w: torch.Tensor, b: torch.Tensor | None):
+    try:
+        return torch.ops.quantized.linear_prepack_fp16(w, b)
+    except (RuntimeError, AttributeError, NotImplementedError):  # a build or processor without fbgemm
+        return None
+
+
+class HalfLinear(nn.Module):
+    """An inference-only ``nn.Linear`` whose weight is held in fp16; inputs, outputs and sums
+    stay fp32.
+
+    A parse multiplies a few dozen word pieces by each matrix once, so its time goes to
+    reading the weights rather than to arithmetic: fbgemm's fp16-weight kernel reads half
+    the bytes and runs the parse's matrices in about half the time (``bench parser``'s
+    latency; the plans of the design sets are unchanged, see the model card). Where fbgemm
+    cannot run, the same fp16-rounded weights are multiplied in fp32, so every processor
+    computes the same numbers up to the order of the sums."""
+
+    def __init__(self, weight: torch.Tensor, bias: torch.Tensor | None):
+        super().__init__()
+        w = weight.detach().float().half().float()   # rounded once, for both paths
+        b = None if bias is None else bias.detach().float()
+        self.in_features, self.out_features = w.shape[1], w.shape[0]
+        self.packed = _prepack_fp16(w, b)
+        self.weight = None if self.packed is not None else w
+        self.bias = None if self.packed is not None else b
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        if self.packed is not None:
+            return torch.ops.quantized.linear_dynamic_fp16(x.float(), self.packed)
+        return F.linear(x.float(), self.weight, self.bias)
+
+    def extra_repr(self) -> str:
+        return f"in_features={self.in_features}, out_features={self.out_features}, fbgemm={self.packed is not None}"
+
+
+def half_weights(module: nn.Module) -> nn.Module:
+    """``module`` (in place) for inference with every ``nn.Linear`` a :class:`HalfLinear`
+    (an :class:`EncoderLayer` also fuses q, k and v). ``nn.MultiheadAttention`` reads its
+    matrices itself and keeps them. Not for training: the weights are no longer parameters."""
+    if isinstance(module, EncoderLayer):
+        module.fuse_half()
+        return module
+    for name, child in list(module.named_children()):
+        if isinstance(child, nn.MultiheadAttention):
+            continue
+        if type(child) is nn.Linear:
+            setattr(module, name, HalfLinear(child.weight, child.bias))
+        else:
+            half_weights(child)
+    return module
 
 
 class Instruct2ActFramesFT(Instruct2ActFrames):

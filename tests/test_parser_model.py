@@ -291,11 +291,15 @@ def test_train_and_bench_smoke(tmp_path, capsys):
     # the error table counts every wrong plan of the default once
     wrong = 12 - round(12 * res["models"][res["default_model"]]["exact_plan_accuracy"])
     assert sum(n for cats in res["errors"]["test"].values() for n in cats.values()) == wrong
-    assert res["clause_check"] is True
+    assert res["clause_check"] is True and res["weights"] == "fp16"
+    # the fp16 matrices the parse runs are still counted as the model's parameters
+    assert res["models"]["lstm"]["params"] == load_checkpoint(tmp_path / "lstm.pt")[0].n_params()
     assert bench.main(["--weights", str(tmp_path), "--limit", "12", "--no-timing", "--json", str(out),
-                       "--out", str(tmp_path), "--threads", "1", "--models", "lstm", "--no-clause-check"],
-                      "bench parser") == 0
-    assert json.loads(out.read_text())["clause_check"] is False
+                       "--out", str(tmp_path), "--threads", "1", "--models", "lstm", "--no-clause-check",
+                       "--fp32"], "bench parser") == 0
+    res32 = json.loads(out.read_text())
+    assert res32["clause_check"] is False and res32["weights"] == "fp32"
+    assert res32["models"]["lstm"]["params"] == res["models"]["lstm"]["params"]
 
 
 def test_error_kinds_name_what_is_wrong_with_a_plan():
@@ -460,6 +464,70 @@ def test_fast_encoder_matches_transformers():
     for x, y in zip(ta, tb):
         assert x.shape == y.shape and np.abs(x.astype(np.float32) - y.astype(np.float32)).max() < 2e-3
     assert len(ta[2]) == 256  # truncated to the embedder's window
+
+
+def test_half_linear_is_the_linear_of_its_fp16_rounded_weight(monkeypatch):
+    """Both paths of HalfLinear (fbgemm's fp16-weight kernel, and fp32 sums of the same rounded
+    weights where fbgemm cannot run) give the fp32 product of the fp16-rounded matrix."""
+    import instruct2act.parser.model as M
+
+    torch.manual_seed(0)
+    lin = torch.nn.Linear(48, 40)
+    x = torch.randn(2, 7, 48)
+    want = torch.nn.functional.linear(x, lin.weight.half().float(), lin.bias)
+    fast = M.HalfLinear(lin.weight, lin.bias)
+    monkeypatch.setattr(M, "_prepack_fp16", lambda w, b: None)
+    plain = M.HalfLinear(lin.weight, lin.bias)
+    assert plain.packed is None and plain.weight.dtype == torch.float32
+    with torch.inference_mode():
+        for m in (fast, plain):
+            assert m(x).shape == (2, 7, 40) and (m(x) - want).abs().max() < 1e-5
+        # rounding the weights moves the product, but only at fp16's precision
+        assert 0 < (want - lin(x)).abs().max() < 5e-3
+
+
+def test_half_weights_keep_an_encoder_layer_and_a_frames_network():
+    """half_weights swaps every nn.Linear (an EncoderLayer's q, k and v become one matrix),
+    leaves nn.MultiheadAttention's own matrices alone, and changes the outputs only at fp16's
+    precision."""
+    import copy
+
+    from instruct2act.parser.model import EncoderLayer, HalfLinear, half_weights
+
+    torch.manual_seed(0)
+    layer = EncoderLayer(64, 4, 128).eval()
+    x, mask = torch.randn(2, 9, 64), torch.ones(2, 9, dtype=torch.bool)
+    mask[1, 6:] = False
+    half = half_weights(copy.deepcopy(layer))
+    assert isinstance(half.qkv, HalfLinear) and not hasattr(half, "query")
+    with torch.inference_mode():
+        d = (half(x, mask) - layer(x, mask))[mask].abs().max()
+    assert 0 < d < 1e-2
+    m = build(ParserConfig(arch="i2a_frames", **SMALL)).eval()
+    h = half_weights(copy.deepcopy(m))
+    assert not any(type(c) is torch.nn.Linear for c in h.modules()
+                   if not isinstance(c, torch.nn.modules.linear.NonDynamicallyQuantizableLinear))
+    assert isinstance(h.decoder.layers[0].self_attn, torch.nn.MultiheadAttention)
+    xb = collate(np.random.default_rng(0).normal(size=(2, 32)).astype(np.float32),
+                 [np.random.default_rng(i).normal(size=(n, 64)).astype(np.float16) for i, n in enumerate((5, 8))])
+    (ta, sa), (tb, sb) = m.predict(xb), h.predict(xb)
+    assert (ta - tb).abs().max() < 1e-2 and (sa.exp() - sb.exp()).abs().max() < 1e-2
+
+
+def test_the_parsers_fp16_weights_give_the_fp32_plans():
+    """`instruct2act parse` runs the shipped ensemble and the embedder with fp16 weight matrices;
+    on validation rows it gives the plans of the fp32 computation the weights were trained in."""
+    from instruct2act.parser.inference import Parser
+    from instruct2act.parser.train import load_jsonl
+
+    rows = [r["instruction"] for r in load_jsonl(DATA / "val.jsonl")][::15]
+    fp32, half = Parser(half=False), Parser()
+    assert half.embedder.variant == "fp16w" and fp32.embedder.variant == ""
+    a, b = fp32.parse_many(rows), half.parse_many(rows)
+    assert [r.plan for r in a] == [r.plan for r in b]
+    assert max(abs(x - y) for r, q in zip(a, b) for x, y in zip(r.step_confidence, q.step_confidence)) < 0.05
+    (ea, _), (eb, _) = fp32.embedder.encode(rows[:5]), half.embedder.encode(rows[:5])
+    assert 0 < np.abs(ea - eb).max() < 1e-2
 
 
 def test_fine_tuned_layers_start_as_the_embedders_own():
