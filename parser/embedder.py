@@ -40,6 +40,11 @@ VAGUE = re.compile(r"\b(?:thingy|thingie|thingamajig|thingamabob|thingummy|doohi
 # by fillers alone names nothing ("give me the um"): the material's word for that is "that"
 _FILLER = r"(?:um+|uh+|er+m?|you\s+know)"
 _WRAPPED_FILLER = re.compile(rf"\b(the|a|an|my|your|that|this)\s*,\s*(?:{_FILLER}|like)\s*,\s*", re.I)
+# a filler set off by a comma anywhere else ("pour, um, water into the glass, er, then stir it") is only a
+# pause: dropped, so that neither the networks nor the clause split read a clause in it
+_DETS = ("the", "a", "an", "my", "your", "that", "this")
+_PAUSE = re.compile("".join(rf"(?<!\b{d})(?<!\b{d},)" for d in _DETS)
+                    + r"(?P<comma>\s*,)?\s+(?:um+|uh+|er+m?)\s*,\s*(?=\w)", re.I)
 _FILLED_NP = re.compile(rf"\b(?:(?:the|a|an)\s+{_FILLER}\b\s*,?\s*)+(?=$|[.;!?]|(?:on|onto|in|into|to|over|for|please)\b)", re.I)
 # a pour's vessel said by the liquid in it, "pour the tea in the cup into the bowl": the material
 # says "the tea from the cup" ("in" read as where the tea goes, the vessel left the default bottle)
@@ -78,7 +83,7 @@ _PURPOSE = re.compile(r"\s+so\s+(?:that\s+)?(?:i|we|he|she|they|you)\s+(?:can|co
 
 
 _REFUSED_NP = re.compile(r"^\W*(?:\w+\W+){0,4}?(?:don't|do\s+not|dont)\s+[a-z]+(?:\s+(?:me|us|him|her|them))?\s+"
-                         r"(?P<np>(?:the|a|an|my|your|his|her|our|their)\s+[a-z'-]+)", re.I)
+                         r"(?P<np>(?:the|a|an|my|your|his|her|our|their|this|that)\s+[a-z'-]+)", re.I)
 
 
 # the primitives' own words (plans.md): "tilt the bottle over the mug" is a pour; a closing "and release
@@ -97,7 +102,7 @@ _POUR_FOR = re.compile(r"\b(pour|fill)\s+(?:me|us|him|her|them)\s+(?=(?:a|an|som
 
 # a sentence that only says how things are, before the request ("the tray is on the table. put the mug on
 # the tray", "I'm making breakfast. pour ..."), is dropped when the request does not point back to it
-_CONTEXT = re.compile(r"^(?:there(?:'s|\s+is|\s+are)|i'm|i\s+am|we're|we\s+are|it's|the\s+[a-z]+\s+(?:is|are))\b"
+_CONTEXT = re.compile(r"^(?:there(?:'s|\s+is|\s+are)|i'm|i\s+am|we're|we\s+are|it's|(?:the|that|this)\s+[a-z]+\s+(?:is|are))\b"
                       r"[^.!?;]*[.!?;]\s+(?=\S)", re.I)
 _POINTS_BACK = re.compile(r"\b(?:it|its|them|they|that|this|there|one|ones|same|those|these)\b", re.I)
 
@@ -118,7 +123,7 @@ def _unwanted(text: str) -> str:
 # a relative clause that says where an object is ("the apple that's in the bowl", "the box with the apple
 # in it") only describes it: dropped, so its place is not read as where the object goes (descriptions
 # never change the object)
-_NP_ = r"(?:the|a|an|my|your|his|her|our|their)(?:\s+(?!(?:on|onto|in|into|to|and|then|please|over)\b)[a-z'-]+){1,2}?"
+_NP_ = r"(?:the|a|an|my|your|his|her|our|their|this|that)(?:\s+(?!(?:on|onto|in|into|to|and|then|please|over)\b)[a-z'-]+){1,2}?"
 _WHERE_IT_IS = re.compile(rf"\s+(?:that's|that\s+is|which\s+is|which's|that\s+are|that\s+were|that's\s+sitting)\s+"
                           rf"(?:in|on|inside|on\s+top\s+of)\s+{_NP_}(?=\s+(?:on|onto|in|into|to|inside)\b|(?P<end>\s*[,.;!?]|\s*$))"
                           rf"|\s+with\s+{_NP_}\s+(?:in|on)\s+(?:it|them)\b", re.I)
@@ -162,9 +167,9 @@ def _tail_topic(m: re.Match) -> str:
 # says which one (not "to the left of ...", which says where it goes; "on the left" is left as said)
 _SIDE = r"(?:left|right|side|front|back|middle|centre|center|edge|end|corner|top|bottom)"
 _FROM_WHERE = re.compile(rf"\b(?P<head>(?:move|put|place|take|carry|shift|transfer|bring)\s+{_NP_})\s+(?:on|in|inside|on\s+top\s+of)"
-                         rf"\s+(?!(?:the|a|an|my|your|his|her|our|their)\s+(?:\w+\s+)?{_SIDE}\b)"
-                         r"(?:the|a|an|my|your|his|her|our|their)(?:\s+(?!(?:next|close|near|back|over|on|in|to)\b)[a-z'-]+){1,2}?"
-                         rf"(?=\s+(?:to|into|onto|over\s+to)\s+(?:the|a|an|my|your|his|her|our|their)\s+"
+                         rf"\s+(?!(?:the|a|an|my|your|his|her|our|their|this|that)\s+(?:\w+\s+)?{_SIDE}\b)"
+                         r"(?:the|a|an|my|your|his|her|our|their|this|that)(?:\s+(?!(?:next|close|near|back|over|on|in|to)\b)[a-z'-]+){1,2}?"
+                         rf"(?=\s+(?:to|into|onto|over\s+to)\s+(?:the|a|an|my|your|his|her|our|their|this|that)\s+"
                          rf"(?!{_SIDE}\b))", re.I)
 
 # "grab me the apple": grabbed for someone, as "get me the apple" (not "grab her mug", whose "her" is hers)
@@ -213,8 +218,20 @@ def untopic(text: str) -> str:
 # where a sentence starts or ends read the request inside them ("okay, the can on the tray, put it in the box")
 _WRAP_LEAD = re.compile(r"^(?:\W*(?:(?:please|okay|ok|so|now|um+|uh+|er+m?|hmm+|hey\s+robot|robot"
                         r"|(?:could|can|would|will)\s+you|i\s+(?:need|want)\s+you\s+to|i(?:'d|\s+would)\s+like\s+you\s+to)\b\s*[,;:-]?"
-                        r"|(?:right|well|alright|oh|hey|look)\s*[,;:-])\s*)+", re.I)
+                        r"|(?:right|well|alright|oh|hey|look)\s*[,;:-]"
+                        r"|(?:hello|hi|hiya|hey|good\s+(?:morning|afternoon|evening))(?:\s+(?:again|there|robot))*\s*[,;:.!-])\s*)+", re.I)
 _WRAP_TAIL = re.compile(r"(?:\s*[,;-]?\s*\b(?:please|thanks|thank\s+you)\b)*\s*[.!?]*\s*$", re.I)
+
+
+# a greeting said before the request ("hello again. put ...", "hi there, ..."): the training sentences have
+# none, so the networks read the request without it (a greeting alone stays what it is, no instruction)
+_GREETING = re.compile(r"^\W*(?:hello|hi|hiya|good\s+(?:morning|afternoon|evening))(?:\s+(?:again|there|robot))*"
+                       r"\s*[,;:.!-]+\s*(?=\w)", re.I)
+
+
+def unpaused(text: str) -> str:
+    """``text`` without the fillers set off by a comma after a word that is no determiner ("pour, um, water")."""
+    return _PAUSE.sub(lambda m: ", " if m.group("comma") else " ", text)
 
 
 def unwrapped(text: str) -> tuple[str, str, str]:
@@ -240,8 +257,8 @@ def informal(text: str) -> str:
     bowl"; "move the marker on the plate to the box"), an object said first as the topic read in
     its place (:func:`untopic`), and "grab me the X" read as "get me the X". The request is read
     inside what wraps it (:func:`unwrapped`: "okay, ...", "... please")."""
-    lead, text, tail = unwrapped(text)
-    text = corrected(_FUSED.sub(lambda m: FUSED[m.group(1).lower()], text))
+    lead, text, tail = unwrapped(_GREETING.sub("", text, count=1))
+    text = corrected(unpaused(_FUSED.sub(lambda m: FUSED[m.group(1).lower()], text)))
     text = _unwanted(text)
     text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(r"\1 ", text))
     text = _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))

@@ -208,7 +208,7 @@ def unknown(text: str) -> list[str]:
 
 
 # a place said after "in" / "on" and a determiner: its words up to the first that cannot be in it
-PLACE = re.compile(r"\b(?:in|into|on|onto|inside)\s+(?:the|a|an|my|your|his|her|our|their)\s+([a-z' -]+)")
+PLACE = re.compile(r"\b(?:in|into|on|onto|inside)\s+(?:the|a|an|my|your|his|her|our|their|this|that)\s+([a-z' -]+)")
 PLACE_STOP = frozenset("""please for me now then and or too also thanks thank with from by near next beside behind
     under over at of to in into on onto inside down up away there here it that this which so""".split())
 # words that say where on or in a thing, or stand for one (a `?` is due: the robot asks)
@@ -285,6 +285,9 @@ def review(text: str, d) -> tuple[list[str], bool, str | None]:
     on an object no word names while the words name a thing the robot does not know, or when it
     leaves out where to put or pour while the words say a place that is none of the robot's ("put
     the apple in the fridge"); doubtful when only an object is unnamed."""
+    from instruct2act.parser.embedder import unpaused
+
+    text = unpaused(text)   # "give, um, me the table" says what "give me the table" says
     if any(OPEN_DEST.match(s) or UNSAID_TABLE.match(s) and not table_said(text) for s in d.plan) \
             and (place := outside_place(text)):
         return [], False, f"names a place the robot does not have: {place!r}"

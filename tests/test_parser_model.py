@@ -455,6 +455,35 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
         Frame("pick_place", {"o": "spoon", "d": "mug"}).steps()   # was a stir
 
 
+def test_a_greeting_a_pause_and_a_demonstrative_change_no_reading():
+    """A greeting before the request, a filler set off by commas, and "that" or "this" for "the" leave
+    the plan as the plain request's (each had changed some probe sentences' plans)."""
+    from instruct2act.parser.embedder import informal, unpaused, unwrapped
+    from instruct2act.parser.inference import Parser
+
+    assert informal("hello again. put the can in the box") == "put the can in the box"
+    assert informal("good morning robot! wipe the table please") == "wipe the table please"
+    assert informal("hello") == "hello" and informal("hi there") == "hi there"   # a greeting alone is none
+    assert unwrapped("hi, hand me the cup") == ("hi, ", "hand me the cup", "")
+    assert unpaused("pour, um, water into the glass, er, then stir it") == "pour, water into the glass, then stir it"
+    assert unpaused("hand um, me the cup") == "hand me the cup"
+    assert unpaused("put the, um, thing on the tray") == "put the, um, thing on the tray"   # informal's own rule
+    assert informal("put the, um, thing on the tray") == "put the thing on the tray"
+    assert informal("alright, um, pick up the apple") == "alright, um, pick up the apple"   # a lead, as trained
+    assert informal("move that marker on the plate to the box") == "move that marker to the box"
+    p = Parser(threads=1)
+    give = Frame("give", {"o": "mug"}).steps()
+    assert p.parse("hello again. the can is on the table. put it in the box").plan == \
+        Frame("pick_place", {"o": "can", "d": "box"}).steps()   # was a put on the table
+    assert p.parse("hi there, could you hand me the mug?").plan == give
+    assert p.parse("pour um, water into the mug, stir it, then give it to me").plan == chain_steps(
+        [Frame("pour", {"o": "bottle", "c": "mug"}), Frame("stir", {"c": "mug", "t": "spoon"}),
+         Frame("give", {"o": "mug"})])   # the give had been dropped
+    assert p.parse("give um, me the table").plan == []   # the table is no thing to carry, paused or not
+    assert p.parse("move that marker on the plate to the box").plan == \
+        Frame("pick_place", {"o": "marker", "d": "box"}).steps()   # was a put on the plate
+
+
 def test_fast_encoder_matches_transformers():
     from instruct2act.parser.embedder import Embedder
 
