@@ -258,9 +258,23 @@ def _split_outside_lists(text: str) -> list[str]:
     return _one_template(parts + [text[start:]])
 
 
+def unrepeated(frames: list[Frame]) -> list[Frame]:
+    """``frames`` without one that only repeats the one before: the same task on the same objects, or a
+    put of the vessel that a pour-then-put already put there. An unsure whole reading that says a task
+    twice where the clauses say it once ("put the big bowl on the tray, pour milk into it, then stir it"
+    read as two stirs) holds one task fewer than it seems."""
+    out: list[Frame] = []
+    for f in frames:
+        if out and (f == out[-1] or out[-1].task == "pour_put" and f.task == "pick_place"
+                    and (f.args.get("o"), f.args.get("d")) == (out[-1].args.get("o"), out[-1].args.get("d"))):
+            continue
+        out.append(f)
+    return out
+
+
 def wanted(text: str, whole) -> list[list[str]]:
     """The readings as clauses to try for ``text``, whose whole reading decoded to ``whole``."""
-    n = len(whole.frames)
+    n = len(unrepeated(whole.frames) if plan_confidence(whole) < SURE else whole.frames)
     return [p for p in splits(text) if n < len(p) or n == len(p) and (p.ordered or p.elliptic or plan_confidence(whole) < SURE)
             or any(coordinated(c) for c in p)]   # a clause's list may be more tasks than its clauses
 
@@ -345,8 +359,21 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
             and not (texts and TASK_VERB.match(texts[1])):
         return None   # "pour ... into the mixing bowl, I mean the soup bowl": no second task; a second
         # clause that starts with a verb is one ("fill the mug with coffee, put the mug on the tray")
+    if texts and MISSING in frames[0].args.values() and FORWARD_LEAD.match(texts[0]) \
+            and re.search(r"\b(?:it|them|there)\b", texts[0], re.I):
+        # "after putting the green spoon in it, hand me the mug": the first clause's "it" points forward,
+        # which it cannot see read alone; the whole reading's task the same but for that slot says what
+        same = [g for g in whole.frames if g.task == frames[0].task
+                and all(v == MISSING or g.args.get(k) == v for k, v in frames[0].args.items())]
+        if len(same) != 1:
+            return None
+        frames[0] = same[0]
     frames, _ = canonical(frames)   # "pour the bottle ..., then put the bottle on the tray": one template
-    tasks, said = [f.task for f in frames], [f.task for f in whole.frames]
+    # a task an unsure whole reading repeats counts once where the clauses say it once ("wipe the counter
+    # and wipe the desk" is two wipes; a sure whole reading keeps its tasks)
+    once = plan_confidence(whole) < SURE and unrepeated(frames) == frames
+    said = [f.task for f in (unrepeated(whole.frames) if once else whole.frames)]
+    tasks = [f.task for f in frames]
     if len(frames) < len(said) or not chain_ok(tuple(tasks)):
         return None
     if len(frames) == len(said) and any(getattr(texts, k, False) for k in ("ordered", "listed", "elliptic")) \

@@ -297,11 +297,16 @@ def test_a_lead_that_says_a_state_or_done_that_is_dropped_whole(text, parts):
 def test_a_done_lead_splits_an_unsure_whole_reading_into_its_clauses_tasks():
     give = Frame("give", {"o": "can"})
     parts = split("give me the can, and after you've done that, wipe the desk")
-    frames, _, _ = combine(read(WIPE, WIPE, conf=0.03), [read(give), read(WIPE)], parts)
+    other = Frame("pick_place", {"o": "can", "d": "box"})
+    frames, _, _ = combine(read(other, WIPE, conf=0.03), [read(give), read(WIPE)], parts)
     assert frames == [give, WIPE]
-    assert combine(read(WIPE, WIPE), [read(give), read(WIPE)], parts) is None   # a sure whole reading keeps its tasks
+    assert combine(read(other, WIPE), [read(give), read(WIPE)], parts) is None   # a sure whole reading keeps its tasks
+    assert combine(read(WIPE, WIPE), [read(give), read(WIPE)], parts) is None   # even one that repeats a task
     plain = split("give me the can, then wipe the desk")
-    assert combine(read(WIPE, WIPE, conf=0.03), [read(give), read(WIPE)], plain) is None   # no lead: its tasks stay
+    assert combine(read(other, WIPE, conf=0.03), [read(give), read(WIPE)], plain) is None   # no lead: its tasks stay
+    # but an unsure task said twice in a row is one task the clauses say once (clauses.unrepeated)
+    frames, _, _ = combine(read(WIPE, WIPE, conf=0.03), [read(give), read(WIPE)], plain)
+    assert frames == [give, WIPE]
 
 
 def test_it_is_the_table_wiped_or_the_one_of_a_put_that_holds_a_drink():
@@ -412,3 +417,30 @@ def test_a_list_read_as_different_tasks_for_its_objects_is_one_task_each():
     assert _mixed(mixed, ["the apple", "the can"]) and not _mixed(same, ["the apple", "the can"])
     assert not _mixed(mixed, ["the apple", "the can", "the pen"])
 
+
+
+def test_a_whole_reading_that_repeats_a_task_holds_one_task_fewer():
+    from instruct2act.parser.clauses import unrepeated
+
+    stir = Frame("stir", {"t": "spoon", "c": "bowl"})
+    pour_put = Frame("pour_put", {"o": "bottle", "c": "glass", "d": "tray"})
+    assert unrepeated([PUT, stir, stir]) == [PUT, stir]
+    assert unrepeated([pour_put, Frame("pick_place", {"o": "bottle", "d": "tray"})]) == [pour_put]
+    assert unrepeated([stir, PUT, stir]) == [stir, PUT, stir]   # not one after the other: two tasks
+    # three sure clauses against an unsure whole reading of a wrong put and two stirs
+    texts = splits("put the big bowl on the tray, pour milk into it, then stir it")[0]
+    put, pour = Frame("pick_place", {"o": "bowl", "d": "tray"}), Frame("pour", {"o": "bottle", "c": "?"})
+    wrong = read(Frame("pick_place", {"o": "bottle", "d": "tray"}), stir, stir, conf=0.1)
+    frames, _, _ = combine(wrong, [read(put), read(pour), read(Frame("stir", {"t": "spoon", "c": "?"}))], texts)
+    assert frames == [put, Frame("pour", {"o": "bottle", "c": "bowl"}), stir]
+
+
+def test_a_first_clause_whose_it_points_forward_takes_that_object_from_the_whole_reading():
+    put_in, give = Frame("pick_place", {"o": "spoon", "d": "mug"}), Frame("give", {"o": "mug"})
+    texts = splits("after putting the green spoon in it, hand me the mug")[0]
+    unsure = read(put_in, give, conf=0.3)
+    got = combine(unsure, [read(Frame("pick_place", {"o": "spoon", "d": "?"})), read(give)], texts)
+    assert got is None or got[0] == [put_in, give]   # never the `?` the clause alone cannot resolve
+    # where the whole reading has no such task, the clauses cannot say what "it" is: the whole reading stays
+    other = read(Frame("give", {"o": "spoon"}), give, conf=0.3)
+    assert combine(other, [read(Frame("pick_place", {"o": "spoon", "d": "?"})), read(give)], texts) is None
