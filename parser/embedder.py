@@ -229,6 +229,11 @@ _GREETING = re.compile(r"^\W*(?:hello|hi|hiya|good\s+(?:morning|afternoon|evenin
                        r"\s*[,;:.!-]+\s*(?=\w)", re.I)
 
 
+# a lead of discourse markers alone says nothing (reading the request bare changes no design-set plan; reading
+# it without "please", "could you" or the closing mark, which the networks were trained with, changes some)
+_MARKERS_ONLY = re.compile(r"^\W*(?:(?:so|um+|uh+|er+m?|hmm+|okay|ok|now|right|well|alright|oh|look)\b\s*[,;:-]?\s*)+$", re.I)
+
+
 def unpaused(text: str) -> str:
     """``text`` without the fillers set off by a comma after a word that is no determiner ("pour, um, water")."""
     return _PAUSE.sub(lambda m: ", " if m.group("comma") else " ", text)
@@ -256,7 +261,8 @@ def informal(text: str) -> str:
     the cup ..."), a relative clause saying where an object is dropped ("the apple that's in the
     bowl"; "move the marker on the plate to the box"), an object said first as the topic read in
     its place (:func:`untopic`), and "grab me the X" read as "get me the X". The request is read
-    inside what wraps it (:func:`unwrapped`: "okay, ...", "... please")."""
+    inside what wraps it (:func:`unwrapped`: "okay, ...", "... please"); a greeting before it and a lead of
+    discourse markers alone ("so, um, ") are dropped, a filler set off by commas is a pause (:func:`unpaused`)."""
     lead, text, tail = unwrapped(_GREETING.sub("", text, count=1))
     text = corrected(unpaused(_FUSED.sub(lambda m: FUSED[m.group(1).lower()], text)))
     text = _unwanted(text)
@@ -265,6 +271,8 @@ def informal(text: str) -> str:
     # said last, the place is where the object goes for a put ("put the apple that's in the bowl"? it asks)
     text = _GRAB_FOR.sub("get ", _FROM_WHERE.sub(r"\g<head>", untopic(text)))
     put = _PUT_VERB.search(text)
+    if _MARKERS_ONLY.match(lead):   # "so, ", "um, ", "okay, ": the networks read the request without them
+        lead = ""
     return lead + _WHERE_IT_IS.sub(lambda m: m.group(0) if m.group("end") is not None and put else "", text) + tail
 
 

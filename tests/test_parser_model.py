@@ -438,7 +438,8 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     assert unwrapped("okay, put it in the box, the can please.") == ("okay, ", "put it in the box, the can", " please.")
     assert unwrapped("put the can in the box") == ("", "put the can in the box", "")
     assert unwrapped("i need you to wipe the table") == ("i need you to ", "wipe the table", "")
-    assert informal("okay, the can on the tray, put it in the box") == "okay, the can, put it in the box"
+    assert informal("okay, the can on the tray, put it in the box") == "the can, put it in the box"
+    assert informal("please, the can on the tray, put it in the box") == "please, the can, put it in the box"
     assert informal("please put it in the box, the can please") == "please put the can in the box please"
     assert informal("my cup should be on the tray, then give it to me") == "my cup should be on the tray, then give it to me"
     assert informal("there's a can on the table. put it in the box") == "there's a can on the table. put it in the box"
@@ -469,7 +470,8 @@ def test_a_greeting_a_pause_and_a_demonstrative_change_no_reading():
     assert unpaused("hand um, me the cup") == "hand me the cup"
     assert unpaused("put the, um, thing on the tray") == "put the, um, thing on the tray"   # informal's own rule
     assert informal("put the, um, thing on the tray") == "put the thing on the tray"
-    assert informal("alright, um, pick up the apple") == "alright, um, pick up the apple"   # a lead, as trained
+    assert informal("alright, um, pick up the apple") == "pick up the apple"   # discourse markers alone
+    assert informal("could you, um, pick up the apple") == "could you, um, pick up the apple"   # as trained
     assert informal("move that marker on the plate to the box") == "move that marker to the box"
     p = Parser(threads=1)
     give = Frame("give", {"o": "mug"}).steps()
