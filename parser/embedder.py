@@ -220,7 +220,15 @@ _WRAP_LEAD = re.compile(r"^(?:\W*(?:(?:please|okay|ok|so|now|um+|uh+|er+m?|hmm+|
                         r"|(?:could|can|would|will)\s+you|i\s+(?:need|want)\s+you\s+to|i(?:'d|\s+would)\s+like\s+you\s+to)\b\s*[,;:-]?"
                         r"|(?:right|well|alright|oh|hey|look)\s*[,;:-]"
                         r"|(?:hello|hi|hiya|hey|good\s+(?:morning|afternoon|evening))(?:\s+(?:again|there|robot))*\s*[,;:.!-])\s*)+", re.I)
-_WRAP_TAIL = re.compile(r"(?:\s*[,;-]?\s*\b(?:please|thanks|thank\s+you)\b)*\s*[.!?]*\s*$", re.I)
+_WRAP_TAIL = re.compile(r"(?:\s*[,;-]?\s*\b(?:please|thanks(?:\s+(?:a\s+lot|so\s+much))?|thank\s+you|many\s+thanks"
+                        r"|when\s+you\s+(?:can|have\s+a\s+moment)|if\s+you\s+(?:don't\s+mind|can)|if\s+possible|right\s+away"
+                        r"|no\s+(?:rush|hurry)|now|that\s+would\s+be\s+great|i'd\s+appreciate\s+it)\b)*\s*[.!?]*\s*$", re.I)
+# a first phrase that only says when or why ("before we finish up, ", "if you're not busy, ", "when you get a
+# chance, "): it names no thing, points to none and says no task, so the request is what follows it
+_WHEN_LEAD = re.compile(r"^(?:before|after|when|whenever|while|since|if|as|once|because)\b[^,.;:!?]{0,40},\s*(?=\w)", re.I)
+_LEAD_POINTS = re.compile(r"\b(?:it|its|them|that|this|there|one|ones|those|these)\b", re.I)
+_LEAD_TASK = re.compile(r"\b(?:put|plac|set|mov|giv|gave|hand|pass|bring|brought|pour|fill|stir|mix|wip|clean|pick|tak|took"
+                        r"|grab|drop|lift|empt|tip|carry|fetch|serve)\w*", re.I)
 
 
 # a greeting said before the request ("hello again. put ...", "hi there, ..."): the training sentences have
@@ -243,6 +251,11 @@ def unwrapped(text: str) -> tuple[str, str, str]:
     """(lead, request, tail) of ``text``, which they make up as said ("okay, ", "put it in the box", " please.")."""
     m = _WRAP_LEAD.match(text)
     a = m.end() if m else 0
+    if (w := _WHEN_LEAD.match(text, a)) and not _LEAD_POINTS.search(w.group(0)) and not _LEAD_TASK.search(w.group(0)):
+        from instruct2act.parser.mentions import TABLE_WORDS, object_words
+
+        if not set(re.findall(r"[a-z]+", w.group(0).lower())) & (TABLE_WORDS | object_words()):
+            a = w.end()
     t = _WRAP_TAIL.search(text, a)
     b = t.start() if t else len(text)
     return ("", text, "") if b <= a else (text[:a], text[a:b], text[b:])

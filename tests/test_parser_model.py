@@ -473,6 +473,13 @@ def test_a_greeting_a_pause_and_a_demonstrative_change_no_reading():
     assert informal("alright, um, pick up the apple") == "pick up the apple"   # discourse markers alone
     assert informal("could you, um, pick up the apple") == "could you, um, pick up the apple"   # as trained
     assert informal("move that marker on the plate to the box") == "move that marker to the box"
+    # a first phrase that only says when, and the politeness said after, wrap the request too
+    assert unwrapped("before we finish up, pour milk into the bowl") == ("before we finish up, ", "pour milk into the bowl", "")
+    assert unwrapped("before you wipe the table, put the can in the box")[0] == ""   # a task said first
+    assert unwrapped("once it's ready, give it to me")[0] == ""   # it points to a thing
+    assert unwrapped("put the can on the tray, no wait, on the plate if you don't mind") == \
+        ("", "put the can on the tray, no wait, on the plate", " if you don't mind")
+    assert unwrapped("put the spoon in the mug, no rush.")[2] == ", no rush."
     p = Parser(threads=1)
     give = Frame("give", {"o": "mug"}).steps()
     assert p.parse("hello again. the can is on the table. put it in the box").plan == \
@@ -484,6 +491,11 @@ def test_a_greeting_a_pause_and_a_demonstrative_change_no_reading():
     assert p.parse("give um, me the table").plan == []   # the table is no thing to carry, paused or not
     assert p.parse("move that marker on the plate to the box").plan == \
         Frame("pick_place", {"o": "marker", "d": "box"}).steps()   # was a put on the plate
+    assert p.parse("before we finish up, pour milk into the bowl, and then put the bowl on the tray").plan == \
+        chain_steps([Frame("pour", {"o": "bottle", "c": "bowl"}),
+                     Frame("pick_place", {"o": "bowl", "d": "tray"})])   # the bottle had gone on the tray
+    assert p.parse("put the can on the tray, no wait, on the plate if you don't mind").plan == \
+        Frame("pick_place", {"o": "can", "d": "plate"}).steps()   # the correction had been missed
 
 
 def test_fast_encoder_matches_transformers():
