@@ -248,7 +248,8 @@ def unpaused(text: str) -> str:
 
 
 def unwrapped(text: str) -> tuple[str, str, str]:
-    """(lead, request, tail) of ``text``, which they make up as said ("okay, ", "put it in the box", " please.")."""
+    """(lead, request, tail) of ``text``, which they make up as said ("okay, ", "put it in the box", " please.");
+    the lead also holds a first phrase that only says when or why ("before we finish up, ")."""
     m = _WRAP_LEAD.match(text)
     a = m.end() if m else 0
     if (w := _WHEN_LEAD.match(text, a)) and not _LEAD_POINTS.search(w.group(0)) and not _LEAD_TASK.search(w.group(0)):
