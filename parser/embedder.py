@@ -213,13 +213,16 @@ def untopic(text: str) -> str:
     return _TAIL_TOPIC.sub(_tail_topic, text, count=1)
 
 
+# a greeting ("hello again", "hi there", "good morning robot"); "hey" leads as a greeting too
+_GREET = r"(?:hello|hi|hiya|good\s+(?:morning|afternoon|evening))(?:\s+(?:again|there|robot))*"
+
 # what wraps a request without changing it: a lead ("okay, ", "please ", "um ", "hey robot, ", "could you ",
 # "i need you to ") and a tail (" please", ", thanks", the closing stop or question mark); the rules that read
 # where a sentence starts or ends read the request inside them ("okay, the can on the tray, put it in the box")
 _WRAP_LEAD = re.compile(r"^(?:\W*(?:(?:please|okay|ok|so|now|um+|uh+|er+m?|hmm+|hey\s+robot|robot"
                         r"|(?:could|can|would|will)\s+you|i\s+(?:need|want)\s+you\s+to|i(?:'d|\s+would)\s+like\s+you\s+to)\b\s*[,;:-]?"
                         r"|(?:right|well|alright|oh|hey|look)\s*[,;:-]"
-                        r"|(?:hello|hi|hiya|hey|good\s+(?:morning|afternoon|evening))(?:\s+(?:again|there|robot))*\s*[,;:.!-])\s*)+", re.I)
+                        rf"|(?:{_GREET}|hey(?:\s+(?:again|there|robot))*)\s*[,;:.!-])\s*)+", re.I)
 _WRAP_TAIL = re.compile(r"(?:\s*[,;-]?\s*\b(?:please|thanks(?:\s+(?:a\s+lot|so\s+much))?|thank\s+you|many\s+thanks"
                         r"|when\s+you\s+(?:can|have\s+a\s+moment)|if\s+you\s+(?:don't\s+mind|can)|if\s+possible|right\s+away"
                         r"|no\s+(?:rush|hurry)|now|that\s+would\s+be\s+great|i'd\s+appreciate\s+it)\b)*\s*[.!?]*\s*$", re.I)
@@ -233,8 +236,7 @@ _LEAD_TASK = re.compile(r"\b(?:put|plac|set|mov|giv|gave|hand|pass|bring|brought
 
 # a greeting said before the request ("hello again. put ...", "hi there, ..."): the training sentences have
 # none, so the networks read the request without it (a greeting alone stays what it is, no instruction)
-_GREETING = re.compile(r"^\W*(?:hello|hi|hiya|good\s+(?:morning|afternoon|evening))(?:\s+(?:again|there|robot))*"
-                       r"\s*[,;:.!-]+\s*(?=\w)", re.I)
+_GREETING = re.compile(rf"^\W*{_GREET}\s*[,;:.!-]+\s*(?=\w)", re.I)
 
 
 # a lead of discourse markers alone says nothing (reading the request bare changes no design-set plan; reading
