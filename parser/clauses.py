@@ -35,6 +35,7 @@ from difflib import SequenceMatcher
 
 from instruct2act.parser.grammar import DEFAULT_TOOL, MISSING, POUR_INTO, Frame, canonical, chain_ok, chain_steps, frame_ok
 from instruct2act.parser.inference import plan_confidence
+from instruct2act.parser.mentions import names_a_thing as _names_a_thing
 
 SURE = 0.9   # a clause read alone counts only when its least likely step is at least this likely
 
@@ -234,16 +235,6 @@ def _with_lead(parts: list[str]) -> list[str]:
             and not re.search(r"\b(?:it|them|that|this)\b", lead, re.I):
         return [f"{parts[0].strip()} and {parts[1].strip()}"] + parts[2:]
     return parts
-
-
-def _names_a_thing(clause: str) -> bool:
-    """Whether ``clause`` says one of the robot's objects or the table (else it is no task to read alone:
-    "..., i'd appreciate it", "bit of a mess in here, ...")."""
-    from instruct2act.parser.mentions import TABLE_WORDS, object_words
-
-    # "can you ...", "can i ...": the modal, not the tin
-    words = set(re.findall(r"[a-z]+", re.sub(r"\bcan\s+(?:you|u|i|we)\b", "", clause.lower())))
-    return bool(words & (TABLE_WORDS | object_words()))
 
 
 def _split_outside_lists(text: str) -> list[str]:

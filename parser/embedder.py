@@ -229,7 +229,6 @@ _WRAP_TAIL = re.compile(r"(?:\s*[,;-]?\s*\b(?:please|thanks(?:\s+(?:a\s+lot|so\s
 # a first phrase that only says when or why ("before we finish up, ", "if you're not busy, ", "when you get a
 # chance, "): it names no thing, points to none and says no task, so the request is what follows it
 _WHEN_LEAD = re.compile(r"^(?:before|after|when|whenever|while|since|if|as|once|because)\b[^,.;:!?]{0,40},\s*(?=\w)", re.I)
-_LEAD_POINTS = re.compile(r"\b(?:it|its|them|that|this|there|one|ones|those|these)\b", re.I)
 _LEAD_TASK = re.compile(r"\b(?:put|plac|set|mov|giv|gave|hand|pass|bring|brought|pour|fill|stir|mix|wip|clean|pick|tak|took"
                         r"|grab|drop|lift|empt|tip|carry|fetch|serve)\w*", re.I)
 
@@ -254,10 +253,10 @@ def unwrapped(text: str) -> tuple[str, str, str]:
     the lead also holds a first phrase that only says when or why ("before we finish up, ")."""
     m = _WRAP_LEAD.match(text)
     a = m.end() if m else 0
-    if (w := _WHEN_LEAD.match(text, a)) and not _LEAD_POINTS.search(w.group(0)) and not _LEAD_TASK.search(w.group(0)):
-        from instruct2act.parser.mentions import TABLE_WORDS, object_words
+    if (w := _WHEN_LEAD.match(text, a)) and not _POINTS_BACK.search(w.group(0)) and not _LEAD_TASK.search(w.group(0)):
+        from instruct2act.parser.mentions import names_a_thing
 
-        if not set(re.findall(r"[a-z]+", w.group(0).lower())) & (TABLE_WORDS | object_words()):
+        if not names_a_thing(w.group(0)):
             a = w.end()
     t = _WRAP_TAIL.search(text, a)
     b = t.start() if t else len(text)

@@ -234,6 +234,14 @@ def object_words() -> frozenset[str]:
     return frozenset().union(*lexicon()[0].values())
 
 
+def names_a_thing(text: str) -> bool:
+    """Whether ``text`` says one of the robot's objects or the table (else it is no task to read alone:
+    "..., i'd appreciate it", "bit of a mess in here, ...", "before we finish up, ...")."""
+    # "can you ...", "can i ...": the modal, not the tin
+    words = set(re.findall(r"[a-z]+", re.sub(r"\bcan\s+(?:you|u|i|we)\b", "", text.lower())))
+    return bool(words & (TABLE_WORDS | object_words()))
+
+
 def names_an_object(word: str) -> bool:
     """Whether ``word`` names one of the objects: as said, as a plural, or as a slip of one."""
     every = object_words()
