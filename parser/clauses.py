@@ -220,6 +220,9 @@ def splits(text: str) -> list[list[str]]:
             and (pair := _clauses(pair)) is not None:
         pair.comma = True
         out.append(pair)   # "can on tray, apple in bowl": two clauses said with a comma alone
+    elif len(base) == 1 and len(three := base[0].split(", ")) == 3 and (three := _clauses(three)) is not None:
+        three.comma = True
+        out.append(three)   # "wipe the table, give me the can, put the apple in the box": a list of three clauses
     kept = _split_outside_lists(text.strip())
     if kept != base and any(coordinated(c) for c in kept) and (listing := _clauses(kept)) is not None:
         out.insert(0, listing)   # "put the pen and the spoon in the glass, then wipe the table": the list one clause
@@ -359,12 +362,16 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
         if len(same) != 1:
             return None
         frames[0] = same[0]
+    said_apart = len(frames)
     frames, _ = canonical(frames)   # "pour the bottle ..., then put the bottle on the tray": one template
     # a task an unsure whole reading repeats counts once where the clauses say it once ("wipe the counter
     # and wipe the desk" is two wipes; a sure whole reading keeps its tasks)
     once = plan_confidence(whole) < SURE and unrepeated(frames) == frames
     said = [f.task for f in (unrepeated(whole.frames) if once else whole.frames)]
     tasks = [f.task for f in frames]
+    # "fill the mug, then please put the bottle back on the tray": the whole reading's pour without the put
+    # of the poured vessel that the clauses say after it is a task fewer, not the same tasks
+    put_back = said_apart > len(said) and tasks != said and [t.replace("pour_put", "pour") for t in tasks] == said
     if len(frames) < len(said) or not chain_ok(tuple(tasks)):
         return None
     if len(frames) == len(said) and any(getattr(texts, k, False) for k in ("ordered", "listed", "elliptic")) \
@@ -374,7 +381,8 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
         # the lead splits A from B (or a clause's list of objects is one task each, or an elided clause
         # repeats the verb before, however sure the whole reading: "stir the bowl, then the mug please"),
         # the clauses read alone sure
-    elif len(frames) == len(said) and (tasks != said or frames == list(whole.frames) or plan_confidence(whole) >= SURE):
+    elif len(frames) == len(said) and not put_back \
+            and (tasks != said or frames == list(whole.frames) or plan_confidence(whole) >= SURE):
         return None   # as many tasks: only an unsure whole reading's objects give way, never its tasks or order
     return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)
 

@@ -219,17 +219,20 @@ _GREET = r"(?:hello|hi|hiya|good\s+(?:morning|afternoon|evening))(?:\s+(?:again|
 # what wraps a request without changing it: a lead ("okay, ", "please ", "um ", "hey robot, ", "could you ",
 # "i need you to ") and a tail (" please", ", thanks", the closing stop or question mark); the rules that read
 # where a sentence starts or ends read the request inside them ("okay, the can on the tray, put it in the box")
-_WRAP_LEAD = re.compile(r"^(?:\W*(?:(?:please|okay|ok|so|now|um+|uh+|er+m?|hmm+|hey\s+robot|robot"
+_WRAP_LEAD = re.compile(r"^(?:\W*(?:(?:right\s+(?:then|so)|so\s+basically)\b\s*[,;:-]?|okay\s+here's\s+the\s+thing\s*[,;:-]"
+                        r"|(?:please|okay|ok|so|now|um+|uh+|er+m?|hmm+|hey\s+robot|robot"
                         r"|(?:could|can|would|will)\s+you|i\s+(?:need|want)\s+you\s+to|i(?:'d|\s+would)\s+like\s+you\s+to)\b\s*[,;:-]?"
-                        r"|(?:right|well|alright|oh|hey|look)\s*[,;:-]"
+                        r"|(?:right|well|alright|oh|hey|look|listen|oh\s+and|one\s+more\s+thing"
+                        r"|while\s+i'm\s+thinking\s+of\s+it)\s*[,;:-]"
                         rf"|(?:{_GREET}|hey(?:\s+(?:again|there|robot))*)\s*[,;:.!-])\s*)+", re.I)
 _WRAP_TAIL = re.compile(r"(?:\s*[,;-]?\s*\b(?:please|thanks(?:\s+(?:a\s+lot|so\s+much))?|thank\s+you|many\s+thanks"
                         r"|when\s+you\s+(?:can|have\s+a\s+moment)|if\s+you\s+(?:don't\s+mind|can)|if\s+possible|right\s+away"
                         r"|no\s+(?:rush|hurry)|now|that\s+would\s+be\s+great|i'd\s+appreciate\s+it)\b)*\s*[.!?]*\s*$", re.I)
 # a first phrase that only says when or why ("before we finish up, ", "if you're not busy, ", "when you get a
 # chance, "): it names no thing, points to none and says no task, so the request is what follows it
-_WHEN_LEAD = re.compile(r"^(?:before|after|when|whenever|while|since|if|as|once|because)\b[^,.;:!?]{0,40},\s*(?=\w)", re.I)
-_LEAD_TASK = re.compile(r"\b(?:put|plac|set|mov|giv|gave|hand|pass|bring|brought|pour|fill|stir|mix|wip|clean|pick|tak|took"
+_WHEN_LEAD = re.compile(r"^(?:(?:before|after|when|whenever|while|since|if|as|once|because)\b[^,.;:!?]{0,40},"
+                        r"|(?!(?:first|then|next|after|before|once|step)\b)[^,.;:!?]{3,40}?,?\s+so\b)\s*(?=\w)", re.I)
+_LEAD_TASK = re.compile(r"\b(?:put|plac|set|mov|giv|gave|hand(?!s\b)|pass|bring|brought|pour|fill|stir|mix|wip|clean|pick|tak|took"
                         r"|grab|drop|lift|empt|tip|carry|fetch|serve)\w*", re.I)
 
 

@@ -105,9 +105,12 @@ def test_it_is_the_container_stirred_or_poured_into():
     texts = ["pour the water into the glass", "stir it", "give it to me"]
     frames, _, _ = combine(read(POUR, Frame("give", {"o": "glass"})), [read(POUR), read(stir_it), read(give_it)], texts)
     assert frames == [POUR, Frame("stir", {"t": "spoon", "c": "glass"}), Frame("give", {"o": "glass"})]
-    # after a pour, a put of "it" moves the vessel poured: the pour-then-put template, one task
+    # after a pour, a put of "it" moves the vessel poured: the pour-then-put template, one task; a whole
+    # reading of the pour alone, however sure, drops that put
     put_it = Frame("pick_place", {"o": "?", "d": "tray"})
-    assert combine(read(POUR), [read(POUR), read(put_it)], ["pour the water into the glass", "put it on the tray"]) is None
+    frames, _, _ = combine(read(POUR), [read(POUR), read(put_it)], ["pour the water into the glass", "put it on the tray"])
+    assert frames == [Frame("pour_put", {**POUR.args, "d": "tray"})]
+    assert combine(read(frames[0]), [read(POUR), read(put_it)], ["pour the water into the glass", "put it on the tray"]) is None
     # elsewhere "it" stays `?` (the robot asks), so the whole reading stays
     assert combine(read(PUT), [read(PUT), read(give_it)], ["put the can on the tray", "hand it to me"]) is None
     assert combine(read(POUR), [read(POUR), read(give_it)], ["pour the bottle into the glass", "give it to me"]) is None

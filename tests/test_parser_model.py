@@ -498,6 +498,33 @@ def test_a_greeting_a_pause_and_a_demonstrative_change_no_reading():
         Frame("pick_place", {"o": "can", "d": "plate"}).steps()   # the correction had been missed
 
 
+def test_a_trained_ramble_lead_a_list_of_three_clauses_and_a_put_back_after_a_pour():
+    """A trained ramble lead ("one more thing, ", "right then, ", "my hands are full, so ") wraps the
+    request as "okay, " does; three clauses said with commas alone are a list of three; a whole reading
+    of a pour alone gives way to clauses that put the poured vessel back (each had changed probe plans)."""
+    from instruct2act.parser.clauses import splits
+    from instruct2act.parser.embedder import unwrapped
+    from instruct2act.parser.inference import Parser
+
+    assert unwrapped("one more thing, stir the mug")[:2] == ("one more thing, ", "stir the mug")
+    assert unwrapped("right then, pour water in the mug and stir it")[0] == "right then, "   # "then" no connective
+    assert unwrapped("so basically wipe the table")[0] == "so basically "
+    assert unwrapped("my hands are full, so pour water into the glass")[0] == "my hands are full, so "
+    assert unwrapped("the glass is empty, so fill it")[0] == ""   # it names a thing: the context rule's
+    assert unwrapped("put the can in the box so i can reach it")[0] == ""   # a task said first
+    assert splits("wipe the table, give me the can, put the apple in the box")[0] == \
+        ["wipe the table", "give me the can", "put the apple in the box"]
+    p = Parser(threads=1)
+    wipe, can, apple = Frame("clean", {"t": "sponge", "s": "table"}), Frame("give", {"o": "can"}), \
+        Frame("pick_place", {"o": "apple", "d": "box"})
+    assert p.parse("wipe the table, give me the can, put the apple in the box, thanks a lot").plan == \
+        chain_steps([wipe, can, apple])   # two tasks had been dropped
+    assert p.parse("one more thing, stir the mug, hand it to me, then wipe the table").plan == chain_steps(
+        [Frame("stir", {"c": "mug", "t": "spoon"}), Frame("give", {"o": "mug"}), wipe])   # the wipe had been dropped
+    assert p.parse("fill up the mug with coffee, then please put the bottle back on the tray").plan == \
+        Frame("pour_put", {"o": "bottle", "c": "mug", "d": "tray"}).steps()   # the put had been dropped
+
+
 def test_fast_encoder_matches_transformers():
     from instruct2act.parser.embedder import Embedder
 
