@@ -4,8 +4,10 @@ reading holds fewer tasks than it has clauses, or as many but unsurely.
 The models read a short chain ("wipe the table then put the can on the tray") as one task
 more often than a long one: in their generated training material few sentences of ten
 words hold two tasks. Where the words split at a forward connective the models were trained
-with ("then", "and then", "after that", "and"; never a test split's held-out one; a list of
-three, "A, B and then C", also at its commas), or before a lead that says the clause before is
+with ("then", "and then", "after that", "after which", "before you", "and"; never a test split's
+held-out one; a list of three, "A, B and then C" or "A, B, C", also at its commas; sentences that
+each start with a task's verb, "A. B"), at a trained connective that says the chain out of the
+order done ("B, but first A", "before you B, A", "B after A-ing"; :func:`reordered`), or before a lead that says the clause before is
 done ("..., once that's done, B"; the lead is dropped), into two or three clauses, none after
 the first pointing back but by "it" ("that one", "too", "the other": the whole sentence is
 needed there; "that" before a noun, as in "put that cup on the tray", only picks an object) or
@@ -31,6 +33,7 @@ part of that task (:func:`fetched_tool`). Everything else keeps the whole readin
 from __future__ import annotations
 
 import re
+from functools import lru_cache
 from difflib import SequenceMatcher
 
 from instruct2act.parser.grammar import DEFAULT_TOOL, MISSING, POUR_INTO, Frame, canonical, chain_ok, chain_steps, frame_ok
@@ -39,11 +42,31 @@ from instruct2act.parser.mentions import names_a_thing as _names_a_thing
 
 SURE = 0.9   # a clause read alone counts only when its least likely step is at least this likely
 
-# "A, then B", "A and then B", "A. then B", "A then B", "A, and after that B", "A, after that B", "A and B"
+# the verbs a request starts with (an afterthought that only describes an object never does)
+_VERBS = r"(?:put|place|set|move|give|hand|pass|bring|pour|fill|stir|mix|wipe|clean|pick|take|grab|get|drop|lay|leave|stick|carry|lift|empty|tip)"
+TASK_VERB = re.compile(rf"^(?:then\s+)?{_VERBS}\b", re.I)
+
+# "A, then B", "A and then B", "A. then B", "A then B", "A, and after that B", "A, after that B", "A and B",
+# "A and uh then B", "A, after which B"; two sentences that each start with a task's verb ("A. B") split too (:func:`_split`)
 # (a list, "the can on the tray and the apple in the bowl", has no clause a sure task alone)
-SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:only\s+)?(?:then(?:\s+after\s+that)?|after\s+that),?\s+|(?<!\boh)(?<!\boh,),?\s+and\s+"
+SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:(?:uh+|um+|er+m?)\s+)?(?:only\s+)?(?:then(?:\s+after\s+that)?|after\s+that|after\s+which),?\s+|\s+before\s+you\s+(?=[a-z])"
+                   r"|(?<!\boh)(?<!\boh,),?\s+and\s+"
                    r"|\s*[,.;]\s*(?=(?:once|when|after|with)(?:\s+\S+){0,2}\s+(?:done|finished|through|full|clean|ready)\b)"
                    r"|\s*[,.;]\s*(?=oh,?\s+and\b)", re.I)
+_SENTENCE = re.compile(r"(?<=\w)\s*[.;]\s+", re.I)
+
+
+def _split(text: str) -> list[str]:
+    """:data:`SPLIT`'s clauses of ``text``, each also split into its sentences where every one starts with a
+    task's verb ("wipe the table. put the can on the tray"; not "the tray is on the table. put ...")."""
+    out = []
+    for part in SPLIT.split(text.strip()):
+        said = _SENTENCE.split(part)
+        out += said if len(said) > 1 and all(TASK_VERB.match(re.sub(r"^please\s+", "", s.strip(), flags=re.I)) for s in said) \
+            else [part]
+    return out
+
+
 # a later clause that starts by saying the one before is finished ("once you're done, B", "and when
 # that's finished, B", "with that done, B") is B said in order: the lead is dropped before reading
 DONE = re.compile(r"^(?:and\s+)?(?:then\s*,?\s*)?(?:once|when|after|with|as\s+soon\s+as)\s+"
@@ -65,7 +88,7 @@ def said_first(clause: str) -> bool:
 
 CONDITION = re.compile(r"\b(before|after|once|until|while)\b", re.I)
 # a first clause said as what is done first: "once you've wiped the table, ...", "after stirring the tea, ..."
-_DONE_FIRST = r"^(?:after|once|as\s+soon\s+as|when)"
+_DONE_FIRST = r"^(?:after|once|as\s+soon\s+as|when|having)"
 FORWARD_LEAD = re.compile(_DONE_FIRST + r"\b", re.I)
 # ... read alone without its lead ("wiped the table"): the lead alone asks for a clause after it
 _LEAD = re.compile(_DONE_FIRST + r"\s+(?:(?:you|we)(?:'ve|\s+have|'re|\s+are)?\s+)?", re.I)
@@ -185,7 +208,7 @@ def readings(clauses: list[str]) -> list[str]:
 
 def split(text: str) -> list[str] | None:
     """The clauses of a chain said in order, or None when the words do not split cleanly."""
-    return _clauses(SPLIT.split(text.strip()))
+    return _clauses(_split(text))
 
 
 # "pick up the bottle and pour it into the glass" is one template (the grammar's "pick up o and
@@ -206,8 +229,8 @@ def _one_template(parts: list[str]) -> list[str]:
 def splits(text: str) -> list[list[str]]:
     """The ways to read ``text`` as clauses, most clauses first: a list of three, "A, B and then C",
     split at its commas too; then :func:`split`'s."""
-    out = []
-    base = _one_template(_with_lead(SPLIT.split(text.strip())))
+    out = [r] if (r := reordered(text)) is not None else []
+    base = _one_template(_with_lead(_split(text)))
     listed = _clauses([q for p in base for q in p.split(", ")])
     if listed and len(listed) == 3 and len(base) == 2:
         out.append(listed)
@@ -227,6 +250,45 @@ def splits(text: str) -> list[list[str]]:
     if kept != base and any(coordinated(c) for c in kept) and (listing := _clauses(kept)) is not None:
         out.insert(0, listing)   # "put the pen and the spoon in the glass, then wipe the table": the list one clause
     return out
+
+
+# a chain said out of the order done, with a trained connective: "B, but first A" ("B and then C, but first
+# A", "C, but first A and B"), "before you B, (make sure you) A (and C)", "B after A-ing (and C-ing)", "B after
+# you('ve) A(-ed)"; a clause that points ("it", "there") keeps the whole reading (a word may point forward)
+_BUT_FIRST = re.compile(r"^(?P<late>.+?)\s*,?\s+but\s+first\s*,?\s+(?P<early>.+)$", re.I)
+_BEFORE_YOU = re.compile(r"^before\s+you\s+(?P<late>[^,]+?)\s*,\s*(?:make\s+sure\s+(?:you\s+)?)?(?P<early>.+)$", re.I)
+_AFTER = re.compile(r"^(?P<late>[^,]+?)(?<!\band)\s+after\s+(?:you(?:'ve|\s+have)?\s+(?P<early>.+)|(?=[a-z]+ing\b)(?P<ing>.+))$", re.I)
+_POINTS = re.compile(r"\b(?:it|them|there|one|ones|that|this)\b", re.I)
+
+
+@lru_cache(maxsize=1)
+def _imperatives() -> dict[str, str]:
+    """A task verb's gerund and perfect ("wiping", "given") -> the verb, from the training lexicon's forms."""
+    from instruct2act.parser.mentions import _raw
+
+    lex = _raw()
+    return {f: v.rstrip("_") for table in ("IRREGULAR", "IRREGULAR_B") for v, forms in lex[table].items()
+            if TASK_VERB.match(v.rstrip("_")) for f in forms}
+
+
+def _imperative(clause: str) -> str:
+    """``clause`` ("wiping the table", "given me the marker") with its first word as the verb said alone."""
+    head, _, rest = clause.strip().partition(" ")
+    return f"{_imperatives().get(head.lower(), head)} {rest}".strip()
+
+
+def reordered(text: str) -> Clauses | None:
+    """The clauses of ``text`` in the order done, where a trained connective says them out of it, else None."""
+    m = next((m for rx in (_BUT_FIRST, _BEFORE_YOU, _AFTER) if (m := rx.match(text.strip(" .!?")))), None)
+    if m is None:
+        return None
+    parts = [_imperative(p) for p in _split(m["early"] or m["ing"])] + _split(m["late"])
+    parts = [p.strip(" ,.;!?") for p in parts]
+    if not all(TASK_VERB.match(p) for p in parts) or any(_POINTS.search(p) for p in parts):
+        return None
+    if (got := _clauses(parts)) is not None:
+        got.ordered = True
+    return got
 
 
 def _with_lead(parts: list[str]) -> list[str]:
@@ -335,10 +397,6 @@ def _objects(f: Frame) -> set[str]:
     return {v for v in f.args.values() if v not in (MISSING, "table", "person")}
 
 
-# the verbs a request starts with (an afterthought that only describes an object never does)
-TASK_VERB = re.compile(r"^(?:then\s+)?(?:put|place|set|move|give|hand|pass|bring|pour|fill|stir|mix|wipe|clean|"
-                       r"pick|take|grab|get|drop|lay|leave|stick|carry|lift|empty|tip)\b", re.I)
-
 
 def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Frame], list[str], float] | None:
     """The chain of the clauses read alone (decoded ``parts``, said as ``texts``), or None to keep ``whole``.
@@ -369,9 +427,12 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
     once = plan_confidence(whole) < SURE and unrepeated(frames) == frames
     said = [f.task for f in (unrepeated(whole.frames) if once else whole.frames)]
     tasks = [f.task for f in frames]
-    # "fill the mug, then please put the bottle back on the tray": the whole reading's pour without the put
-    # of the poured vessel that the clauses say after it is a task fewer, not the same tasks
-    put_back = said_apart > len(said) and tasks != said and [t.replace("pour_put", "pour") for t in tasks] == said
+    # a pour with or without the put of the poured vessel after it: the clauses say which where the whole
+    # reading drops a put they say ("fill the mug, then please put the bottle back on the tray": a task fewer,
+    # not the same tasks) or, unsure, adds one none of them says
+    unit = [t.replace("pour_put", "pour") for t in tasks]
+    put_back = tasks != said and unit == [t.replace("pour_put", "pour") for t in said] \
+        and (said_apart > len(said) or plan_confidence(whole) < SURE)
     if len(frames) < len(said) or not chain_ok(tuple(tasks)):
         return None
     if len(frames) == len(said) and any(getattr(texts, k, False) for k in ("ordered", "listed", "elliptic")) \

@@ -447,3 +447,52 @@ def test_a_first_clause_whose_it_points_forward_takes_that_object_from_the_whole
     # where the whole reading has no such task, the clauses cannot say what "it" is: the whole reading stays
     other = read(Frame("give", {"o": "spoon"}), give, conf=0.3)
     assert combine(other, [read(Frame("pick_place", {"o": "spoon", "d": "?"})), read(give)], texts) is None
+
+
+def test_a_chain_said_out_of_order_is_split_in_the_order_done():
+    """The trained connectives that say a chain out of the order done give its clauses in that order,
+    the verbs of "after A-ing" and "after you've A-ed" as said alone; a clause that points keeps the
+    whole reading, and "and after" (afterwards) is no reversal."""
+    from instruct2act.parser.clauses import reordered
+
+    assert reordered("stir the bowl and then put the can on the tray, but first wipe the table") == \
+        ["wipe the table", "stir the bowl", "put the can on the tray"]
+    assert reordered("pour the water into the mug, but first wipe the table and put the can on the tray") == \
+        ["wipe the table", "put the can on the tray", "pour the water into the mug"]
+    assert reordered("before you pick up the apple, wipe the table and stir the bowl") == \
+        ["wipe the table", "stir the bowl", "pick up the apple"]
+    assert reordered("before you put the can on the tray, make sure you wipe the table") == \
+        ["wipe the table", "put the can on the tray"]
+    assert reordered("wipe the table after giving me the marker and stirring the bowl") == \
+        ["give me the marker", "stir the bowl", "wipe the table"]
+    assert reordered("stir the bowl after you've wiped the table and given me the marker") == \
+        ["wipe the table", "give me the marker", "stir the bowl"]
+    assert reordered("put the can on the tray, but first wipe the table").ordered
+    assert reordered("put it on the tray, but first fill the glass") is None   # "it" may point forward
+    assert reordered("put the can in the box and after wipe the table") is None
+    assert reordered("wipe the table after the can is on the tray") is None   # no task said after "after"
+
+
+def test_two_sentences_that_each_start_with_a_task_are_two_clauses():
+    assert splits("clean the counter. put the can on the tray. stir the bowl")[0] == \
+        ["clean the counter", "put the can on the tray", "stir the bowl"]
+    assert splits("wipe the table; put the can on the tray")[0] == ["wipe the table", "put the can on the tray"]
+    assert splits("the tray is on the table. put the mug on the tray") == []   # a context sentence is no task
+    assert splits("wipe the table and uh then put the can on the tray")[0] == ["wipe the table", "put the can on the tray"]
+    assert splits("pour the water into the mug, after which put the can on the tray")[0] == \
+        ["pour the water into the mug", "put the can on the tray"]
+    assert splits("pour the water into the mug before you put the can on the tray")[0] == \
+        ["pour the water into the mug", "put the can on the tray"]
+
+
+def test_the_clauses_say_whether_a_pour_puts_its_vessel_away():
+    """An unsure whole reading's pour-then-put that no clause says ("..., pour the water into the mug and
+    then put the apple in the bowl" read as the bottle put in the bowl) gives way to the clauses' pour."""
+    put = Frame("pick_place", {"o": "apple", "d": "bowl"})
+    invented = Frame("pour_put", {**POUR.args, "d": "bowl"})
+    frames, _, _ = combine(read(WIPE, invented, put, conf=0.5), [read(WIPE), read(POUR), read(put)],
+                           ["wipe the table", "pour the water into the glass", "put the apple in the bowl"])
+    assert frames == [WIPE, POUR, put]
+    # a sure whole reading keeps its tasks
+    assert combine(read(WIPE, invented, put), [read(WIPE), read(POUR), read(put)],
+                   ["wipe the table", "pour the water into the glass", "put the apple in the bowl"]) is None

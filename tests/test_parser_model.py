@@ -525,6 +525,25 @@ def test_a_trained_ramble_lead_a_list_of_three_clauses_and_a_put_back_after_a_po
         Frame("pour_put", {"o": "bottle", "c": "mug", "d": "tray"}).steps()   # the put had been dropped
 
 
+def test_the_shipped_parser_reads_trained_chains_said_out_of_order_and_as_sentences():
+    """Chains with trained connectives that the whole readings had got wrong: said out of the order done,
+    as sentences, with a pour whose vessel no clause puts away."""
+    from instruct2act.parser.inference import Parser
+
+    p = Parser(threads=1)
+    wipe, stir = Frame("clean", {"t": "sponge", "s": "table"}), Frame("stir", {"t": "spoon", "c": "bowl"})
+    can, marker = Frame("pick_place", {"o": "can", "d": "tray"}), Frame("give", {"o": "marker"})
+    pour, apple = Frame("pour", {"o": "bottle", "c": "mug"}), Frame("pick_place", {"o": "apple", "d": "bowl"})
+    assert p.parse("stir the bowl and then put the can on the tray, but first wipe the table").plan == \
+        chain_steps([wipe, stir, can])
+    assert p.parse("stir the bowl after you've wiped the table and given me the marker").plan == \
+        chain_steps([wipe, marker, stir])
+    assert p.parse("clean the counter. stir the bowl. put the apple in the bowl, thanks").plan == \
+        chain_steps([wipe, stir, apple])
+    assert p.parse("wipe the table, pour the water into the mug and then put the apple in the bowl").plan == \
+        chain_steps([wipe, pour, apple])
+
+
 def test_fast_encoder_matches_transformers():
     from instruct2act.parser.embedder import Embedder
 
