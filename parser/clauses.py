@@ -36,6 +36,7 @@ import re
 from functools import lru_cache
 from difflib import SequenceMatcher
 
+from instruct2act.parser.embedder import PUT_VERB, SIDE
 from instruct2act.parser.grammar import DEFAULT_TOOL, MISSING, POUR_INTO, Frame, canonical, chain_ok, chain_steps, frame_ok
 from instruct2act.parser.inference import plan_confidence
 from instruct2act.parser.mentions import names_a_thing as _names_a_thing
@@ -134,8 +135,8 @@ def it_only(clause: str) -> bool:
 
 
 # a later clause that only names another object for the clause before's verb: "hand me the pen,
-# then the apple (too)", "..., same with the glass"; "the other one" is the same kind again
-ELIDED = re.compile(r"^(?:(?:and|then|also|now|next|plus)\s+)*(?:(?:do\s+)?(?:the\s+)?same\s+(?:with|for)\s+|do\s+)?"
+# then the apple (too)", "..., same with the glass", "... and don't forget the spoon"; "the other one" is the same kind again
+ELIDED = re.compile(r"^(?:(?:and|then|also|now|next|plus)\s+)*(?:(?:do\s+)?(?:the\s+)?same\s+(?:with|for)\s+|do\s+|(?:don't|do\s+not)\s+forget\s+(?:about\s+)?)?"
                     r"(?P<np>(?:the|a|an|my|your|his|her|their|our|this|that|these|those|some|another)"
                     r"(?:\s+[a-z'-]+){0,3}?)(?:\s+(?:too|as\s+well|also|please))*$", re.I)
 NOT_IN_NP = frozenset("""in into on onto to from with by near next beside behind under over off out
@@ -178,7 +179,9 @@ def _clauses(parts: list[str]) -> Clauses | None:
     # a first clause said as what is done first ("once you've wiped the table, ...") fixes the order too,
     # unless its "it" points forward ("after putting the spoon in it, hand me the mug": the whole reading)
     done_first = bool(FORWARD_LEAD.match(parts[0])) and not re.search(r"\b(?:it|them|there)\b", parts[0], re.I)
-    ordered = done_first or any(DONE.match(p) or AFTERTHOUGHT.match(p) and not said_first(p) for p in parts[1:])
+    # "A first, then B": the first clause said with "first" fixes the order as said
+    ordered = done_first or len(parts) > 1 and said_first(parts[0]) and not said_first(parts[-1]) \
+        or any(DONE.match(p) or AFTERTHOUGHT.match(p) and not said_first(p) for p in parts[1:])
     parts = Clauses(parts[:1] + [AFTERTHOUGHT.sub(r"\g<b>", DONE.sub("", p, count=1)) for p in parts[1:]])
     if len(parts) >= 2 and said_first(parts[-1]) and not any(said_first(p) for p in parts[:-1]) \
             and not re.search(r"\b(?:it|them|there|one|ones)\b", parts[-1], re.I):
@@ -454,7 +457,8 @@ _DET = r"(?:the|a|an|my|your|his|her|their|our|this|that|some)"
 _NP_STOP = NOT_IN_NP | set("""the a an my your his her their our this that some please for too also as me us him
     them at""".split())   # not "of": "the cup of tea" is one object
 _WORD = r"(?!(?:%s)\b)[a-z'-]+" % "|".join(sorted(_NP_STOP))
-_NP = rf"{_DET}(?:\s+{_WORD}){{1,3}}"
+# an object may be said with the side it is on ("the spoon on the right and the marker"): not a list of sides
+_NP = rf"{_DET}(?:\s+{_WORD}){{1,3}}(?:\s+(?:on|at|in|near|by)\s+the\s+(?:far\s+)?{SIDE}\b)?"
 COORDINATED = re.compile(rf"\b(?:both\s+)?(?P<list>{_NP}(?:\s*,\s*{_NP})?,?\s+(?:and|plus|as\s+well\s+as)\s+{_NP})"
                          rf"(?=\s+(?:{'|'.join(sorted(_NP_STOP))})\b|\s*[,.;!?]|\s*$)", re.I)
 _AND = re.compile(r"\s*,\s*(?:and\s+|plus\s+)?|,?\s+(?:and|plus|as\s+well\s+as)\s+", re.I)
@@ -469,6 +473,8 @@ def coordinated(text: str) -> tuple[list[str], list[str]] | None:
     nps = _AND.split(m.group("list"))
     if not 2 <= len(nps) <= 3:
         return None
+    if PUT_VERB.search(text[:m.start()]) and any(re.search(rf"\s(?:on|at|in|near|by)\s+the\s+(?:far\s+)?{SIDE}\b", np) for np in nps):
+        return None   # "put the can on the left and the apple on the tray": for a put, a side may be where it goes
     return [text[:m.start()] + np + text[m.end():] for np in nps], nps
 
 

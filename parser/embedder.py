@@ -165,18 +165,20 @@ def _tail_topic(m: re.Match) -> str:
 
 # where the object moved is, said before where it goes ("move the marker on the plate to the box"): it only
 # says which one (not "to the left of ...", which says where it goes; "on the left" is left as said)
-_SIDE = r"(?:left|right|side|front|back|middle|centre|center|edge|end|corner|top|bottom)"
+# the words that say which side or part of the workspace ("on the left", "at the back", "near the edge")
+SIDE = r"(?:left|right|side|front|back|middle|centre|center|edge|end|corner|top|bottom)"
 _FROM_WHERE = re.compile(rf"\b(?P<head>(?:move|put|place|take|carry|shift|transfer|bring)\s+{_NP_})\s+(?:on|in|inside|on\s+top\s+of)"
-                         rf"\s+(?!(?:the|a|an|my|your|his|her|our|their|this|that)\s+(?:\w+\s+)?{_SIDE}\b)"
+                         rf"\s+(?!(?:the|a|an|my|your|his|her|our|their|this|that)\s+(?:\w+\s+)?{SIDE}\b)"
                          r"(?:the|a|an|my|your|his|her|our|their|this|that)(?:\s+(?!(?:next|close|near|back|over|on|in|to)\b)[a-z'-]+){1,2}?"
                          rf"(?=\s+(?:to|into|onto|over\s+to)\s+(?:the|a|an|my|your|his|her|our|their|this|that)\s+"
-                         rf"(?!{_SIDE}\b))", re.I)
+                         rf"(?!{SIDE}\b))", re.I)
 
 # "grab me the apple": grabbed for someone, as "get me the apple" (not "grab her mug", whose "her" is hers)
 _GRAB_FOR = re.compile(r"\bgrab\s+(?=(?:me|us|him|her|them)\s+(?:the|a|an|that|this|some|my|your|his|our|their)\b)", re.I)
 
 
-_PUT_VERB = re.compile(r"\b(?:put|place|set|drop|move|stick|lay|leave|carry|take)\b", re.I)
+# the verbs of a put: a place said after its object may be where the object goes
+PUT_VERB = re.compile(r"\b(?:put|place|set|drop|move|stick|lay|leave|carry|take)\b", re.I)
 
 
 def _corrected(m: re.Match) -> str:
@@ -220,14 +222,18 @@ _GREET = r"(?:hello|hi|hiya|good\s+(?:morning|afternoon|evening))(?:\s+(?:again|
 # "i need you to ") and a tail (" please", ", thanks", the closing stop or question mark); the rules that read
 # where a sentence starts or ends read the request inside them ("okay, the can on the tray, put it in the box")
 _WRAP_LEAD = re.compile(r"^(?:\W*(?:(?:right\s+(?:then|so)|so\s+basically)\b\s*[,;:-]?|okay\s+here's\s+the\s+thing\s*[,;:-]"
-                        r"|(?:please|okay|ok|so|now|um+|uh+|er+m?|hmm+|hey\s+robot|robot"
-                        r"|(?:could|can|would|will)\s+you|i\s+(?:need|want)\s+you\s+to|i(?:'d|\s+would)\s+like\s+you\s+to)\b\s*[,;:-]?"
+                        r"|(?:any\s+chance\s+you\s+could|would\s+you\s+be\s+so\s+kind\s+as\s+to|i'd\s+appreciate\s+it\s+if\s+you\s+could"
+                        r"|can\s+i\s+ask\s+you\s+to|please|okay|ok|so|now|um+|uh+|er+m?|hmm+|hey\s+robot|robot"
+                        r"|(?:could|can|would|will)\s+you(?:\s+(?:possibly|please))?|i\s+(?:need|want)\s+you\s+to|i(?:'d|\s+would)\s+like\s+you\s+to)\b\s*[,;:-]?"
+                        r"|if\s+it's\s+not\s+too\s+much\s+trouble\s*[,;:-]"
                         r"|(?:right|well|alright|oh|hey|look|listen|oh\s+and|one\s+more\s+thing"
                         r"|while\s+i'm\s+thinking\s+of\s+it)\s*[,;:-]"
                         rf"|(?:{_GREET}|hey(?:\s+(?:again|there|robot))*)\s*[,;:.!-])\s*)+", re.I)
 _WRAP_TAIL = re.compile(r"(?:\s*[,;-]?\s*\b(?:please|thanks(?:\s+(?:a\s+lot|so\s+much))?|thank\s+you|many\s+thanks"
                         r"|when\s+you\s+(?:can|have\s+a\s+moment)|if\s+you\s+(?:don't\s+mind|can)|if\s+possible|right\s+away"
-                        r"|no\s+(?:rush|hurry)|now|that\s+would\s+be\s+great|i'd\s+appreciate\s+it)\b)*\s*[.!?]*\s*$", re.I)
+                        r"|no\s+(?:rush|hurry)|now|that\s+would\s+be\s+great|i'd\s+appreciate\s+it|quickly|thx|pls|ok|okay"
+                        r"|i\s+think|or\s+whatever|if\s+that's\s+alright|you're\s+a\s+star|before\s+i\s+forget|and\s+that's\s+it"
+                        r"|that's\s+all|so\s+it's\s+out\s+of\s+the\s+way)\b)*\s*[.!?]*\s*$", re.I)
 # a first phrase that only says when or why ("before we finish up, ", "if you're not busy, ", "when you get a
 # chance, "): it names no thing, points to none and says no task, so the request is what follows it
 _WHEN_LEAD = re.compile(r"^(?:(?:before|after|when|whenever|while|since|if|as|once|because)\b[^,.;:!?]{0,40},"
@@ -288,7 +294,7 @@ def informal(text: str) -> str:
     text = _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
     # said last, the place is where the object goes for a put ("put the apple that's in the bowl"? it asks)
     text = _GRAB_FOR.sub("get ", _FROM_WHERE.sub(r"\g<head>", untopic(text)))
-    put = _PUT_VERB.search(text)
+    put = PUT_VERB.search(text)
     if _MARKERS_ONLY.match(lead):   # "so, ", "um, ", "okay, ": the networks read the request without them
         lead = ""
     return lead + _WHERE_IT_IS.sub(lambda m: m.group(0) if m.group("end") is not None and put else "", text) + tail

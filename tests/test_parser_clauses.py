@@ -496,3 +496,20 @@ def test_the_clauses_say_whether_a_pour_puts_its_vessel_away():
     # a sure whole reading keeps its tasks
     assert combine(read(WIPE, invented, put), [read(WIPE), read(POUR), read(put)],
                    ["wipe the table", "pour the water into the glass", "put the apple in the bowl"]) is None
+
+
+def test_a_listed_object_may_say_its_side_but_a_put_may_go_there():
+    assert coordinated("pick up the spoon on the right and the marker and put them in the mug")[1] == \
+        ["the spoon on the right", "the marker"]   # not a list of "the right" and "the marker"
+    assert coordinated("hand me the cup on the left and the spoon")[1] == ["the cup on the left", "the spoon"]
+    assert coordinated("put the can on the left and the apple on the tray") is None   # the can may go to the left
+
+
+def test_dont_forget_names_another_object_for_the_verb_before():
+    assert elided("and don't forget the spoon") == "the spoon"
+    assert elided("don't forget about the pen") == "the pen"
+
+
+def test_a_first_clause_said_with_first_fixes_the_order_as_said():
+    assert split("clean the table first, then hand me the apple").ordered
+    assert not split("clean the table, then hand me the apple").ordered

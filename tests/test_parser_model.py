@@ -512,6 +512,11 @@ def test_a_trained_ramble_lead_a_list_of_three_clauses_and_a_put_back_after_a_po
     assert unwrapped("my hands are full, so pour water into the glass")[0] == "my hands are full, so "
     assert unwrapped("the glass is empty, so fill it")[0] == ""   # it names a thing: the context rule's
     assert unwrapped("put the can in the box so i can reach it")[0] == ""   # a task said first
+    assert unwrapped("would you be so kind as to wipe the table")[1] == "wipe the table"   # trained openings
+    assert unwrapped("any chance you could hand me the cup")[1] == "hand me the cup"
+    assert unwrapped("put it in the box, that's all") == ("", "put it in the box", ", that's all")   # trained tails
+    assert unwrapped("hand me the cup before i forget")[2] == " before i forget"
+    assert unwrapped("give me the ok sign")[2] == ""   # "ok" only as a tail
     assert splits("wipe the table, give me the can, put the apple in the box")[0] == \
         ["wipe the table", "give me the can", "put the apple in the box"]
     p = Parser(threads=1)
