@@ -247,9 +247,14 @@ _LEAD_TASK = re.compile(r"\b(?:put|plac|set|mov|giv|gave|hand(?!s\b)|pass|bring|
 _GREETING = re.compile(rf"^\W*{_GREET}\s*[,;:.!-]+\s*(?=\w)", re.I)
 
 
-# a lead of discourse markers alone says nothing (reading the request bare changes no design-set plan; reading
-# it without "please", "could you" or the closing mark, which the networks were trained with, changes some)
-_MARKERS_ONLY = re.compile(r"^\W*(?:(?:so|um+|uh+|er+m?|hmm+|okay|ok|now|right|well|alright|oh|look)\b\s*[,;:-]?\s*)+$", re.I)
+# the networks read the request without what a lead or a tail says besides asking: a lead that asks nothing
+# ("so, um, ", "one more thing, ", "before we finish up, ", "my hands are full, so ") and a tail's words other
+# than the thanks and the closing mark (", that would be great", " before i forget"). What asks ("please",
+# "could you", "robot, "), the thanks and the closing mark stay: the networks were trained with them, and
+# reading without them changes some design-set plans ("Clasp my serving tray!" without its "!" is a give)
+_ASKS = re.compile(r"\b(?:please|could|can|would|will|need|want|like|chance|kind|appreciate|ask|robot)\b", re.I)
+_AFTERWORD = re.compile(r"\s*[,;-]?\s*\b(?!please\b|thanks\b|thank\s+you\b|many\s+thanks\b)(?:when|if|right|no|now|that|i|quickly|thx"
+                        r"|pls|ok|okay|or|you're|before|and|so)\b[^,;.!?]*?(?=\s*[,;-]?\s*\b(?:please|thanks|thank\s+you)\b|\s*[.!?]*\s*$)", re.I)
 
 
 def unpaused(text: str) -> str:
@@ -285,8 +290,9 @@ def informal(text: str) -> str:
     the cup ..."), a relative clause saying where an object is dropped ("the apple that's in the
     bowl"; "move the marker on the plate to the box"), an object said first as the topic read in
     its place (:func:`untopic`), and "grab me the X" read as "get me the X". The request is read
-    inside what wraps it (:func:`unwrapped`: "okay, ...", "... please"); a greeting before it and a lead of
-    discourse markers alone ("so, um, ") are dropped, a filler set off by commas is a pause (:func:`unpaused`)."""
+    inside what wraps it (:func:`unwrapped`: "okay, ...", "... please"); a greeting before it, a lead that asks
+    nothing ("so, um, ", "one more thing, ") and a tail's words besides the thanks and the closing mark
+    (", that would be great") are dropped, a filler set off by commas is a pause (:func:`unpaused`)."""
     lead, text, tail = unwrapped(_GREETING.sub("", text, count=1))
     text = corrected(unpaused(_FUSED.sub(lambda m: FUSED[m.group(1).lower()], text)))
     text = _unwanted(text)
@@ -295,8 +301,9 @@ def informal(text: str) -> str:
     # said last, the place is where the object goes for a put ("put the apple that's in the bowl"? it asks)
     text = _GRAB_FOR.sub("get ", _FROM_WHERE.sub(r"\g<head>", untopic(text)))
     put = PUT_VERB.search(text)
-    if _MARKERS_ONLY.match(lead):   # "so, ", "um, ", "okay, ": the networks read the request without them
+    if not _ASKS.search(lead):
         lead = ""
+    tail = _AFTERWORD.sub("", tail)
     return lead + _WHERE_IT_IS.sub(lambda m: m.group(0) if m.group("end") is not None and put else "", text) + tail
 
 

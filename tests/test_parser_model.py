@@ -380,14 +380,14 @@ def test_vague_nouns_and_a_vessel_said_by_its_contents_are_read_as_the_material_
     assert informal("put the can on the tray uh on the plate") == "put the can on the plate"   # said without commas
     assert informal("put the tumbler on the left") == "put the tumbler on the left"
     assert informal("stir this bowl with your spoon, i mean the deep dish") == "stir this bowl with your spoon, i mean the deep dish"
-    assert informal("put the can on the tray, no rush") == "put the can on the tray, no rush"
+    assert informal("put the can on the tray, no rush") == "put the can on the tray"   # a tail, dropped
     # markers after a full stop, several together, with fillers; "I mean" another object not said before
     assert informal("give me the spoon. actually, make that the marker") == "give me the marker"
     assert informal("pass me the bowl, er, no, the plate") == "pass me the plate"
     assert informal("put the marker in the box. no, on the tray") == "put the marker on the tray"
     assert informal("put the apple in the box, I mean the bowl") == "put the apple in the bowl"
     assert informal("put the can in the bin, i mean the crate") == "put the can in the bin, i mean the crate"
-    assert informal("put the cup on the tray. no rush") == "put the cup on the tray. no rush"
+    assert informal("put the cup on the tray. no rush") == "put the cup on the tray."
     # a closing bare stir stirs what was just filled
     assert informal("pour the milk into the bowl and stir") == "pour the milk into the bowl and stir it"
     assert informal("stir") == "stir"
@@ -446,8 +446,9 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     assert informal("pour her drink bottle into the glass") == "pour her drink bottle into the glass"
     assert informal("grasp the mug, move it to the tray and release it") == "grasp the mug, move it to the tray"
     assert informal("don't drop it") == "don't drop it" and informal("if you don't mind, wipe the table") == \
-        "if you don't mind, wipe the table"
+        "wipe the table"   # a lead that asks nothing, not a clause of what is not wanted
     p = Parser(threads=1)
+    assert p.parse("wipe the table if you don't mind").plan == Frame("clean", {"t": "sponge", "s": "table"}).steps()
     assert p.parse("don't give me the mug, give me the glass").plan == Frame("give", {"o": "glass"}).steps()   # was both
     assert p.parse("the mug on the tray, give it to me").plan == Frame("give", {"o": "mug"}).steps()   # was a put
     assert p.parse("the apple and the can, put them in the box").plan == chain_steps(   # was the apple alone
@@ -517,6 +518,13 @@ def test_a_trained_ramble_lead_a_list_of_three_clauses_and_a_put_back_after_a_po
     assert unwrapped("put it in the box, that's all") == ("", "put it in the box", ", that's all")   # trained tails
     assert unwrapped("hand me the cup before i forget")[2] == " before i forget"
     assert unwrapped("give me the ok sign")[2] == ""   # "ok" only as a tail
+    # the networks read the request without a lead that asks nothing and a tail's words besides the thanks
+    from instruct2act.parser.embedder import informal
+
+    assert informal("one more thing, stir the mug") == "stir the mug"
+    assert informal("robot, could you stir the mug") == "robot, could you stir the mug"   # as trained
+    assert informal("hand me the cup, that would be great!") == "hand me the cup!"
+    assert informal("give it to me when you can, thanks") == "give it to me, thanks"
     assert splits("wipe the table, give me the can, put the apple in the box")[0] == \
         ["wipe the table", "give me the can", "put the apple in the box"]
     p = Parser(threads=1)
