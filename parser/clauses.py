@@ -7,9 +7,9 @@ words hold two tasks. Where the words split at a forward connective the models w
 with ("then", "and then", "after that", "after which", "before you", "and"; never a test split's
 held-out one; a list of three, "A, B and then C" or "A, B, C", also at its commas; sentences that
 each start with a task's verb, "A. B"), at a trained connective that says the chain out of the
-order done ("B, but first A", "before you B, A", "B after A-ing"; :func:`reordered`), or before a lead that says the clause before is
-done ("..., once that's done, B"; the lead is dropped), into two or three clauses, none after
-the first pointing back but by "it" ("that one", "too", "the other": the whole sentence is
+order done ("B, but first A", "before you B, A", "B after A-ing"; :func:`reordered`), or before a
+lead that says the clause before is done ("..., once that's done, B"; the lead is dropped), into
+two or three clauses, none after the first pointing back but by "it" ("that one", "too", "the other": the whole sentence is
 needed there; "that" before a noun, as in "put that cup on the tray", only picks an object) or
 by naming only another object for the verb before ("hand me the pen, then the apple": an
 *elided* clause), and the whole reading holds fewer tasks than that, each clause is parsed
@@ -48,9 +48,11 @@ _VERBS = r"(?:put|place|set|move|give|hand|pass|bring|pour|fill|stir|mix|wipe|cl
 TASK_VERB = re.compile(rf"^(?:then\s+)?{_VERBS}\b", re.I)
 
 # "A, then B", "A and then B", "A. then B", "A then B", "A, and after that B", "A, after that B", "A and B",
-# "A and uh then B", "A, after which B"; two sentences that each start with a task's verb ("A. B") split too (:func:`_split`)
+# "A and uh then B", "A, after which B"; two sentences that each start with a task's verb ("A. B") split
+# too (:func:`_split`)
 # (a list, "the can on the tray and the apple in the bowl", has no clause a sure task alone)
-SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:(?:uh+|um+|er+m?)\s+)?(?:only\s+)?(?:then(?:\s+after\s+that)?|after\s+that|after\s+which),?\s+|\s+before\s+you\s+(?=[a-z])"
+SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:(?:uh+|um+|er+m?)\s+)?(?:only\s+)?"
+                   r"(?:then(?:\s+after\s+that)?|after\s+that|after\s+which),?\s+|\s+before\s+you\s+(?=[a-z])"
                    r"|(?<!\boh)(?<!\boh,),?\s+and\s+"
                    r"|\s*[,.;]\s*(?=(?:once|when|after|with)(?:\s+\S+){0,2}\s+(?:done|finished|through|full|clean|ready)\b)"
                    r"|\s*[,.;]\s*(?=oh,?\s+and\b)", re.I)
@@ -63,8 +65,8 @@ def _split(text: str) -> list[str]:
     out = []
     for part in SPLIT.split(text.strip()):
         said = _SENTENCE.split(part)
-        out += said if len(said) > 1 and all(TASK_VERB.match(re.sub(r"^please\s+", "", s.strip(), flags=re.I)) for s in said) \
-            else [part]
+        tasks = all(TASK_VERB.match(re.sub(r"^please\s+", "", s.strip(), flags=re.I)) for s in said)
+        out += said if len(said) > 1 and tasks else [part]
     return out
 
 
@@ -135,8 +137,10 @@ def it_only(clause: str) -> bool:
 
 
 # a later clause that only names another object for the clause before's verb: "hand me the pen,
-# then the apple (too)", "..., same with the glass", "... and don't forget the spoon"; "the other one" is the same kind again
-ELIDED = re.compile(r"^(?:(?:and|then|also|now|next|plus)\s+)*(?:(?:do\s+)?(?:the\s+)?same\s+(?:with|for)\s+|do\s+|(?:don't|do\s+not)\s+forget\s+(?:about\s+)?)?"
+# then the apple (too)", "..., same with the glass", "... and don't forget the spoon"; "the other one" is
+# the same kind again
+ELIDED = re.compile(r"^(?:(?:and|then|also|now|next|plus)\s+)*"
+                    r"(?:(?:do\s+)?(?:the\s+)?same\s+(?:with|for)\s+|do\s+|(?:don't|do\s+not)\s+forget\s+(?:about\s+)?)?"
                     r"(?P<np>(?:the|a|an|my|your|his|her|their|our|this|that|these|those|some|another)"
                     r"(?:\s+[a-z'-]+){0,3}?)(?:\s+(?:too|as\s+well|also|please))*$", re.I)
 NOT_IN_NP = frozenset("""in into on onto to from with by near next beside behind under over off out
@@ -260,7 +264,8 @@ def splits(text: str) -> list[list[str]]:
 # you('ve) A(-ed)"; a clause that points ("it", "there") keeps the whole reading (a word may point forward)
 _BUT_FIRST = re.compile(r"^(?P<late>.+?)\s*,?\s+but\s+first\s*,?\s+(?P<early>.+)$", re.I)
 _BEFORE_YOU = re.compile(r"^before\s+you\s+(?P<late>[^,]+?)\s*,\s*(?:make\s+sure\s+(?:you\s+)?)?(?P<early>.+)$", re.I)
-_AFTER = re.compile(r"^(?P<late>[^,]+?)(?<!\band)\s+after\s+(?:you(?:'ve|\s+have)?\s+(?P<early>.+)|(?=[a-z]+ing\b)(?P<ing>.+))$", re.I)
+_AFTER = re.compile(r"^(?P<late>[^,]+?)(?<!\band)\s+after\s+"
+                    r"(?:you(?:'ve|\s+have)?\s+(?P<early>.+)|(?=[a-z]+ing\b)(?P<ing>.+))$", re.I)
 _POINTS = re.compile(r"\b(?:it|them|there|one|ones|that|this)\b", re.I)
 
 
@@ -400,7 +405,6 @@ def _objects(f: Frame) -> set[str]:
     return {v for v in f.args.values() if v not in (MISSING, "table", "person")}
 
 
-
 def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Frame], list[str], float] | None:
     """The chain of the clauses read alone (decoded ``parts``, said as ``texts``), or None to keep ``whole``.
     Clauses said in an order their leads fix (``Clauses.ordered``) also put a whole reading's tasks in it."""
@@ -458,7 +462,8 @@ _NP_STOP = NOT_IN_NP | set("""the a an my your his her their our this that some 
     them at""".split())   # not "of": "the cup of tea" is one object
 _WORD = r"(?!(?:%s)\b)[a-z'-]+" % "|".join(sorted(_NP_STOP))
 # an object may be said with the side it is on ("the spoon on the right and the marker"): not a list of sides
-_NP = rf"{_DET}(?:\s+{_WORD}){{1,3}}(?:\s+(?:on|at|in|near|by)\s+the\s+(?:far\s+)?{SIDE}\b)?"
+_ON_SIDE = rf"\s+(?:on|at|in|near|by)\s+the\s+(?:far\s+)?{SIDE}\b"
+_NP = rf"{_DET}(?:\s+{_WORD}){{1,3}}(?:{_ON_SIDE})?"
 COORDINATED = re.compile(rf"\b(?:both\s+)?(?P<list>{_NP}(?:\s*,\s*{_NP})?,?\s+(?:and|plus|as\s+well\s+as)\s+{_NP})"
                          rf"(?=\s+(?:{'|'.join(sorted(_NP_STOP))})\b|\s*[,.;!?]|\s*$)", re.I)
 _AND = re.compile(r"\s*,\s*(?:and\s+|plus\s+)?|,?\s+(?:and|plus|as\s+well\s+as)\s+", re.I)
@@ -473,7 +478,7 @@ def coordinated(text: str) -> tuple[list[str], list[str]] | None:
     nps = _AND.split(m.group("list"))
     if not 2 <= len(nps) <= 3:
         return None
-    if PUT_VERB.search(text[:m.start()]) and any(re.search(rf"\s(?:on|at|in|near|by)\s+the\s+(?:far\s+)?{SIDE}\b", np) for np in nps):
+    if PUT_VERB.search(text[:m.start()]) and any(re.search(_ON_SIDE, np) for np in nps):
         return None   # "put the can on the left and the apple on the tray": for a put, a side may be where it goes
     return [text[:m.start()] + np + text[m.end():] for np in nps], nps
 
