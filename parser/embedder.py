@@ -51,6 +51,20 @@ _FILLED_NP = re.compile(rf"\b(?:(?:the|a|an)\s+{_FILLER}\b\s*,?\s*)+(?=$|[.;!?]|
 _IN_VESSEL = re.compile(r"\b((?:pour|tip|empty|decant|transfer|splash|drain)\s+(?:out\s+)?(?:the\s+|some\s+|all\s+the\s+)?"
                         r"(?:water|juice|milk|tea|coffee|soda|lemonade|soup|drink|liquid)\s+)"
                         r"(?:that's\s+|that\s+is\s+|which\s+is\s+)?in(?=(?:(?!\b(?:and|but|then)\b)[^,.;!?])*?\binto\b)", re.I)
+# a stir of a drink with no vessel said ("stir my tea", "give the coffee a stir"): the vessel is the one the
+# material names by that drink ("cup of tea", "coffee cup"); "the tea in the glass" says its own. Soup is
+# left to the networks: "stir the soup bowl and taste it" loses the unsupported tasting
+_DRINK_VESSEL = {"tea": "cup of tea", "coffee": "coffee cup"}
+_DET_ADJ = r"(?:(?:the|my|his|her|your|our|their|this|that)\s+)?(?:(?:hot|warm|fresh)\s+)?"
+_STIRRED_DRINK = re.compile(rf"\b(?:(?:stir|mix)\w*(?:\s+up)?\s+{_DET_ADJ}(?P<a>tea|coffee)\b"
+                            r"(?!\s+(?:(?:like|um+|uh+|er+m?)\s+)?(?:cup|mug|bowl|tray|in|inside|from)\b)"
+                            rf"|give\s+{_DET_ADJ}(?P<b>tea|coffee)(?=\s+a\s+(?:\w+\s+)?stir\b))", re.I)
+
+
+def _drink_vessel(m: re.Match) -> str:
+    g = "a" if m.group("a") else "b"
+    text, start = m.group(0), m.start(g) - m.start()
+    return text[:start] + _DRINK_VESSEL[m.group(g).lower()] + text[m.end(g) - m.start():]
 
 
 # a self-correction: what is said after the marker replaces the place or object just said before it
@@ -230,11 +244,13 @@ _WRAP_LEAD = re.compile(r"^(?:\W*(?:(?:right\s+(?:then|so)|so\s+basically)\b\s*[
                         r"|(?:right|well|alright|oh|hey|look|listen|oh\s+and|one\s+more\s+thing"
                         r"|while\s+i'm\s+thinking\s+of\s+it)\s*[,;:-]"
                         rf"|(?:{_GREET}|hey(?:\s+(?:again|there|robot))*)\s*[,;:.!-])\s*)+", re.I)
-_WRAP_TAIL = re.compile(r"(?:\s*[,;-]?\s*\b(?:please|thanks(?:\s+(?:a\s+lot|so\s+much))?|thank\s+you|many\s+thanks"
-                        r"|when\s+you\s+(?:can|have\s+a\s+moment)|if\s+you\s+(?:don't\s+mind|can)|if\s+possible|right\s+away"
-                        r"|no\s+(?:rush|hurry)|now|that\s+would\s+be\s+great|i'd\s+appreciate\s+it|quickly|thx|pls|ok|okay"
-                        r"|i\s+think|or\s+whatever|if\s+that's\s+alright|you're\s+a\s+star|before\s+i\s+forget|and\s+that's\s+it"
-                        r"|that's\s+all|so\s+it's\s+out\s+of\s+the\s+way)\b)*\s*[.!?]*\s*$", re.I)
+# what a tail says besides the thanks ("when you can", "no rush", "before i forget"); the thanks and please
+_ASIDE = (r"when\s+you\s+(?:can|have\s+a\s+moment)|if\s+you\s+(?:don't\s+mind|can)|if\s+possible|right\s+away"
+          r"|no\s+(?:rush|hurry)|now|that\s+would\s+be\s+great|i'd\s+appreciate\s+it|quickly|thx|pls|ok|okay"
+          r"|i\s+think|or\s+whatever|if\s+that's\s+alright|you're\s+a\s+star|before\s+i\s+forget|and\s+that's\s+it"
+          r"|that's\s+all|so\s+it's\s+out\s+of\s+the\s+way")
+_THANKS = r"please|thanks(?:\s+(?:a\s+lot|so\s+much))?|thank\s+you|many\s+thanks"
+_WRAP_TAIL = re.compile(rf"(?:\s*[,;-]?\s*\b(?:{_THANKS}|{_ASIDE})\b)*\s*[.!?]*\s*$", re.I)
 # a first phrase that only says when or why ("before we finish up, ", "if you're not busy, ", "when you get a
 # chance, "): it names no thing, points to none and says no task, so the request is what follows it
 _WHEN_LEAD = re.compile(r"^(?:(?:before|after|when|whenever|while|since|if|as|once|because)\b[^,.;:!?]{0,40},"
@@ -254,8 +270,7 @@ _GREETING = re.compile(rf"^\W*{_GREET}\s*[,;:.!-]+\s*(?=\w)", re.I)
 # "could you", "robot, "), the thanks and the closing mark stay: the networks were trained with them, and
 # reading without them changes some design-set plans ("Clasp my serving tray!" without its "!" is a give)
 _ASKS = re.compile(r"\b(?:please|could|can|would|will|need|want|like|chance|kind|appreciate|ask|robot)\b", re.I)
-_AFTERWORD = re.compile(r"\s*[,;-]?\s*\b(?!please\b|thanks\b|thank\s+you\b|many\s+thanks\b)(?:when|if|right|no|now|that|i|quickly|thx"
-                        r"|pls|ok|okay|or|you're|before|and|so)\b[^,;.!?]*?(?=\s*[,;-]?\s*\b(?:please|thanks|thank\s+you)\b|\s*[.!?]*\s*$)", re.I)
+_AFTERWORD = re.compile(rf"\s*[,;-]?\s*\b(?:{_ASIDE})\b", re.I)
 
 
 def unpaused(text: str) -> str:
@@ -299,6 +314,7 @@ def informal(text: str) -> str:
     text = _unwanted(text)
     text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(r"\1 ", text))
     text = _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
+    text = _STIRRED_DRINK.sub(_drink_vessel, text)
     # said last, the place is where the object goes for a put ("put the apple that's in the bowl"? it asks)
     text = _GRAB_FOR.sub("get ", _FROM_WHERE.sub(r"\g<head>", untopic(text)))
     put = PUT_VERB.search(text)

@@ -399,6 +399,13 @@ def test_vague_nouns_and_a_vessel_said_by_its_contents_are_read_as_the_material_
     assert p.parse("put the thingy on the tray").plan == Frame("pick_place", {"o": "?", "d": "tray"}).steps()  # was an apple
     assert p.parse("pour the water in the glass into the mug").plan == Frame("pour", {"o": "glass", "c": "mug"}).steps()
     assert p.parse("give me the um").plan == Frame("give", {"o": "?"}).steps()   # was the sponge
+    # a stirred drink with no vessel said is in the vessel the material names by it; one said stays
+    assert informal("stir my tea") == "stir my cup of tea" and informal("give the coffee a stir") == "give the coffee cup a stir"
+    assert informal("stir the tea in the glass") == "stir the tea in the glass"
+    assert informal("stir the soup") == "stir the soup"   # left to the networks
+    mug = Frame("stir", {"t": "spoon", "c": "mug"}).steps()
+    assert p.parse("stir my tea").plan == mug and p.parse("stir the coffee please").plan == mug   # were unsupported and a bowl
+    assert p.parse("stir the tea in the glass").plan == Frame("stir", {"t": "spoon", "c": "glass"}).steps()
 
 
 def test_what_is_not_wanted_and_why_are_dropped_before_reading():
