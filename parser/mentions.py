@@ -154,10 +154,22 @@ def objects_of(word: str) -> list[str]:
     return [v for v, ws in lexicon()[0].items() if forms & ws]
 
 
+# "can you ...", "can i ...", "... when you can": the modal, not the tin
+_NOT_AFTER_DET = "".join(rf"(?<!\b{d}\s)" for d in ("the", "a", "my", "your", "that", "this", "his", "her", "our"))
+_MODAL_CAN = re.compile(rf"{_NOT_AFTER_DET}\bcan\s+(?=(?:you|u|i|we)\b)"
+                        r"|(?:(?<=\byou\s)|(?<=\bi\s)|(?<=\bwe\s))can\b(?!\s+(?:of|on|in|into|from|to)\b)", re.I)
+
+
+def unmodal(text: str) -> str:
+    """``text`` without the modal "can" ("can you", "when you can"), which names no tin."""
+    return _MODAL_CAN.sub("", text)
+
+
 def named(text: str) -> list[str]:
-    """The objects the words of ``text`` name as said (or as plurals), in the order said."""
+    """The objects the words of ``text`` name as said (or as plurals), in the order said; the modal
+    "can" names none."""
     out: list[str] = []
-    for w in WORD.findall(text.lower()):
+    for w in WORD.findall(unmodal(text.lower())):
         out += [v for v in objects_of(w) if v not in out]
     return out
 
@@ -237,8 +249,7 @@ def object_words() -> frozenset[str]:
 def names_a_thing(text: str) -> bool:
     """Whether ``text`` says one of the robot's objects or the table (else it is no task to read alone:
     "..., i'd appreciate it", "bit of a mess in here, ...", "before we finish up, ...")."""
-    # "can you ...", "can i ...": the modal, not the tin
-    words = set(re.findall(r"[a-z]+", re.sub(r"\bcan\s+(?:you|u|i|we)\b", "", text.lower())))
+    words = set(re.findall(r"[a-z]+", unmodal(text.lower())))
     return bool(words & (TABLE_WORDS | object_words()))
 
 

@@ -130,3 +130,15 @@ def test_a_put_on_a_table_no_word_says_where_the_words_say_a_place_the_robot_lac
     plan, _, why = review("could you put the apple in the oven?", on_table)
     assert plan == [] and "oven" in why
     assert review("put the apple down on the counter", on_table) == (on_table.plan, False, None)
+
+
+def test_the_modal_can_names_no_tin():
+    from instruct2act.parser.mentions import named
+
+    assert named("stir his tea when you can") == [] and named("can you give me the cup") == ["mug"]
+    assert named("put the can you see in the box") == ["can", "box"]   # after a determiner, the tin
+    assert named("give me the can if you can") == ["can"]
+    # a stir of the mug no word names, said with "when you can", is no swap for the tin
+    stir = read(Frame("stir", {"t": "spoon", "c": "mug"}))
+    assert review("stir his tea when you can", stir) == (stir.plan, True, None)
+    assert review("stir his tea and the can", stir)[0] == []
