@@ -339,8 +339,17 @@ def unrepeated(frames: list[Frame]) -> list[Frame]:
 def wanted(text: str, whole) -> list[list[str]]:
     """The readings as clauses to try for ``text``, whose whole reading decoded to ``whole``."""
     n = len(unrepeated(whole.frames) if plan_confidence(whole) < SURE else whole.frames)
-    return [p for p in splits(text) if n < len(p) or n == len(p) and (p.ordered or p.elliptic or plan_confidence(whole) < SURE)
+    asks = any(v == MISSING for f in whole.frames for v in f.args.values())
+    return [p for p in splits(text) if n < len(p) or n == len(p) and (p.ordered or p.elliptic or asks
+                                                                      or plan_confidence(whole) < SURE)
             or any(coordinated(c) for c in p)]   # a clause's list may be more tasks than its clauses
+
+
+def _fills(frames: list[Frame], whole: list[Frame]) -> bool:
+    """Whether ``frames`` are the tasks of ``whole`` with some of its `?` filled and nothing else changed."""
+    return len(frames) == len(whole) and frames != whole and all(
+        f.task == g.task and f.args.keys() == g.args.keys()
+        and all(v == MISSING or f.args[k] == v for k, v in g.args.items()) for f, g in zip(frames, whole))
 
 
 # put in or on "it" after a put: the one of the two moved and its place that the preposition fits ("put the
@@ -362,8 +371,10 @@ def _it_is(prev: Frame, prev_text: str | None, task: str, slot: str, text: str |
     if prev.task == "clean" and task in ("pick_place", "give") and slot == "o":   # the tool, where it was named
         from instruct2act.parser.mentions import unnamed
         tool = prev.args.get("t", "sponge")
-        said = re.sub(r"\bwipe(?=\s+(?:the|down|up|off|over|it|that|this|a|my|your)\b)", "", prev_text or "", flags=re.I)
-        return tool if said and not unnamed(said, [Frame("pick_up", {"o": tool})]) else None   # "wipe" the verb names no wipe
+        said = re.sub(r"\bwipe(?=\s+(?:the|down|up|off|over|it|that|this|a|my|your)\b)|\ba\s+(?:[a-z]+\s+)?wipe\b", "",
+                      prev_text or "", flags=re.I)
+        # "wipe" the verb, or the deed ("the bench needs a wipe", "give it a quick wipe"), names no wipe
+        return tool if said and not unnamed(said, [Frame("pick_up", {"o": tool})]) else None
     if (prev.task, task) == ("pick_place", "pour"):   # poured into: the one of the two that holds a drink
         into = {v for v in (prev.args.get("o"), prev.args.get("d")) if v in POUR_INTO}
         return into.pop() if len(into) == 1 else None
@@ -449,9 +460,11 @@ def combine(whole, parts: list, texts: list[str] | None = None) -> tuple[list[Fr
         # the lead splits A from B (or a clause's list of objects is one task each, or an elided clause
         # repeats the verb before, however sure the whole reading: "stir the bowl, then the mug please"),
         # the clauses read alone sure
-    elif len(frames) == len(said) and not put_back \
+    elif len(frames) == len(said) and not put_back and not _fills(frames, list(whole.frames)) \
             and (tasks != said or frames == list(whole.frames) or plan_confidence(whole) >= SURE):
-        return None   # as many tasks: only an unsure whole reading's objects give way, never its tasks or order
+        return None   # as many tasks: only an unsure whole reading's objects give way, never its tasks or order,
+        # and a `?` of the whole reading that a clause's "it" says ("wipe the table with it, and after that
+        # put it in the box": the sponge)
     return frames, chain_steps(frames), min(plan_confidence(d) for d in parts)
 
 

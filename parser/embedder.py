@@ -240,9 +240,15 @@ _WRAP_LEAD = re.compile(r"^(?:\W*(?:(?:right\s+(?:then|so)|so\s+basically)\b\s*[
                         r"|can\s+i\s+ask\s+you\s+to|please|okay|ok|so|now|um+|uh+|er+m?|hmm+|hey\s+robot|robot"
                         r"|(?:could|can|would|will)\s+you(?:\s+(?:possibly|please))?|i\s+(?:need|want)\s+you\s+to"
                         r"|i(?:'d|\s+would)\s+like\s+you\s+to)\b\s*[,;:-]?"
-                        r"|if\s+it's\s+not\s+too\s+much\s+trouble\s*[,;:-]"
-                        r"|(?:right|well|alright|oh|hey|look|listen|oh\s+and|one\s+more\s+thing"
-                        r"|while\s+i'm\s+thinking\s+of\s+it)\s*[,;:-]"
+                        r"|if\s+it's\s+not\s+too\s+much\s+trouble\s*[,;:-]|let\s+me\s+think\s*(?:\.+|[,;:-])"
+                        r"|(?:if\s+you\s+could|go\s+ahead\s+and|i'd\s+love\s+it\s+if\s+you\s+could|you\s+should|you\s+need\s+to"
+                        r"|time\s+to|try\s+to|see\s+if\s+you\s+can|help\s+me\s+out\s+and|pls|plz|(?:can|could)\s+u"
+                        r"|(?:it\s+would\s+be\s+great|i'd\s+be\s+grateful)\s+if\s+you\s+could|do\s+you\s+think\s+you\s+could"
+                        r"|sorry\s+to\s+bother\s+you(?:\s+but)?|i'm\s+about\s+to\s+sit\s+down\s+and"
+                        r"|what\s+i\s+need\s+is)\b\s*[,;:-]?"
+                        r"|(?:right|well|alright(?:\s+alright)*|oh|hey|look|listen|oh\s+and|one\s+more\s+thing|yeah|anyway"
+                        r"|excuse\s+me|oh\s+dear|good|your\s+next\s+job|i'm\s+in\s+a\s+hurry|since\s+you're\s+there"
+                        r"|it's\s+a\s+bit\s+of\s+a\s+mess\s+here|while\s+i'm\s+thinking\s+of\s+it)\s*[,;:-]"
                         rf"|(?:{_GREET}|hey(?:\s+(?:again|there|robot))*)\s*[,;:.!-])\s*)+", re.I)
 # what a tail says besides the thanks ("when you can", "no rush", "before i forget"); the thanks and please
 _ASIDE = (r"when\s+you\s+(?:can|have\s+a\s+moment)|if\s+you\s+(?:don't\s+mind|can)|if\s+possible|right\s+away"
@@ -269,7 +275,8 @@ _GREETING = re.compile(rf"^\W*{_GREET}\s*[,;:.!-]+\s*(?=\w)", re.I)
 # than the thanks and the closing mark (", that would be great", " before i forget"). What asks ("please",
 # "could you", "robot, "), the thanks and the closing mark stay: the networks were trained with them, and
 # reading without them changes some design-set plans ("Clasp my serving tray!" without its "!" is a give)
-_ASKS = re.compile(r"\b(?:please|could|can|would|will|need|want|like|chance|kind|appreciate|ask|robot)\b", re.I)
+_ASKS = re.compile(r"\b(?:please|pls|plz|could|can|would|will|should|need|want|like|love|chance|kind|appreciate|grateful"
+                   r"|ask|help|try|time|ahead|job|robot)\b", re.I)
 _AFTERWORD = re.compile(rf"\s*[,;-]?\s*\b(?:{_ASIDE})\b", re.I)
 
 

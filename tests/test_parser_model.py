@@ -525,11 +525,16 @@ def test_a_trained_ramble_lead_a_list_of_three_clauses_and_a_put_back_after_a_po
     assert unwrapped("put it in the box, that's all") == ("", "put it in the box", ", that's all")   # trained tails
     assert unwrapped("hand me the cup before i forget")[2] == " before i forget"
     assert unwrapped("give me the ok sign")[2] == ""   # "ok" only as a tail
+    assert unwrapped("it's a bit of a mess here, take the can off the tray")[1] == "take the can off the tray"
+    assert unwrapped("hmm, let me think... wipe the table")[1] == "wipe the table"
+    assert unwrapped("you should put the can in the box")[0] == "you should "
+    assert unwrapped("good job, wipe the table")[0] == ""   # "good, " only alone
     # the networks read the request without a lead that asks nothing and a tail's words besides the thanks
     from instruct2act.parser.embedder import informal
 
     assert informal("one more thing, stir the mug") == "stir the mug"
     assert informal("robot, could you stir the mug") == "robot, could you stir the mug"   # as trained
+    assert informal("pls wipe the table") == "pls wipe the table" and informal("anyway, wipe the table") == "wipe the table"
     assert informal("hand me the cup, that would be great!") == "hand me the cup!"
     assert informal("give it to me when you can, thanks") == "give it to me, thanks"
     assert splits("wipe the table, give me the can, put the apple in the box")[0] == \
@@ -562,6 +567,10 @@ def test_the_shipped_parser_reads_trained_chains_said_out_of_order_and_as_senten
         chain_steps([wipe, stir, apple])
     assert p.parse("wipe the table, pour the water into the mug and then put the apple in the bowl").plan == \
         chain_steps([wipe, pour, apple])
+    # a `?` of the whole reading that a clause's "it" says gives way; "a wipe" the deed names no tool
+    assert p.parse("pick up the sponge, wipe the table with it, and after that put it in the box").plan == \
+        chain_steps([wipe, Frame("pick_place", {"o": "sponge", "d": "box"})])
+    assert p.parse("the bench needs a wipe, then pass it to grandma").plan == chain_steps([wipe, Frame("give", {"o": "?"})])
 
 
 def test_fast_encoder_matches_transformers():
