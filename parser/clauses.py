@@ -138,9 +138,10 @@ def it_only(clause: str) -> bool:
 
 # a later clause that only names another object for the clause before's verb: "hand me the pen,
 # then the apple (too)", "..., same with the glass", "... and don't forget the spoon"; "the other one" is
-# the same kind again
+# the same kind again; or another place for it ("pour water into the glass, then into the mug")
 ELIDED = re.compile(r"^(?:(?:and|then|also|now|next|plus)\s+)*"
-                    r"(?:(?:do\s+)?(?:the\s+)?same\s+(?:with|for)\s+|do\s+|(?:don't|do\s+not)\s+forget\s+(?:about\s+)?)?"
+                    r"(?:(?:do\s+)?(?:the\s+)?same\s+(?:with|for)\s+|do\s+|(?:don't|do\s+not)\s+forget\s+(?:about\s+)?"
+                    r"|(?P<prep>(?:into|in|inside|onto|on\s+top\s+of|on)\s+))?"
                     r"(?P<np>(?:the|a|an|my|your|his|her|their|our|this|that|these|those|some|another)"
                     r"(?:\s+[a-z'-]+){0,3}?)(?:\s+(?:too|as\s+well|also|please))*$", re.I)
 NOT_IN_NP = frozenset("""in into on onto to from with by near next beside behind under over off out
@@ -160,8 +161,16 @@ def elided(clause: str) -> str | None:
     return np
 
 
-# which slot an elided clause fills, by the template it repeats (the generated material's ellipsis)
+# which slot an elided clause fills, by the template it repeats (the generated material's ellipsis), and
+# which one an elided place fills
 ELLIPSIS_SLOT = {"pick_place": "o", "give": "o", "pick_up": "o", "stir": "c", "pour": "c"}
+PLACE_SLOT = {"pick_place": "d", "pour": "c", "stir": "c"}
+
+
+def elided_place(clause: str) -> bool:
+    """Whether an elided clause (:func:`elided`) names a place, not an object ("then into the mug")."""
+    m = ELIDED.match(clause.strip(" ,.;!?"))
+    return m is not None and m.group("prep") is not None
 
 
 # a clause saying what is not wanted ("don't give me the mug", "I don't need the apple"); not "don't forget to"
@@ -394,7 +403,7 @@ def _sure(d, prev: Frame | None, text: str | None, prev_text: str | None = None)
         return None
     f = d.frames[0]
     if np is not None:   # read as "pick up <np>": its object fills the slot the template before said
-        slot = ELLIPSIS_SLOT.get(prev.task)
+        slot = (PLACE_SLOT if elided_place(text) else ELLIPSIS_SLOT).get(prev.task)
         o = f.args.get("o", MISSING)
         if f.task != "pick_up" or slot is None or o in (MISSING, prev.args.get(slot)):
             return None   # the same object named again is a description ("the cup, the blue mug"), not a task

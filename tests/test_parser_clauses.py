@@ -158,6 +158,15 @@ def test_an_elided_clause_repeats_the_verb_before_for_its_object():
     mug = Frame("give", {"o": "mug"})
     assert combine(read(mug), [read(mug), read(Frame("pick_up", {"o": "mug"}))], ["hand me the cup", "the blue mug"]) is None
     assert combine(read(WIPE), [read(WIPE), read(Frame("pick_up", {"o": "can"}))], ["wipe the table", "then the can"]) is None
+    # an elided place: the verb before again, with another place ("then into the mug"), never an object
+    assert elided("then into the mug") == "the mug" and elided("into the mug and the can") is None
+    frames, _, _ = combine(read(pour), [read(pour), read(Frame("pick_up", {"o": "mug"}))],
+                           ["pour water into the glass", "then into the mug"])
+    assert frames == [pour, Frame("pour", {"o": "bottle", "c": "mug"})]
+    frames, _, _ = combine(read(PUT), [read(PUT), read(Frame("pick_up", {"o": "box"}))],
+                           ["put the can on the tray", "and then in the box"])
+    assert frames == [PUT, Frame("pick_place", {"o": "can", "d": "box"})]
+    assert combine(read(PUT), [read(PUT), read()], ["put the can on the tray", "on the left"]) is None
 
 
 def test_an_unsure_whole_reading_gives_way_to_sure_clauses_only_for_its_objects():
