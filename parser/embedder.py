@@ -254,9 +254,13 @@ _WRAP_LEAD = re.compile(r"^(?:\W*(?:(?:right\s+(?:then|so)|so\s+basically)\b\s*[
 _ASIDE = (r"when\s+you\s+(?:can|have\s+a\s+moment)|if\s+you\s+(?:don't\s+mind|can)|if\s+possible|right\s+away"
           r"|no\s+(?:rush|hurry)|now|that\s+would\s+be\s+great|i'd\s+appreciate\s+it|quickly|thx|pls|ok|okay"
           r"|i\s+think|or\s+whatever|if\s+that's\s+alright|you're\s+a\s+star|before\s+i\s+forget|and\s+that's\s+it"
-          r"|that's\s+all|so\s+it's\s+out\s+of\s+the\s+way")
-_THANKS = r"please|thanks(?:\s+(?:a\s+lot|so\s+much))?|thank\s+you|many\s+thanks"
-_WRAP_TAIL = re.compile(rf"(?:\s*[,;-]?\s*\b(?:{_THANKS}|{_ASIDE})\b)*\s*[.!?]*\s*$", re.I)
+          r"|that's\s+all|so\s+it's\s+out\s+of\s+the\s+way|real\s+quick|yeah|if\s+that's\s+ok|carefully|gently"
+          r"|i\s+guess")
+_THANKS = (r"please(?:\s+(?:and\s+(?:thank\s+you|thanks)|robot))?|thanks(?:\s+(?:a\s+lot|so\s+much|robot|in\s+advance))?"
+           r"|thank\s+you|many\s+thanks")
+# "for me" wraps a request as a tail, but the networks keep it: after a verb that fetches it asks for a give
+# ("nab the tea tray for me please")
+_WRAP_TAIL = re.compile(rf"(?:\s*[,;-]?\s*\b(?:{_THANKS}|for\s+me|{_ASIDE})\b)*\s*[.!?]*\s*$", re.I)
 # a first phrase that only says when or why ("before we finish up, ", "if you're not busy, ", "when you get a
 # chance, "): it names no thing, points to none and says no task, so the request is what follows it
 _WHEN_LEAD = re.compile(r"^(?:(?:before|after|when|whenever|while|since|if|as|once|because)\b[^,.;:!?]{0,40},"

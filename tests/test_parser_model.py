@@ -525,6 +525,8 @@ def test_a_trained_ramble_lead_a_list_of_three_clauses_and_a_put_back_after_a_po
     assert unwrapped("put it in the box, that's all") == ("", "put it in the box", ", that's all")   # trained tails
     assert unwrapped("hand me the cup before i forget")[2] == " before i forget"
     assert unwrapped("give me the ok sign")[2] == ""   # "ok" only as a tail
+    assert unwrapped("put the can in the box please and thank you")[2] == " please and thank you"
+    assert unwrapped("put the can in the box real quick, thanks robot")[1] == "put the can in the box"
     assert unwrapped("it's a bit of a mess here, take the can off the tray")[1] == "take the can off the tray"
     assert unwrapped("hmm, let me think... wipe the table")[1] == "wipe the table"
     assert unwrapped("you should put the can in the box")[0] == "you should "
@@ -534,6 +536,7 @@ def test_a_trained_ramble_lead_a_list_of_three_clauses_and_a_put_back_after_a_po
 
     assert informal("one more thing, stir the mug") == "stir the mug"
     assert informal("robot, could you stir the mug") == "robot, could you stir the mug"   # as trained
+    assert informal("nab the tray for me please") == "nab the tray for me please"   # "for me" may ask for a give
     assert informal("pls wipe the table") == "pls wipe the table" and informal("anyway, wipe the table") == "wipe the table"
     assert informal("hand me the cup, that would be great!") == "hand me the cup!"
     assert informal("give it to me when you can, thanks") == "give it to me, thanks"
