@@ -57,6 +57,7 @@ SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:(?:uh+|um+|er+m?)\s+)?(?:o
                    r"|\s*[,.;]\s*(?=(?:once|when|after|with)(?:\s+\S+){0,2}\s+(?:done|finished|through|full|clean|ready)\b)"
                    r"|\s*[,.;]\s*(?=oh,?\s+and\b)", re.I)
 _SENTENCE = re.compile(r"(?<=\w)\s*[.;]\s+", re.I)
+_AS_WELL_AS = re.compile(r"^(?P<a>.+?),?\s+as\s+well\s+as\s+(?P<b>(?P<ing>[a-z]+ing)\b.*)$", re.I)
 
 
 def _split(text: str) -> list[str]:
@@ -64,6 +65,9 @@ def _split(text: str) -> list[str]:
     task's verb ("wipe the table. put the can on the tray"; not "the tray is on the table. put ...")."""
     out = []
     for part in SPLIT.split(text.strip()):
+        if (m := _AS_WELL_AS.match(part)) and m["ing"].lower() in _imperatives():
+            out += [m["a"], _imperative(m["b"])]   # "A as well as B-ing": B said as a gerund, done after A
+            continue
         said = _SENTENCE.split(part)
         tasks = all(TASK_VERB.match(re.sub(r"^please\s+", "", s.strip(), flags=re.I)) for s in said)
         out += said if len(said) > 1 and tasks else [part]

@@ -522,3 +522,10 @@ def test_dont_forget_names_another_object_for_the_verb_before():
 def test_a_first_clause_said_with_first_fixes_the_order_as_said():
     assert split("clean the table first, then hand me the apple").ordered
     assert not split("clean the table, then hand me the apple").ordered
+
+
+def test_a_task_said_as_well_as_another_as_a_gerund_is_done_after_it():
+    assert splits("pour the water into the mug as well as putting the can on the tray")[0] == \
+        ["pour the water into the mug", "put the can on the tray"]
+    assert splits("put the pen as well as the spoon in the mug, then wipe the table")[0] == \
+        ["put the pen as well as the spoon in the mug", "wipe the table"]   # a list of objects stays one clause
