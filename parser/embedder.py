@@ -52,13 +52,13 @@ _IN_VESSEL = re.compile(r"\b((?:pour|tip|empty|decant|transfer|splash|drain)\s+(
                         r"(?:water|juice|milk|tea|coffee|soda|lemonade|soup|drink|liquid)\s+)"
                         r"(?:that's\s+|that\s+is\s+|which\s+is\s+)?in(?=(?:(?!\b(?:and|but|then)\b)[^,.;!?])*?\binto\b)", re.I)
 # a stir of a drink with no vessel said ("stir my tea", "give the coffee a stir"): the vessel is the one the
-# material names by that drink ("cup of tea", "coffee cup"); "the tea in the glass" says its own. Soup is
-# left to the networks: "stir the soup bowl and taste it" loses the unsupported tasting
-_DRINK_VESSEL = {"tea": "cup of tea", "coffee": "coffee cup"}
+# material names by that drink ("cup of tea", "coffee cup", "soup bowl"); "the tea in the glass" says its
+# own. "stir the soup" is left to the networks: "stir the soup bowl and taste it" loses the unsupported tasting
+_DRINK_VESSEL = {"tea": "cup of tea", "coffee": "coffee cup", "soup": "soup bowl"}
 _DET_ADJ = r"(?:(?:the|my|his|her|your|our|their|this|that)\s+)?(?:(?:hot|warm|fresh)\s+)?"
 _STIRRED_DRINK = re.compile(rf"\b(?:(?:stir|mix)\w*(?:\s+up)?\s+{_DET_ADJ}(?P<a>tea|coffee)\b"
                             r"(?!\s+(?:(?:like|um+|uh+|er+m?)\s+)?(?:cup|mug|bowl|tray|in|inside|from)\b)"
-                            rf"|give\s+{_DET_ADJ}(?P<b>tea|coffee)(?=\s+a\s+(?:\w+\s+)?stir\b))", re.I)
+                            rf"|give\s+{_DET_ADJ}(?P<b>tea|coffee|soup)(?=\s+a\s+(?:\w+\s+)?stir\b))", re.I)
 
 
 def _drink_vessel(m: re.Match) -> str:

@@ -403,6 +403,7 @@ def test_vague_nouns_and_a_vessel_said_by_its_contents_are_read_as_the_material_
     assert informal("stir my tea") == "stir my cup of tea" and informal("give the coffee a stir") == "give the coffee cup a stir"
     assert informal("stir the tea in the glass") == "stir the tea in the glass"
     assert informal("stir the soup") == "stir the soup"   # left to the networks
+    assert informal("give the soup a good stir") == "give the soup bowl a good stir"
     mug = Frame("stir", {"t": "spoon", "c": "mug"}).steps()
     assert p.parse("stir my tea").plan == mug and p.parse("stir the coffee please").plan == mug   # were unsupported and a bowl
     assert p.parse("stir the tea in the glass").plan == Frame("stir", {"t": "spoon", "c": "glass"}).steps()
