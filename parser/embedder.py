@@ -165,8 +165,11 @@ _TOPIC_THEM = re.compile(r"^\W*(?P<np>(?:the|my|your|his|her|our|their|that|this
 # the object said after the request that points to it ("put it in the box, the can"): read in the place of "it"
 _TAIL_TOPIC = re.compile(r"^(?P<head>[^,;.]*?)\b(?:it|them)\b(?P<rest>[^,;.]*),\s*(?P<np>(?:the|that|this|my|your|his|her)"
                          r"(?:\s+[a-z'-]+){1,3}?)(?:\s*,?\s*(?:i\s+mean|please))?\s*[.!]?\s*$", re.I)
-# what is not meant, said first as a bare object ("not the glass, the mug, hand it to me")
-_NOT_TOPIC = re.compile(r"^\W*not\s+(?:the|that|this|my|your)(?:\s+[a-z'-]+){1,3}?\s*,\s*(?=(?:the|that|this|my|your)\s)", re.I)
+# what is not meant, said first as a bare object ("not the glass, the mug, hand it to me"; "not the spoon,
+# give me the pen instead"; not where the request points back to it, "not the spoon, give it to me")
+_NOT_TOPIC = re.compile(r"^\W*(?:no\s*,\s*)?not\s+(?:the|that|this|my|your|his|her|our)(?:\s+[a-z'-]+){1,3}?\s*,\s*"
+                        r"(?=(?:the|that|this|my|your|his|her|our)\s|(?:please\s+)?(?:give|hand|pass|bring|get|fetch|put|place|set|stir|pour"
+                        r"|fill|wipe|clean|take|grab|pick)\b(?![^,.;!?]*\b(?:it|them)\b))", re.I)
 
 
 def _tail_topic(m: re.Match) -> str:

@@ -438,6 +438,8 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     assert informal("pick up the can and put it in the box, the big one") == \
         "pick up the can and put it in the box, the big one"   # "it" is the can; the tail only describes it
     assert informal("not the glass, the mug, hand it to me") == "the mug, hand it to me"
+    assert informal("not the spoon, give me the pen instead") == "give me the pen instead"
+    assert informal("not the spoon, give it to me") == "not the spoon, give it to me"   # it points back: left
     assert informal("move the marker on the plate to the box") == "move the marker to the box"
     assert informal("move the bottle on the left to the bowl") == "move the bottle on the left to the bowl"
     assert informal("put the mug on the tray to the left of the bowl") == "put the mug on the tray to the left of the bowl"
