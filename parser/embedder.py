@@ -115,9 +115,14 @@ _POUR_FOR = re.compile(r"\b(pour|fill)\s+(?:me|us|him|her|them)\s+(?=(?:a|an|som
 
 
 # a sentence that only says how things are, before the request ("the tray is on the table. put the mug on
-# the tray", "I'm making breakfast. pour ..."), is dropped when the request does not point back to it
-_CONTEXT = re.compile(r"^(?:there(?:'s|\s+is|\s+are)|i'm|i\s+am|we're|we\s+are|it's|(?:the|that|this)\s+[a-z]+\s+(?:is|are))\b"
-                      r"[^.!?;]*[.!?;]\s+(?=\S)", re.I)
+# the tray", "I'm making breakfast. pour ...", "i spilled some juice, could you ..."), is dropped when the
+# request does not point back to it
+_CONTEXT = re.compile(r"^(?:(?:there(?:'s|\s+is|\s+are)|i'm|i\s+am|we're|we\s+are|it's|(?:the|that|this)\s+[a-z]+\s+(?:is|are))\b"
+                      r"[^.!?;]*[.!?;]\s+(?=\S)"
+                      # or said with a comma before a request that asks ("i spilled some juice, could you wipe ..."),
+                      # not a wish, which is a request ("i want the apple, please ...")
+                      r"|(?:i|we|i'm|we're)\b(?![^.!?;,]*\b(?:want|need|like|love|wish|would|'d)\b)[^.!?;,]*,\s+"
+                      r"(?=(?:could|can|would|will)\s+you\b|please\b))", re.I)
 _POINTS_BACK = re.compile(r"\b(?:it|its|them|they|that|this|there|one|ones|same|those|these)\b", re.I)
 
 

@@ -422,6 +422,8 @@ def test_what_is_not_wanted_and_why_are_dropped_before_reading():
     assert informal("tilt the bottle over the mug") == "pour the bottle into the mug"   # the primitives' words
     assert informal("pour me a glass of water") == "pour a glass of water"   # the person poured for is no vessel
     assert informal("the tray is on the table. put the mug on the tray") == "put the mug on the tray"   # context only
+    assert informal("i spilled some juice, could you wipe the table") == "could you wipe the table"   # said with a comma
+    assert informal("i want the apple, please put the can in the box") == "i want the apple, please put the can in the box"
     # where an object is, said in a relative clause, only describes it; said last in a put, it may be where it goes
     assert informal("put the apple that's in the bowl on the plate") == "put the apple on the plate"
     assert informal("hand me the box with the apple in it") == "hand me the box"
