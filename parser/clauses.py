@@ -585,10 +585,11 @@ def _check(model, embedder, texts: list[str], decoded: list) -> list:
     from instruct2act.parser.decode import Decoded
     from instruct2act.parser.model import collate, top_layers
 
-    from instruct2act.parser.embedder import corrected, unpaused, untopic, unwrapped
+    from instruct2act.parser.embedder import corrected, uncontext, unpaused, untopic, unwrapped
 
-    # read inside what wraps the request ("okay, ...", "... please"); "hand me the apple, no, the can" is one clause
-    texts = [untopic(corrected(unpaused(unwrapped(t)[1]))) for t in texts]
+    # read inside what wraps the request ("okay, ...", "... please") and after what only says how things are
+    # ("i spilled some juice, could you ..."); "hand me the apple, no, the can" is one clause
+    texts = [untopic(corrected(unpaused(uncontext(unwrapped(t)[1])))) for t in texts]
     asks = [(i, ways) for i, (t, d) in enumerate(zip(texts, decoded)) if (ways := wanted(t, d))]
     lists = [(i, got) for i, (t, d) in enumerate(zip(texts, decoded))
              if (got := coordinated(t)) and (len(d.frames) < len(got[1]) or _mixed(d, got[1]))]

@@ -126,9 +126,16 @@ _CONTEXT = re.compile(r"^(?:(?:there(?:'s|\s+is|\s+are)|i'm|i\s+am|we're|we\s+ar
 _POINTS_BACK = re.compile(r"\b(?:it|its|them|they|that|this|there|one|ones|same|those|these)\b", re.I)
 
 
-def _unwanted(text: str) -> str:
+def uncontext(text: str) -> str:
+    """``text`` without a first sentence that only says how things are (:data:`_CONTEXT`), where the
+    request does not point back to it."""
     if (m := _CONTEXT.match(text)) and not _POINTS_BACK.search(text[m.end():]):
-        text = text[m.end():]
+        return text[m.end():]
+    return text
+
+
+def _unwanted(text: str) -> str:
+    text = uncontext(text)
     text = _POUR_FOR.sub(r"\1 ", _RELEASE.sub("", _TILT.sub(r"pour \g<o> into ", text)))
     text = _BARE_STIR.sub(r"\1 it", text)
     m = _REFUSED.match(text)

@@ -556,6 +556,8 @@ def test_a_trained_ramble_lead_a_list_of_three_clauses_and_a_put_back_after_a_po
         [Frame("stir", {"c": "mug", "t": "spoon"}), Frame("give", {"o": "mug"}), wipe])   # the wipe had been dropped
     assert p.parse("fill up the mug with coffee, then please put the bottle back on the tray").plan == \
         Frame("pour_put", {"o": "bottle", "c": "mug", "d": "tray"}).steps()   # the put had been dropped
+    assert p.parse("okay so um i spilled some juice, could you wipe the table and then, uh, pass me the cup").plan == \
+        chain_steps([wipe, Frame("give", {"o": "mug"})])   # the clauses had read the spill as a wipe too
 
 
 def test_the_shipped_parser_reads_trained_chains_said_out_of_order_and_as_sentences():
