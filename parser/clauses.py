@@ -48,8 +48,8 @@ _VERBS = r"(?:put|place|set|move|give|hand|pass|bring|pour|fill|stir|mix|wipe|cl
 TASK_VERB = re.compile(rf"^(?:then\s+)?{_VERBS}\b", re.I)
 
 # "A, then B", "A and then B", "A. then B", "A then B", "A, and after that B", "A, after that B", "A and B",
-# "A and uh then B", "A, after which B", "A and, while you're at it, B"; two sentences that each start with a task's verb ("A. B") split
-# too (:func:`_split`)
+# "A and uh then B", "A, after which B", "A and, while you're at it, B"; two sentences that each start with
+# a task's verb ("A. B") split too, and "A as well as B-ing" (:func:`_split`)
 # (a list, "the can on the tray and the apple in the bowl", has no clause a sure task alone)
 SPLIT = re.compile(r"(?:\s*[,.;]\s*|\s+)(?:and\s+)?(?:(?:uh+|um+|er+m?)\s+)?(?:only\s+)?"
                    r"(?:then(?:\s+after\s+that)?|after\s+that|after\s+which),?\s+|\s+before\s+you\s+(?=[a-z])"

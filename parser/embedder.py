@@ -117,8 +117,8 @@ _POUR_FOR = re.compile(r"\b(pour|fill)\s+(?:me|us|him|her|them)\s+(?=(?:a|an|som
 # a sentence that only says how things are, before the request ("the tray is on the table. put the mug on
 # the tray", "I'm making breakfast. pour ...", "i spilled some juice, could you ..."), is dropped when the
 # request does not point back to it
-_CONTEXT = re.compile(r"^(?:(?:there(?:'s|\s+is|\s+are)|i'm|i\s+am|we're|we\s+are|it's|(?:the|that|this)\s+[a-z]+\s+(?:is|are))\b"
-                      r"[^.!?;]*[.!?;]\s+(?=\S)"
+_CONTEXT = re.compile(r"^(?:(?:there(?:'s|\s+is|\s+are)|i'm|i\s+am|we're|we\s+are|it's"
+                      r"|(?:the|that|this)\s+[a-z]+\s+(?:is|are))\b[^.!?;]*[.!?;]\s+(?=\S)"
                       # or said with a comma before a request that asks ("i spilled some juice, could you wipe ..."),
                       # not a wish, which is a request ("i want the apple, please ...")
                       r"|(?:i|we|i'm|we're)\b(?![^.!?;,]*\b(?:want|need|like|love|wish|would|'d)\b)[^.!?;,]*,\s+"
@@ -180,8 +180,8 @@ _TAIL_TOPIC = re.compile(r"^(?P<head>[^,;.]*?)\b(?:it|them)\b(?P<rest>[^,;.]*),\
 # what is not meant, said first as a bare object ("not the glass, the mug, hand it to me"; "not the spoon,
 # give me the pen instead"; not where the request points back to it, "not the spoon, give it to me")
 _NOT_TOPIC = re.compile(r"^\W*(?:no\s*,\s*)?not\s+(?:the|that|this|my|your|his|her|our)(?:\s+[a-z'-]+){1,3}?\s*,\s*"
-                        r"(?=(?:the|that|this|my|your|his|her|our)\s|(?:please\s+)?(?:give|hand|pass|bring|get|fetch|put|place|set|stir|pour"
-                        r"|fill|wipe|clean|take|grab|pick)\b(?![^,.;!?]*\b(?:it|them)\b))", re.I)
+                        r"(?=(?:the|that|this|my|your|his|her|our)\s|(?:please\s+)?(?:give|hand|pass|bring|get|fetch|put|place"
+                        r"|set|stir|pour|fill|wipe|clean|take|grab|pick)\b(?![^,.;!?]*\b(?:it|them)\b))", re.I)
 
 
 def _tail_topic(m: re.Match) -> str:
