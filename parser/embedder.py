@@ -56,15 +56,13 @@ _IN_VESSEL = re.compile(r"\b((?:pour|tip|empty|decant|transfer|splash|drain)\s+(
 # own. "stir the soup" is left to the networks: "stir the soup bowl and taste it" loses the unsupported tasting
 _DRINK_VESSEL = {"tea": "cup of tea", "coffee": "coffee cup", "soup": "soup bowl"}
 _DET_ADJ = r"(?:(?:the|my|his|her|your|our|their|this|that)\s+)?(?:(?:hot|warm|fresh)\s+)?"
-_STIRRED_DRINK = re.compile(rf"\b(?:(?:stir|mix)\w*(?:\s+up)?\s+{_DET_ADJ}(?P<a>tea|coffee)\b"
-                            r"(?!\s+(?:(?:like|um+|uh+|er+m?)\s+)?(?:cup|mug|bowl|tray|in|inside|from)\b)"
-                            rf"|give\s+{_DET_ADJ}(?P<b>tea|coffee|soup)(?=\s+a\s+(?:\w+\s+)?stir\b))", re.I)
+_STIRRED_DRINK = re.compile(rf"\b(?P<lead>(?:stir|mix)\w*(?:\s+up)?\s+{_DET_ADJ})(?P<drink>tea|coffee)\b"
+                            r"(?!\s+(?:(?:like|um+|uh+|er+m?)\s+)?(?:cup|mug|bowl|tray|in|inside|from)\b)", re.I)
+_GIVEN_A_STIR = re.compile(rf"\b(?P<lead>give\s+{_DET_ADJ})(?P<drink>tea|coffee|soup)(?=\s+a\s+(?:\w+\s+)?stir\b)", re.I)
 
 
 def _drink_vessel(m: re.Match) -> str:
-    g = "a" if m.group("a") else "b"
-    text, start = m.group(0), m.start(g) - m.start()
-    return text[:start] + _DRINK_VESSEL[m.group(g).lower()] + text[m.end(g) - m.start():]
+    return m["lead"] + _DRINK_VESSEL[m["drink"].lower()]
 
 
 # a self-correction: what is said after the marker replaces the place or object just said before it
@@ -340,7 +338,7 @@ def informal(text: str) -> str:
     text = _unwanted(text)
     text = _FILLED_NP.sub(lambda m: "that" + (" " if m.group(0)[-1:].isspace() else ""), _WRAPPED_FILLER.sub(r"\1 ", text))
     text = _IN_VESSEL.sub(r"\1from", VAGUE.sub("thing", text))
-    text = _STIRRED_DRINK.sub(_drink_vessel, text)
+    text = _GIVEN_A_STIR.sub(_drink_vessel, _STIRRED_DRINK.sub(_drink_vessel, text))
     # said last, the place is where the object goes for a put ("put the apple that's in the bowl"? it asks)
     text = _GRAB_FOR.sub("get ", _FROM_WHERE.sub(r"\g<head>", untopic(text)))
     put = PUT_VERB.search(text)
