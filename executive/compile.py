@@ -301,5 +301,6 @@ def default_checks(plan: list[str]) -> list[str]:
             if o not in CATALOGUE or CATALOGUE[o].has_up:
                 out.append(f"upright({o})")
         elif names[-1] == "lift":
-            out.append(f"held({o})")
+            # picked up means held and raised, not squeezed where it stood
+            out += [f"held({o})", f"lifted({o}) >= 0.05"]
     return [c for c in dict.fromkeys(out) if "?" not in c]

@@ -210,8 +210,10 @@ def run_mission(mission, given: dict[str, str], registry, log: Path, *, seed: in
             values = _evaluate(world, checks)
             summary["checks"] = values
             summary["collisions"] = world.arm_collisions()
+            # what the plan does not name should be where it stood: knocking it over is no success
+            summary["collateral"] = world.disturbed(_named(plan, root))
             summary["success"] = (summary["halted"] is None and all(values[c] is True for c in checks)
-                                  and not summary["collisions"])
+                                  and not summary["collisions"] and not summary["collateral"])
             code = EXIT_OK if summary["success"] else EXIT_FAILED
         return _finish(summary, log, w0, code, view != "quiet")
     except KeyboardInterrupt:           # during parsing or building: nothing moved yet
@@ -284,6 +286,15 @@ def _evaluate(world, checks: list[str]) -> dict:
     return out
 
 
+def _named(plan: list[str], root) -> set[str]:
+    """The objects a plan (its ``?`` resolved) names as arguments."""
+    out = set()
+    for s in _resolved(plan, root):
+        _, _, rest = s.partition("(")
+        out.update(a.strip() for a in rest.rstrip(")").split(",") if a.strip())
+    return out
+
+
 def _resolved(plan: list[str], root) -> list[str]:
     """The plan with ``?`` replaced by what the ask-user nodes were told (for the default checks)."""
     import py_trees
@@ -313,6 +324,8 @@ def _finish(summary: dict, log: Path, w0: float, code: int, show: bool = True) -
         print(f"  {name:34s} {value}")
     for hit in summary.get("collisions", []):
         print(f"  collision: {hit}")
+    for hit in summary.get("collateral", []):
+        print(f"  collateral: {hit}")
     print(f"{summary['mission']}: {verdict}  [sim {summary['sim_s']:.1f} s, wall {summary['wall_s']:.1f} s]  log: {log}")
     return code, summary
 

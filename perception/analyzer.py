@@ -42,6 +42,8 @@ from .detector import WEIGHTS_DIR, Detection
 OFFSETS_FILE = WEIGHTS_DIR / "centre_offsets.json"
 TABLE_CLEARANCE = 0.004  # m; depth pixels lower than this above z = 0 belong to the table
 SEEN_VOXEL = 0.01        # m: the cell of the map of what stands on the table
+DIRT_CELL = 0.01         # m: the cell of the map of the dirt seen on the table
+DIRT_MIN_PX = 3          # a cell is dirty once this many of a view's pixels in it are
 
 
 @dataclass(frozen=True)
@@ -102,6 +104,7 @@ class EnvironmentAnalyzer:
         self._depth_for: tuple[int, np.ndarray] | None = None  # (id of the frame, its filtered depth)
         self._seen: dict[tuple[int, int, int], np.ndarray] = {}  # voxel -> a point seen standing there
         self._looked_at: list[np.ndarray] = []  # (x, y) where each mapped view's optical axis met the table
+        self._dirt: dict[tuple[int, int], np.ndarray] = {}  # 1 cm cell -> mean xy of the dirt seen in it
 
     @classmethod
     def for_world(cls, world, backend: str = "yolo", conf: float = 0.5, weights=None,
@@ -167,6 +170,33 @@ class EnvironmentAnalyzer:
         keys, first = np.unique(np.floor(pts / SEEN_VOXEL).astype(np.int64), axis=0, return_index=True)
         for k, i in zip(map(tuple, keys), first):
             self._seen.setdefault(k, pts[i])
+        self.remember_dirt(frame)
+
+    def remember_dirt(self, frame=None) -> None:
+        """Map the dirt a frame shows on the table (:mod:`.dirt`), 1 cm cells: a cell seen dirty is
+        added, a cell the frame showed clean is dropped (a wipe cleared it)."""
+        from .dirt import dirt_points
+
+        frame = self.capture() if frame is None else frame
+        dirt, table = dirt_points(frame, self.filtered_depth(frame), self.robot_mask(frame))
+        cells = np.floor(table / DIRT_CELL).astype(np.int64)
+        dirty = np.floor(dirt / DIRT_CELL).astype(np.int64)
+        seen, counts = np.unique(cells, axis=0, return_counts=True) if len(cells) else (cells, [])
+        d_keys, d_inv, d_counts = (np.unique(dirty, axis=0, return_inverse=True, return_counts=True)
+                                   if len(dirty) else (dirty, np.zeros(0, int), []))
+        marked = {tuple(k): (n, i) for i, (k, n) in enumerate(zip(d_keys, d_counts))}
+        for k, n in zip(map(tuple, seen), counts):
+            if n < 4 * DIRT_MIN_PX:
+                continue                       # the cell's edge of the view: too little of it seen to judge
+            hit = marked.get(k)
+            if hit is not None and hit[0] >= DIRT_MIN_PX:
+                self._dirt[k] = dirt[np.ravel(d_inv) == hit[1]].mean(axis=0)
+            else:
+                self._dirt.pop(k, None)
+
+    def dirt_seen(self) -> np.ndarray:
+        """The xy of each 1 cm cell of table seen dirty (and not since seen clean), (N, 2)."""
+        return np.array(list(self._dirt.values())).reshape(-1, 2)
 
     def seen_points(self) -> np.ndarray:
         """One point per 1 cm cell of everything :meth:`remember_surroundings` was shown, (N, 3):

@@ -187,6 +187,18 @@ class _Leaf(Primitive):
             self.io.hold()
             yield
 
+    def look_from_above(self, xy, **view):
+        """An observation pose aimed at the table point ``xy`` (skipped where the arm cannot reach
+        one); ``view``: ``distance`` and ``tilt`` of :func:`~instruct2act.perception.analyzer.observation_pose`."""
+        from instruct2act.perception.analyzer import observation_pose
+        from instruct2act.worlds.errors import UnreachableError
+
+        try:
+            q = observation_pose(self.io.kin, tuple(xy), q0=self.io.q, **view)
+        except UnreachableError:
+            return
+        yield from self.settled_at(q)
+
     def line_to(self, T_goal: np.ndarray, speed: float = 0.1, turn_speed: float = 0.8,
                 give_up_s: float | None = None):
         """A straight line to ``T_goal`` at about ``speed`` m/s, turning at most ``turn_speed`` rad/s."""
@@ -353,16 +365,6 @@ class Locate(_Leaf):
             if again.found and np.linalg.norm(again.position - result.position) < 0.1:
                 result = again
         self.remember(result)
-
-    def look_from_above(self, xy):
-        from instruct2act.perception.analyzer import observation_pose
-        from instruct2act.worlds.errors import UnreachableError
-
-        try:
-            q = observation_pose(self.io.kin, tuple(xy), q0=self.io.q)
-        except UnreachableError:
-            return
-        yield from self.settled_at(q)
 
 
 class Survey(_Leaf):
@@ -627,38 +629,89 @@ class Wipe(_Leaf):
     NAME = "wipe"
     ARGS = (Arg("s", "table", "the surface (always table)"),)
     POST = ("wiped(s)",)
-    HELP = "wipe the table's wipe area with the held tool: the periodic DATRN 'wipe' pattern, skimming the table"
+    HELP = ("find the dirt on the table with the wrist camera (perception.dirt) and wipe what was "
+            "found with the held tool, pressed on the table: the periodic DATRN 'wipe' pattern")
 
-    TIMEOUT = 60.0
+    TIMEOUT = 120.0
     PERIOD = 9.0               # s a cycle of the pattern takes (the demonstration's 4.5 s, at half speed)
-    # the sponge's bottom this far above the table top: with position control only (no force
-    # sensing), pressing a rigid sponge flat into the rigid table twists it in the grasp
-    SKIM = 0.0015
+    # the sponge's bottom this far below the table top: the PD loop's error presses it on the
+    # table (a mark comes off only under a sponge that presses); more twists it in the grasp
+    PRESS = 0.002
+    MARGIN = 0.012             # m the wiped area reaches past the outermost dirt seen
+    PASSES = 2                 # wipe, look again, wipe what is left once more
+    # where it looks for dirt no view has shown yet: the scan's poses lean far back toward the
+    # base, where the held sponge hangs into the shoulder; these look down more steeply
+    VIEWS = ((0.45, 0.0), (0.42, 0.26), (0.42, -0.26), (0.30, 0.12), (0.30, -0.12))
+    VIEW = {"distance": 0.55, "tilt": 0.3}
 
     def run(self):
         io, (s,) = self.io, self.values
         if s != "table":
             raise LeafFailed(f"only the table can be wiped, not the {s}")
         held = self.need_tool("sponge")
-        c, size = io.wipe_area
+        R0 = self.held_object_pose(held)[:3, :3]         # flat, as just grasped from the table
+        self._yaw = math.atan2(R0[1, 0], R0[0, 0])
+        analyzer = io.analyzer
+        up = io.tool_pose()
+        up[2, 3] += 0.03
+        yield from self.line_to(up, speed=0.08)
+        if not len(analyzer.dirt_seen()):
+            # no view so far showed dirt: look over the table until one does
+            for xy in self.VIEWS:
+                yield from self.look_from_above(xy, **self.VIEW)
+                analyzer.remember_dirt()
+                if len(analyzer.dirt_seen()):
+                    break
+        if not len(analyzer.dirt_seen()):
+            raise LeafFailed("no dirt seen on the table")
+        for k in range(self.PASSES):
+            # from above the spill, where it shows whole, not at the edge of a view
+            yield from self.look_from_above(self.spill(analyzer.dirt_seen()).mean(axis=0), **self.VIEW)
+            analyzer.remember_dirt()
+            spill = self.spill(analyzer.dirt_seen())
+            if not len(spill):
+                if k == 0:
+                    raise LeafFailed("the dirt seen earlier is not there from above")
+                break
+            lo, hi = spill.min(axis=0) - self.MARGIN, spill.max(axis=0) + self.MARGIN
+            self.feedback_message = f"wiping {100 * (hi - lo)[0]:.0f} x {100 * (hi - lo)[1]:.0f} cm"
+            yield from self.wipe_area(held, (lo + hi) / 2, hi - lo)
+            if not io.something_between_pads():
+                raise LeafFailed(f"the {held.name} slipped out of the gripper while wiping")
+
+    @staticmethod
+    def spill(points: np.ndarray, radius: float = 0.12) -> np.ndarray:
+        """The dirt cells around the densest one (within ``radius``): one spill, not a stray cell across the table."""
+        if len(points) < 2:
+            return points
+        d = np.linalg.norm(points[:, None] - points[None], axis=-1)
+        core = points[int(np.argmax((d < 0.03).sum(axis=1)))]
+        return points[np.linalg.norm(points - core, axis=1) <= radius]
+
+    def wipe_area(self, held, c: np.ndarray, size: np.ndarray):
+        io = self.io
         # the tool's centre sweeps the area's length and crosses its width edge to edge
         _, y = io.demo_model("wipe").rollout(centre=[c[0], c[1], 0.0], extent=[max(size[0] / 2 - 0.01, 0.01),
                                                                           size[1] / 2 + 0.005, 0.0],
                                              n_cycles=1.0, period=self.PERIOD, dt=io.dt)
-        R_obj = self.held_object_pose(held)[:3, :3]
+        # flat on the table at the yaw it had when grasped (the views tilt the hand, not the wipe)
+        R_obj = G.rotz(self._yaw)
 
         def tool_at(x, y_, z):
             return G.tool_for(G.homogeneous(R_obj, [x, y_, z]), held.T_tool_obj)
-        up = io.tool_pose()
-        up[2, 3] += 0.03
-        yield from self.line_to(up, speed=0.08)
-        yield from self.line_to(tool_at(y[0, 0], y[0, 1], 0.03), speed=0.12)
-        yield from self.line_to(tool_at(y[0, 0], y[0, 1], self.SKIM), speed=0.04)
-        path = np.array([tool_at(p[0], p[1], self.SKIM)[:3, 3] for p in y])
+        # from the view high above: a joint move to above the start (a straight line from there
+        # runs into the joint limits), then straight down
+        T = tool_at(y[0, 0], y[0, 1], 0.08)
+        try:
+            q = io.kin.ik(T[:3, 3], T[:3, :3], q0=io.q, tol=5e-4, rot_tol=5e-3, restarts=8)
+        except UnreachableError:
+            raise LeafFailed(f"the dirt at ({c[0]:.2f}, {c[1]:.2f}) is out of reach for wiping") from None
+        yield from self.settled_at(q)
+        yield from self.line_to(tool_at(y[0, 0], y[0, 1], 0.03), speed=0.08)
+        yield from self.line_to(tool_at(y[0, 0], y[0, 1], -self.PRESS), speed=0.04)
+        path = np.array([tool_at(p[0], p[1], -self.PRESS)[:3, 3] for p in y])
         yield from self.follow(_eased_clock(len(path), io.dt, ramp=1.5), path, io.tool_pose()[:3, :3])
         yield from self.line_to(tool_at(y[-1, 0], y[-1, 1], 0.03), speed=0.08)
-        if not io.something_between_pads():
-            raise LeafFailed(f"the {held.name} slipped out of the gripper while wiping")
 
 
 class Tilt(_Leaf):

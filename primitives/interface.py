@@ -4,8 +4,8 @@
 ``worlds.World`` and handed to every leaf's ``setup(io=...)``. It offers joint state and
 commands, the gripper (command, opening, whether something is squeezed between the pads),
 the wrist camera through ``perception``'s analyzer, the kinematics, the demonstration
-library, the simulated clock, and what the task was set up with: the hand-over point and
-the area of the table a wipe covers. It has no
+library, the simulated clock, and the hand-over point the task was set up with. The dirt a wipe
+clears is found through the camera (``perception.dirt``), never given. It has no
 method that returns an object's pose: a leaf knows where things are only from what the
 camera showed it (``tests/test_primitives.py`` also checks that no module under
 ``primitives/`` calls the world's pose functions). It never steps the physics.
@@ -32,11 +32,6 @@ class RobotIO:
         self.analyzer = analyzer if analyzer is not None else EnvironmentAnalyzer.for_world(world, backend,
                                                                                               inference=inference)
         self.hand_over_point = np.array(world.hand_over_zone[0], float)
-        # the part of the table a wipe covers: the scene's whole dirt region (every centre it
-        # may draw, plus the patch's size), which the task gives, not where the dirt lies today
-        d = world.spec.dirt
-        self.wipe_area = (np.array([(d.x.lo + d.x.hi) / 2, (d.y.lo + d.y.hi) / 2]),
-                          np.array([d.size[0] + d.x.hi - d.x.lo, d.size[1] + d.y.hi - d.y.lo]))
         self.limits = Limits.gen3(kin=self.kin)
 
     # -- clock and joints ----------------------------------------------------------

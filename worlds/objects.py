@@ -442,17 +442,20 @@ def build_table(client: int, size: tuple[float, float, float], centre: tuple[flo
 
 
 def build_dirt(client: int, centre: tuple[float, float], size: tuple[float, float], grid: tuple[int, int]) -> list[int]:
-    """Flat marks on the table (visual only, no collision); returns their body ids."""
-    import pybullet as p
-
+    """A grid of flat marks over ``size`` at ``centre`` (visual only, no collision); their body ids."""
     nx, ny = grid
     xs = [centre[0] - size[0] / 2 + size[0] * (i + 0.5) / nx for i in range(nx)]
     ys = [centre[1] - size[1] / 2 + size[1] * (j + 0.5) / ny for j in range(ny)]
-    rad = 0.45 * min(size[0] / nx, size[1] / ny)
-    vis = p.createVisualShape(p.GEOM_CYLINDER, radius=rad, length=0.001, rgbaColor=list(DIRT_COLOUR),
+    return build_marks(client, [(x, y) for x in xs for y in ys], 0.45 * min(size[0] / nx, size[1] / ny))
+
+
+def build_marks(client: int, marks, radius: float, colour=DIRT_COLOUR) -> list[int]:
+    """Flat round marks 1 mm thick on the table (visual only, no collision); their body ids."""
+    import pybullet as p
+
+    vis = p.createVisualShape(p.GEOM_CYLINDER, radius=radius, length=0.001, rgbaColor=list(colour),
                               physicsClientId=client)
-    return [p.createMultiBody(0.0, -1, vis, basePosition=[x, y, 0.0006], physicsClientId=client)
-            for x in xs for y in ys]
+    return [p.createMultiBody(0.0, -1, vis, basePosition=[x, y, 0.0006], physicsClientId=client) for x, y in marks]
 
 
 def build_hand(client: int, centre: tuple[float, float, float]) -> int:

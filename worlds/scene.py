@@ -31,10 +31,16 @@ BASE_KEEP_OUT = 0.16          # nothing is placed within this radius of the robo
 MAX_TRIES = 50                # rejection-sampling attempts per object
 MAX_LAYOUTS = 20              # whole-table redraws before giving up
 
-_TOP_KEYS = ("name", "table", "hand_over", "dirt", "objects")
+_TOP_KEYS = ("name", "table", "hand_over", "dirt", "objects", "gap")
+_REQUIRED_TOP = ("table", "hand_over", "dirt", "objects")
 _TABLE_KEYS = ("size", "centre", "friction")
 _HAND_KEYS = ("centre", "radius")
-_DIRT_KEYS = ("x", "y", "size", "grid")
+_DIRT_KEYS = ("x", "y", "size", "grid", "yaw", "shapes", "colours")
+DIRT_SHAPES = ("patch", "streak", "spots")
+# what was spilt: rgba of its marks (all far from the table's lacquered wood in colour)
+DIRT_COLOURS = {"coffee": (0.35, 0.22, 0.08, 1.0), "wine": (0.45, 0.05, 0.15, 1.0), "ink": (0.10, 0.15, 0.45, 1.0),
+                "grass": (0.25, 0.45, 0.10, 1.0), "soot": (0.18, 0.18, 0.18, 1.0)}
+GAP = 0.005                   # m between two objects' footprints (a scene's ``gap`` may say more)
 _OBJECT_KEYS = ("x", "y", "yaw")
 
 
@@ -82,11 +88,41 @@ class DirtSpec:
     y: Range
     size: tuple[float, float]     # extent along x, y
     grid: tuple[int, int]         # markers along x, y
+    yaw: Range = Range(0.0, 0.0)  # turn of the patch about +z
+    shapes: tuple[str, ...] = ("patch",)   # drawn per seed (DIRT_SHAPES)
+    colours: tuple[str, ...] = ("coffee",)  # drawn per seed (DIRT_COLOURS)
 
     @property
     def footprint(self) -> float:
         # the patch plus room for the wiping tool to sweep past its edge
         return 0.5 * math.hypot(*self.size) + 0.05
+
+    def marks(self, centre: tuple[float, float], rng: np.random.Generator
+              ) -> tuple[tuple[tuple[float, float], ...], float, str]:
+        """The marks of one spill at ``centre``: their centres, their radius and the colour's name.
+
+        ``patch`` is the grid over ``size``; ``streak`` a line of twice as many marks along the
+        patch's diagonal; ``spots`` as many marks scattered over the ellipse in ``size``. All are
+        turned by ``yaw`` and stay inside the footprint the layout keeps clear."""
+        shape = self.shapes[int(rng.integers(len(self.shapes)))]
+        colour = self.colours[int(rng.integers(len(self.colours)))]
+        yaw = self.yaw.sample(rng)
+        (sx, sy), (nx, ny) = self.size, self.grid
+        rad = 0.45 * min(sx / nx, sy / ny)
+        if shape == "patch":
+            local = [(-sx / 2 + sx * (i + 0.5) / nx, -sy / 2 + sy * (j + 0.5) / ny) for i in range(nx) for j in range(ny)]
+        elif shape == "streak":
+            n, length = 2 * max(nx, ny), math.hypot(sx, sy)
+            local = [(-length / 2 + length * (i + 0.5) / n, 0.0) for i in range(n)]
+        else:
+            local = []
+            while len(local) < nx * ny:
+                u, v = rng.uniform(-1.0, 1.0, 2)
+                if u * u + v * v <= 1.0:
+                    local.append((u * (sx / 2 - rad), v * (sy / 2 - rad)))
+        c, s_ = math.cos(yaw), math.sin(yaw)
+        pts = tuple((centre[0] + c * x - s_ * y, centre[1] + s_ * x + c * y) for x, y in local)
+        return pts, rad, colour
 
 
 @dataclass(frozen=True)
@@ -103,6 +139,9 @@ class Layout:
 
     poses: dict[str, tuple[float, float, float]]   # name -> (x, y, yaw) of the object's bottom centre
     dirt_centre: tuple[float, float]
+    dirt_marks: tuple[tuple[float, float], ...] = ()   # centres of the dirt's marks
+    dirt_radius: float = 0.0
+    dirt_colour: str = "coffee"
 
 
 @dataclass(frozen=True)
@@ -113,6 +152,7 @@ class SceneSpec:
     hand_over: HandOverSpec
     dirt: DirtSpec
     objects: dict[str, ObjectSpec] = field(default_factory=dict)
+    gap: float = GAP              # m kept between two footprints (and the dirt's)
 
     def sample(self, seed: int) -> Layout:
         """Draw the initial layout for ``seed``: same seed, same layout, bit for bit.
@@ -129,7 +169,8 @@ class SceneSpec:
                 r = FOOTPRINT[name]
                 for _ in range(MAX_TRIES):
                     x, y, yaw = spec.x.sample(rng), spec.y.sample(rng), spec.yaw.sample(rng)
-                    if all(math.hypot(x - px, y - py) >= r + pr + 0.005 for px, py, pr in placed):
+                    if (all(math.hypot(x - px, y - py) >= r + pr + self.gap for px, py, pr in placed)
+                            and math.hypot(x, y) >= BASE_KEEP_OUT + r):
                         break
                 else:
                     stuck = name
@@ -137,7 +178,10 @@ class SceneSpec:
                 placed.append((x, y, r))
                 poses[name] = (x, y, yaw)
             else:
-                return Layout(poses=poses, dirt_centre=dirt)
+                # the spill's shape and colour come from a stream of their own: adding them left
+                # every earlier scene's layouts as they were
+                marks, rad, colour = self.dirt.marks(dirt, np.random.default_rng([seed, 1]))
+                return Layout(poses=poses, dirt_centre=dirt, dirt_marks=marks, dirt_radius=rad, dirt_colour=colour)
         raise SceneError(
             f"{self.path}: objects.{stuck}: no pose in its range clears the other objects "
             f"(seed {seed}, {MAX_LAYOUTS} layouts tried); widen or move its x/y range")
@@ -223,7 +267,7 @@ def load_scene(name_or_path: str = "tabletop", overrides: dict | None = None) ->
         mark = getattr(exc, "problem_mark", None)
         line = f" line {mark.line + 1}" if mark is not None else ""
         raise SceneError(f"{where}:{line}: malformed YAML ({getattr(exc, 'problem', exc)})") from None
-    raw = _keys(where, "scene", raw, _TOP_KEYS, required=_TOP_KEYS[1:])
+    raw = _keys(where, "scene", raw, _TOP_KEYS, required=_REQUIRED_TOP)
     if overrides:
         overrides = dict(overrides)
         only = overrides.pop("only", None)
@@ -258,12 +302,15 @@ def load_scene(name_or_path: str = "tabletop", overrides: dict | None = None) ->
     if hand.radius <= 0:
         raise SceneError(f"{where}: hand_over.radius: must be positive, got {hand.radius}")
 
-    d = _keys(where, "dirt", raw["dirt"], _DIRT_KEYS, required=_DIRT_KEYS)
+    d = _keys(where, "dirt", raw["dirt"], _DIRT_KEYS, required=_DIRT_KEYS[:4])
     grid = d["grid"]
     if not (isinstance(grid, (list, tuple)) and len(grid) == 2 and all(isinstance(g, int) and g > 0 for g in grid)):
         raise SceneError(f"{where}: dirt.grid: expected two positive integers [nx, ny], got {grid!r}")
+    shapes = _choices(where, "dirt.shapes", d.get("shapes", ["patch"]), DIRT_SHAPES)
+    colours = _choices(where, "dirt.colours", d.get("colours", ["coffee"]), tuple(DIRT_COLOURS))
     dirt = DirtSpec(x=_range(where, "dirt.x", d["x"]), y=_range(where, "dirt.y", d["y"]),
-                    size=_vector(where, "dirt.size", d["size"], 2), grid=(grid[0], grid[1]))
+                    size=_vector(where, "dirt.size", d["size"], 2), grid=(grid[0], grid[1]),
+                    yaw=_range(where, "dirt.yaw", d.get("yaw", 0.0)), shapes=shapes, colours=colours)
     _on_table(where, "dirt", table, dirt.x, dirt.y, dirt.footprint)
 
     objs = raw["objects"]
@@ -280,8 +327,19 @@ def load_scene(name_or_path: str = "tabletop", overrides: dict | None = None) ->
                           yaw=_range(where, f"objects.{name}.yaw", o.get("yaw", 0.0)))
         _on_table(where, f"objects.{name}", table, spec.x, spec.y, FOOTPRINT[name])
         objects[name] = spec
+    gap = _number(where, "gap", raw.get("gap", GAP))
+    if not 0 <= gap <= 0.1:
+        raise SceneError(f"{where}: gap: expected metres between footprints in 0 .. 0.1, got {gap}")
     return SceneSpec(name=str(raw.get("name", path.stem)), path=where, table=table, hand_over=hand,
-                     dirt=dirt, objects=objects)
+                     dirt=dirt, objects=objects, gap=gap)
+
+
+def _choices(where: str, key: str, value: Any, valid: tuple[str, ...]) -> tuple[str, ...]:
+    if isinstance(value, str):
+        value = [value]
+    if not isinstance(value, (list, tuple)) or not value or any(v not in valid for v in value):
+        raise SceneError(f"{where}: {key}: expected a list of names from {', '.join(valid)}, got {value!r}")
+    return tuple(value)
 
 
 def _on_table(where: str, key: str, table: TableSpec, x: Range, y: Range, radius: float) -> None:

@@ -306,8 +306,10 @@ class Oracle:
     def wipe(self, tool: str = "sponge") -> None:
         w = self.world
         T_obj = self.pick(tool, lift=0.03)
-        cx, cy = w.layout.dirt_centre
-        sx, sy = w.spec.dirt.size
+        marks = np.array(w.layout.dirt_marks).reshape(-1, 2)
+        lo = marks.min(axis=0) - w.layout.dirt_radius
+        hi = marks.max(axis=0) + w.layout.dirt_radius
+        (cx, cy), (sx, sy) = (lo + hi) / 2, hi - lo
         R = w.transform(tool)[:3, :3]
         yaw = math.atan2(R[1, 0], R[0, 0])
         hx, hy = CATALOGUE[tool].extra["half"]
@@ -315,7 +317,7 @@ class Oracle:
         rows = max(1, int(math.ceil(sy / (2 * hy * 0.8))))
         ys = np.linspace(cy - sy / 2 + hy * 0.7, cy + sy / 2 - hy * 0.7, rows) if rows > 1 else [cy]
         x0, x1 = cx - sx / 2 - 0.005, cx + sx / 2 + 0.005
-        press = 0.0                        # the sponge just touching the table top
+        press = -0.002                     # pressed on the table top: a mark comes off under a pressing sponge
         def at(x, y, z):
             return self.tool_for(_pose(_rotz(yaw), [x, y, z]), T_obj)
         self.move_to(at(x0, ys[0], 0.03))

@@ -21,9 +21,9 @@ import re
 import numpy as np
 
 from .errors import WorldError
-from .objects import (CATALOGUE, build_dirt, build_hand, build_object, build_particles, build_table, particle,
+from .objects import (CATALOGUE, build_hand, build_marks, build_object, build_particles, build_table, particle,
                       particle_shapes)
-from .scene import OBJECT_NAMES, SceneSpec, load_scene
+from .scene import DIRT_COLOURS, OBJECT_NAMES, SceneSpec, load_scene
 
 # 15 sweeps left a firmly held spoon or bottle turning about the line between the pads under
 # torques far below their friction limit (the solver had not converged); 30 held them with the
@@ -36,7 +36,9 @@ SOLVER_ITERATIONS = 50
 # than the physics itself
 CONTROL_STEPS = 4
 UPRIGHT_TOL = math.radians(15.0)     # tilt of an object's +z from vertical that still counts as upright
-WIPE_HEIGHT = 0.006                  # the sponge's bottom within this of the table top counts as touching it
+WIPE_FORCE = 1.0                     # N the sponge must press on the table for the marks under it to come off
+COLLATERAL_MOVE = 0.03               # m an object the plan does not name may move before it counts as disturbed
+GIVEN_SLIP = 0.03                    # m a taken object may have shifted in the person's hand and still be held
 # m: nearer a container's axis the tip's angle about it is not counted; a tip sliding straight
 # across the axis (a released spoon falling over) sweeps half a turn of either sign
 STIR_AXIS_R = 0.01
@@ -56,8 +58,8 @@ WATER_THAW_MOVE, WATER_THAW_TURN = 0.0003, 0.005   # m, rad: what holds frozen w
 # water at rest in the bottle freezes in it when the bottle stands within WATER_FREEZE_TILT of
 # upright, and thaws past WATER_THAW_TILT, well before any water could reach the neck
 WATER_FREEZE_TILT, WATER_THAW_TILT = math.radians(10.0), math.radians(20.0)
-CHECKS = ("on", "upright", "held", "poured", "wiped", "stirred", "given")
-_ARITY = {"on": 2, "upright": 1, "held": 1, "poured": 2, "wiped": 1, "stirred": 1, "given": 1}
+CHECKS = ("on", "upright", "held", "lifted", "poured", "wiped", "stirred", "given")
+_ARITY = {"on": 2, "upright": 1, "held": 1, "lifted": 1, "poured": 2, "wiped": 1, "stirred": 1, "given": 1}
 _EXPR = re.compile(r"^\s*([a-z_]+)\s*\(\s*([^()]*?)\s*\)\s*(?:(>=|<=|>|<|==)\s*([-+0-9.eE]+)\s*)?$")
 _COMPARE = {">=": float.__ge__, "<=": float.__le__, ">": float.__gt__, "<": float.__lt__, "==": float.__eq__}
 
@@ -114,14 +116,15 @@ class World:
         if "bottle" in self.objects:
             x, y, yaw = self.layout.poses["bottle"]
             self.particles = build_particles(c, (x, y), yaw, CATALOGUE["bottle"].extra.get("particles", 30))
-        d = self.spec.dirt
-        self.dirt = build_dirt(c, self.layout.dirt_centre, d.size, d.grid)
-        self._dirt_xy = np.array([p.getBasePositionAndOrientation(b, physicsClientId=c)[0][:2] for b in self.dirt])
+        lay = self.layout
+        self.dirt = build_marks(c, lay.dirt_marks, lay.dirt_radius, DIRT_COLOURS[lay.dirt_colour])
+        self._dirt_xy = np.array([p.getBasePositionAndOrientation(b, physicsClientId=c)[0][:2]
+                                  for b in self.dirt]).reshape(-1, 2)
         self._dirt_left = np.ones(len(self.dirt), dtype=bool)
         h = self.spec.hand_over
         self.hand_over_zone: tuple[np.ndarray, float] = (np.array(h.centre, dtype=float), float(h.radius))
         self.hand = build_hand(c, h.centre)
-        self._given: dict[str, int] = {}
+        self._given: dict[str, tuple[int, np.ndarray]] = {}   # name -> (grip constraint, object in the hand's frame)
         self._free_in_zone: dict[str, int] = {}
         self._still_in_zone: dict[str, float] = {}    # s an object has been held out still in the zone
         self._last_pos: dict[str, tuple] = {}
@@ -144,6 +147,8 @@ class World:
         # let the water settle in the bottle before time starts (the robot holds HOME)
         for _ in range(int(round(settle_s / self.dt))):
             p.stepSimulation(physicsClientId=c)
+        # where everything stood when time started: what ``lifted`` and ``disturbed`` compare with
+        self._start = {n: self.transform(n) for n in self.objects}
 
     # -------------------------------------------------------------------- running
     def __enter__(self) -> "World":
@@ -352,10 +357,15 @@ class World:
         return float(np.linalg.norm(np.subtract(pos, pq[0]))) > WATER_THAW_MOVE or dq < math.cos(WATER_THAW_TURN / 2)
 
     def _wipe(self) -> None:
+        """Marks under the sponge come off only while it presses on the table with ``WIPE_FORCE``
+        (its contacts' normal forces summed): a sponge hovering a millimetre above wipes nothing."""
         if not self._dirt_left.any():
             return
         T = self.transform("sponge")
-        if T[2, 3] > WIPE_HEIGHT or T[2, 2] < math.cos(UPRIGHT_TOL):
+        if T[2, 2] < math.cos(UPRIGHT_TOL):
+            return
+        contacts = self._p.getContactPoints(bodyA=self.objects["sponge"], bodyB=self.table, physicsClientId=self.client)
+        if sum(cp[9] for cp in contacts) < WIPE_FORCE:
             return
         hx, hy = CATALOGUE["sponge"].extra["half"]
         idx = np.flatnonzero(self._dirt_left)
@@ -427,7 +437,7 @@ class World:
         cid = p.createConstraint(self.hand, -1, body, -1, p.JOINT_FIXED, [0, 0, 0], rel_pos, [0, 0, 0],
                                  parentFrameOrientation=rel_quat, physicsClientId=c)
         p.changeConstraint(cid, maxForce=HAND_GRIP_FORCE, physicsClientId=c)
-        self._given[name] = cid
+        self._given[name] = (cid, np.asarray(rel_pos))
 
     # -------------------------------------------------------------------- success checks
     def on(self, o: str, d: str) -> bool:
@@ -506,9 +516,38 @@ class World:
         return abs(self._turns.get(c, 0.0)) / (2 * math.pi)
 
     def given(self, o: str) -> bool:
-        """The person's hand holds ``o``."""
+        """The person took ``o`` and holds it still: it is where the hand's grip put it (within
+        ``GIVEN_SLIP``), not pulled away again by a gripper that kept hold of it."""
+        body = self._obj(o)
+        if o not in self._given:
+            return False
+        p, c = self._p, self.client
+        hand_pos, hand_quat = p.getBasePositionAndOrientation(self.hand, physicsClientId=c)
+        pos = p.getBasePositionAndOrientation(body, physicsClientId=c)[0]
+        inv_pos, inv_quat = p.invertTransform(hand_pos, hand_quat)
+        rel = p.multiplyTransforms(inv_pos, inv_quat, pos, [0, 0, 0, 1])[0]
+        return bool(np.linalg.norm(np.subtract(rel, self._given[o][1])) <= GIVEN_SLIP)
+
+    def lifted(self, o: str) -> float:
+        """How far (m) ``o``'s bottom stands above where it stood when time started."""
         self._obj(o)
-        return o in self._given
+        return float(self.transform(o)[2, 3] - self._start[o][2, 3])
+
+    def disturbed(self, named=()) -> list[str]:
+        """The objects not in ``named`` that moved more than ``COLLATERAL_MOVE`` from where they
+        stood when time started, or toppled (stood upright and no longer do), with how:
+        ``["mug moved 4.2 cm", "glass toppled"]``. A run that disturbed any has not succeeded."""
+        out = []
+        for n in self.objects:
+            if n in named:
+                continue
+            T0, T = self._start[n], self.transform(n)
+            d = float(np.linalg.norm(T[:3, 3] - T0[:3, 3]))
+            if CATALOGUE[n].has_up and T0[2, 2] >= math.cos(UPRIGHT_TOL) and T[2, 2] < math.cos(UPRIGHT_TOL):
+                out.append(f"{n} toppled")
+            elif d > COLLATERAL_MOVE:
+                out.append(f"{n} moved {100 * d:.1f} cm")
+        return out
 
     def check(self, expr: str):
         """Evaluate a check written as a string: ``"on(bottle, tray)"`` gives its value,
