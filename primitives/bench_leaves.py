@@ -1,6 +1,7 @@
 """`instruct2act bench leaves`: every template of the plan grammar done by the built-in leaves.
 
-Per template and seed: the tabletop world (PyBullet, friction grasps), the template's plan
+Per template and seed (``--split dev|test``: seeds from disjoint streams, ``worlds.splits``; tune on
+dev, publish test): the tabletop world (PyBullet, friction grasps), the template's plan
 with the paper's perception order (source and goal located by the wrist camera before the
 grasp), ticked by the plain loop of :mod:`.loop` with the shipped YOLO detector (``--backend
 oracle`` for the ground-truth ablation), then the world's success checks, which alone say
@@ -18,7 +19,7 @@ from .base import PrimitiveError
 
 # template -> (plan, checks); the plans are plans.md's, with locate steps before the grasp
 TEMPLATES: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
-    "pick_up": (("locate(can)", "reach(can)", "grasp(can)", "lift(can)"), ("held(can)",)),
+    "pick_up": (("locate(can)", "reach(can)", "grasp(can)", "lift(can)"), ("held(can)", "lifted(can) >= 0.05")),
     "pick_place": (("locate(can)", "locate(tray)", "reach(can)", "grasp(can)", "lift(can)", "move(can, tray)",
                     "place(can, tray)", "release(can)", "retract()"), ("on(can, tray)", "upright(can)")),
     "give": (("locate(can)", "reach(can)", "grasp(can)", "lift(can)", "move(can, person)", "give(can, person)",
@@ -46,15 +47,18 @@ def run_one(template: str, seed: int, backend: str = "yolo", timeout_s: float = 
     from .loop import plan_tree, tick
 
     steps, checks = TEMPLATES[template]
+    named = {a.strip() for s in steps for a in s[s.index("(") + 1:-1].split(",") if a.strip()}
     with World("tabletop", seed=seed) as w:
         io = RobotIO(w, backend=backend)
         out = tick(plan_tree(list(steps)), w, io, timeout_s=timeout_s)
         w.step(int(0.5 / w.dt))                 # let things settle before the checks
         values = evaluate(w, checks)
         collisions = w.arm_collisions()
-    ok = all(values[c] is True for c in checks) and not collisions
+        collateral = w.disturbed(named)
+    ok = all(values[c] is True for c in checks) and not collisions and not collateral
     return {"template": template, "seed": seed, "success": ok, "tree": out.status.value, "failed": out.failed,
-            "checks": values, "collisions": collisions, "sim_s": round(out.sim_s, 2), "wall_s": round(out.wall_s, 2)}
+            "checks": values, "collisions": collisions, "collateral": collateral, "sim_s": round(out.sim_s, 2),
+            "wall_s": round(out.wall_s, 2)}
 
 
 def table(rows: list[dict], templates: list[str]) -> str:
@@ -80,6 +84,8 @@ def table(rows: list[dict], templates: list[str]) -> str:
                 why = "the tree succeeded and the world's checks hold, but"
             if x.get("collisions"):
                 why += ("; " if x["failed"] or bad else " ") + "collision: " + ", ".join(x["collisions"])
+            if x.get("collateral"):
+                why += "; collateral: " + ", ".join(x["collateral"])
             lines.append(f"  {x['template']} seed {x['seed']}: {why}")
     return "\n".join(lines)
 
@@ -92,7 +98,9 @@ def main(argv: list[str], prog: str) -> int:
     ap = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0] + " The world's checks decide.")
     ap.add_argument("--template", action="append", choices=list(TEMPLATES),
                     help="a template to run (repeatable; default: every one whose leaves are registered)")
-    ap.add_argument("--seeds", type=int, default=5, help="seeds 0..N-1 per template (default 5)")
+    ap.add_argument("--seeds", type=int, default=5, help="seeds per template (default 5)")
+    ap.add_argument("--split", choices=("dev", "test"), default="dev",
+                    help="dev (default: tune and debug on it) or test (the published figures; never tune on it)")
     ap.add_argument("--backend", choices=("yolo", "oracle"), default="yolo",
                     help="detector: the shipped YOLO weights (default) or the segmentation oracle (ablation)")
     ap.add_argument("--json", metavar="OUT", help="also write every run as JSON to OUT")
@@ -111,17 +119,24 @@ def main(argv: list[str], prog: str) -> int:
             runnable.append(t)
         else:
             print(f"{t}: skipped, no registered primitive {', '.join(missing)}")
+    from instruct2act.worlds.splits import split_seed
+
     rows = []
-    bar = tqdm(total=len(runnable) * args.seeds, desc="bench leaves", unit="run", disable=args.no_progress)
+    bar = tqdm(total=len(runnable) * args.seeds, desc=f"bench leaves ({args.split})", unit="run",
+               disable=args.no_progress)
     for t in runnable:
-        for seed in range(args.seeds):
+        for k in range(args.seeds):
+            seed = split_seed(args.split, list(TEMPLATES).index(t), k)
             bar.set_postfix_str(f"{t} seed {seed}")
-            rows.append(run_one(t, seed, args.backend))
+            row = run_one(t, seed, args.backend)
+            row["split"] = args.split
+            rows.append(row)
             bar.update()
     bar.close()
+    print(f"split: {args.split}")
     print(table(rows, runnable))
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.json).write_text(json.dumps({"backend": args.backend, "runs": rows}, indent=1))
+        Path(args.json).write_text(json.dumps({"backend": args.backend, "split": args.split, "runs": rows}, indent=1))
         print(f"json: {args.json}")
     return 0

@@ -96,24 +96,53 @@ def test_still_water_freezes_and_follows_its_bottle_once_the_bottle_moves():
         assert w.inside(w.particle_positions(), "bottle").all()
 
 
-def test_wiped_is_the_fraction_under_the_sponge(world):
+def _press(w, name, newtons, steps):
+    """Push ``name`` down with ``newtons`` for ``steps`` physics steps (a hand on it)."""
+    for _ in range(steps):
+        p.applyExternalForce(w.objects[name], -1, [0, 0, -newtons], w.pose(name)[0].tolist(), p.WORLD_FRAME,
+                             physicsClientId=w.client)
+        w.step(1)
+
+
+def test_wiped_is_the_fraction_under_a_pressing_sponge(world):
     w = world
-    cx, cy = w.layout.dirt_centre
+    marks = np.array(w.layout.dirt_marks)
+    cx, cy = marks.mean(axis=0)
     assert w.wiped("table") == 0.0
-    sx, _ = w.spec.dirt.size
-    # the sponge (90 x 60 mm) laid on the patch's -x half clears that half only
+    sx = np.ptp(marks[:, 0]) + 2 * w.layout.dirt_radius
+    # the sponge (90 x 60 mm) resting on the patch's -x half under its own 0.5 N wipes nothing
     _put(w, "sponge", [cx - sx / 2 + 0.02, cy, 0.0])
     w.step(8)
+    assert w.wiped("table") == 0.0
+    # pressed with 3 N it clears that half only
+    _press(w, "sponge", 3.0, 8)
     half = w.wiped("table")
     assert 0.35 <= half <= 0.65
-    for dx, dy in ((-1, -1), (-1, 1), (1, -1), (1, 1)):     # four dabs cover the whole patch
+    for dx, dy in ((-1, -1), (-1, 1), (1, -1), (1, 1)):     # four pressed dabs cover the whole patch
         _put(w, "sponge", [cx + dx * (sx / 2 - 0.02), cy + dy * 0.012, 0.0])
-        w.step(8)
+        _press(w, "sponge", 3.0, 8)
     assert w.wiped("table") >= 0.9
     # a lifted sponge wipes nothing: the fraction stays where it was
     _put(w, "sponge", [0.2, 0.32, 0.0])
     w.step(30)
     assert w.check("wiped(table)") == pytest.approx(w.wiped("table"))
+
+
+def test_lifted_and_collateral_compare_with_where_things_stood():
+    with World("tabletop", seed=0) as w:
+        _lifted_and_collateral(w)
+
+
+def _lifted_and_collateral(w):
+    assert w.check("lifted(can) >= 0.05") is False and w.disturbed() == []
+    x, y, z = w.pose("can")[0]
+    _put(w, "can", [x, y, z + 0.08])
+    assert w.lifted("can") == pytest.approx(0.08, abs=1e-3) and w.check("lifted(can) >= 0.05") is True
+    # the can is what the plan names; moved 8 cm up it is disturbed for any other plan
+    assert w.disturbed(named={"can"}) == [] and w.disturbed() == ["can moved 8.0 cm"]
+    gx, gy, _ = w.pose("glass")[0]
+    _put(w, "glass", [gx, gy, 0.05], p.getQuaternionFromEuler([math.pi / 2, 0, 0]))
+    assert "glass toppled" in w.disturbed(named={"can"})
 
 
 def test_stirred_counts_turns_inside_the_container(world):
@@ -167,7 +196,7 @@ def test_an_object_dropped_in_the_zone_without_being_presented_is_not_taken(worl
 
 
 @pytest.mark.parametrize("expr, match", [
-    ("levitate(can)", r"unknown check 'levitate' \(valid: on, upright, held, poured, wiped, stirred, given\)"),
+    ("levitate(can)", r"unknown check 'levitate' \(valid: on, upright, held, lifted, poured, wiped, stirred, given\)"),
     ("on(can)", r"on takes 2 argument\(s\), got 1"),
     ("on can tray", r"expected name\(arg, \.\.\.\)"),
     ("wiped(table) >= lots", r"expected name\(arg, \.\.\.\)"),
