@@ -37,6 +37,8 @@ COMMANDS: dict[str, object] = {
         "datrn": ("instruct2act.primitives.bench_datrn:main", "DATRN vs DMP, DMP+GA and movement_primitives on LASA"),
         "leaves": ("instruct2act.primitives.bench_leaves:main",
                    "every plan template done by the built-in leaves in the physics world, 5 seeds of a split each"),
+        "dirt": ("instruct2act.primitives.bench_dirt:main",
+                 "the dirt finder as the wipe leaf uses it: found, recall, centre error on wide tables"),
         "parser": ("instruct2act.parser.bench:main", "the parser comparison table on the test split and the dev set"),
         "parser-generalisation": ("instruct2act.parser.research.generalisation:main",
                                   "compare parser designs on phrasings their training never saw (not the test split)"),

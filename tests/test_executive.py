@@ -178,7 +178,7 @@ def test_templates_and_their_default_checks():
     chain = ["reach(sponge)", "grasp(sponge)", "wipe(table)", "release(sponge)", "retract()"] + PICK_PLACE
     assert [len(t) for t in split_templates(chain)] == [5, 7]
     assert default_checks(chain) == ["wiped(table) >= 0.9", "on(can, tray)", "upright(can)"]
-    assert default_checks(["reach(can)", "grasp(can)", "lift(can)"]) == ["held(can)"]
+    assert default_checks(["reach(can)", "grasp(can)", "lift(can)"]) == ["held(can)", "lifted(can) >= 0.05"]
     # the apple is one sphere: it has no up to stand on, so placing it asks only where it is
     apple = ["reach(apple)", "grasp(apple)", "lift(apple)", "move(apple, plate)", "place(apple, plate)",
              "release(apple)", "retract()"]

@@ -44,3 +44,25 @@ def test_oracle_completes_task(task, seed):
             assert not w.held("can")
         if task == "pick_place_bottle":          # carried upright: the water stays in
             assert w.inside(w.particle_positions(), "bottle").mean() >= 0.9
+
+
+def test_frozen_water_keeps_its_weight_on_what_holds_it():
+    with World("tabletop", seed=0) as w:
+        bottle = w.objects["bottle"]
+        empty = p.getDynamicsInfo(bottle, -1, physicsClientId=w.client)[0]
+        w.step(int(1.5 / w.dt))                       # the water comes to rest and freezes in the bottle
+        assert w.water_frozen
+        full = p.getDynamicsInfo(bottle, -1, physicsClientId=w.client)[0]
+        assert full - empty == pytest.approx(30 * 0.0005, abs=1e-6)
+
+
+def test_the_water_freeze_is_a_speed_measure_not_a_change_of_physics():
+    """The oracle's pour on one seed with the still water frozen (the default) and with every
+    particle simulated throughout: the same share ends in the glass."""
+    share = {}
+    for freeze in (True, False):
+        with World("tabletop", seed=0, freeze_water=freeze) as w:
+            ok, values, reason = run_task(w, "pour")
+            assert ok, f"freeze_water={freeze}: {reason or values}"
+            share[freeze] = values["poured(bottle, glass)"]
+    assert abs(share[True] - share[False]) <= 0.1, share

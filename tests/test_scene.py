@@ -83,14 +83,35 @@ def test_overrides_move_and_remove_objects():
     (GOOD.replace("grid: [5, 4]", "grid: [5]"), r"dirt\.grid: expected two positive integers"),
     (GOOD.replace("radius: 0.1}", "radius: 0.1"), r"scene\.yaml:.*malformed YAML"),
     (GOOD.replace("x: [0.4, 0.45]", "x: [0.45, 0.4]"), r"objects\.can\.x: range \[lo, hi\] has hi < lo"),
+    (GOOD.replace("grid: [5, 4]}", "grid: [5, 4], shapes: [patch, puddle]}"),
+     r"dirt\.shapes: expected a list of names from patch, streak, spots"),
+    (GOOD.replace("grid: [5, 4]}", "grid: [5, 4], colours: [mud]}"),
+     r"dirt\.colours: expected a list of names from coffee, wine"),
+    (GOOD.replace("name: t", "name: t\ngap: 0.5"), r"gap: expected metres between footprints in 0 \.\. 0\.1"),
 ])
 def test_bad_scene_files_name_file_key_and_choices(tmp_path, text, match):
     with pytest.raises(SceneError, match=match):
         load_scene(_write(tmp_path, text))
 
 
+def test_a_wide_table_that_cannot_be_laid_says_which_object():
+    crowded = {"only": list(OBJECT_NAMES), "objects": {n: {"x": [0.36, 0.40], "y": [0.0, 0.04]} for n in OBJECT_NAMES}}
+    with pytest.raises(SceneError, match=r"objects\.\w+: no pose in its range clears the other objects"):
+        load_scene("tabletop_wide", crowded).sample(0)
+
+
+def test_spills_come_in_shapes_and_colours_and_tabletop_keeps_its_patch():
+    wide = load_scene("tabletop_wide", {"only": ["sponge"]})
+    seen = {(lay.dirt_shape, lay.dirt_colour) for lay in (wide.sample(s) for s in range(60))}
+    assert {s for s, _ in seen} == {"patch", "streak", "spots"} and len({c for _, c in seen}) == 5
+    lay = load_scene("tabletop").sample(3)
+    assert lay.dirt_shape == "patch" and lay.dirt_colour == "coffee" and len(lay.dirt_marks) == 20
+    xs = sorted({round(x, 6) for x, _ in lay.dirt_marks})
+    assert len(xs) == 5 and xs[-1] - xs[0] == pytest.approx(0.08)      # the 5 x 4 grid over 10 x 8 cm
+
+
 def test_unknown_scene_and_override_names():
-    with pytest.raises(SceneError, match=r"scene: unknown scene 'kitchen' \(valid: tabletop\)"):
+    with pytest.raises(SceneError, match=r"scene: unknown scene 'kitchen' \(valid: tabletop, tabletop_wide\)"):
         load_scene("kitchen")
     with pytest.raises(SceneError, match=r"objects\.teapot: unknown object \(valid: bottle"):
         load_scene("tabletop", {"objects": {"teapot": {"x": 0.4, "y": 0.0}}})

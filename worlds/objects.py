@@ -90,7 +90,7 @@ class ObjectModel:
     # a compliant body's contact (stiffness N/m, damping N s/m); None: rigid. A rigid box squeezed
     # between rigid pads touches them at edges, and unequal edges tip it over in the grip
     compliance: tuple[float, float] | None = None
-    # (radius, z0, z1): a round, solid band the water does not touch, where the pads grip a hollow
+    # (radius, z0, z1): a round sleeve, drawn and solid, that the water does not touch, where the pads grip a hollow
     # wall. Pads closed on a many-sided wall of thin boxes sit on its corners: under the shifting
     # water it rolls towards its faces and the pads push through the 4 mm boxes
     grip_band: tuple[float, float, float] | None = None
@@ -336,11 +336,11 @@ def build_object(client: int, name: str, x: float, y: float, yaw: float) -> int:
         r, z0, z1 = m.grip_band
         band = p.createCollisionShape(p.GEOM_CYLINDER, radius=r, height=z1 - z0,
                                       collisionFramePosition=[0, 0, (z0 + z1) / 2], physicsClientId=client)
-        # felt, not seen: the camera sees the wall. A link without a visual shape is drawn with its
-        # collision shape, so it gets a speck hidden in the bottom instead
-        speck = p.createVisualShape(p.GEOM_SPHERE, radius=0.0005, visualFramePosition=[0, 0, 0.001],
-                                    rgbaColor=list(m.colour), physicsClientId=client)
-        shapes.append((band, speck))
+        # drawn as it collides: a round sleeve just outside the wall's corners (a label's), so the
+        # camera sees what the pads and the neighbours touch
+        sleeve = p.createVisualShape(p.GEOM_CYLINDER, radius=r, length=z1 - z0, visualFramePosition=[0, 0, (z0 + z1) / 2],
+                                     rgbaColor=list(m.colour), physicsClientId=client)
+        shapes.append((band, sleeve))
         masses.append(m.mass / n)
     extra = len(shapes) - 1
     body = p.createMultiBody(masses[0], shapes[0][0], shapes[0][1], basePosition=[x, y, 0.0],

@@ -98,8 +98,8 @@ class DirtSpec:
         return 0.5 * math.hypot(*self.size) + 0.05
 
     def marks(self, centre: tuple[float, float], rng: np.random.Generator
-              ) -> tuple[tuple[tuple[float, float], ...], float, str]:
-        """The marks of one spill at ``centre``: their centres, their radius and the colour's name.
+              ) -> tuple[tuple[tuple[float, float], ...], float, str, str]:
+        """The marks of one spill at ``centre``: their centres, their radius, the colour's and the shape's name.
 
         ``patch`` is the grid over ``size``; ``streak`` a line of twice as many marks along the
         patch's diagonal; ``spots`` as many marks scattered over the ellipse in ``size``. All are
@@ -122,7 +122,7 @@ class DirtSpec:
                     local.append((u * (sx / 2 - rad), v * (sy / 2 - rad)))
         c, s_ = math.cos(yaw), math.sin(yaw)
         pts = tuple((centre[0] + c * x - s_ * y, centre[1] + s_ * x + c * y) for x, y in local)
-        return pts, rad, colour
+        return pts, rad, colour, shape
 
 
 @dataclass(frozen=True)
@@ -142,6 +142,7 @@ class Layout:
     dirt_marks: tuple[tuple[float, float], ...] = ()   # centres of the dirt's marks
     dirt_radius: float = 0.0
     dirt_colour: str = "coffee"
+    dirt_shape: str = "patch"
 
 
 @dataclass(frozen=True)
@@ -180,8 +181,9 @@ class SceneSpec:
             else:
                 # the spill's shape and colour come from a stream of their own: adding them left
                 # every earlier scene's layouts as they were
-                marks, rad, colour = self.dirt.marks(dirt, np.random.default_rng([seed, 1]))
-                return Layout(poses=poses, dirt_centre=dirt, dirt_marks=marks, dirt_radius=rad, dirt_colour=colour)
+                marks, rad, colour, shape = self.dirt.marks(dirt, np.random.default_rng([seed, 1]))
+                return Layout(poses=poses, dirt_centre=dirt, dirt_marks=marks, dirt_radius=rad, dirt_colour=colour,
+                              dirt_shape=shape)
         raise SceneError(
             f"{self.path}: objects.{stuck}: no pose in its range clears the other objects "
             f"(seed {seed}, {MAX_LAYOUTS} layouts tried); widen or move its x/y range")

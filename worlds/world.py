@@ -21,7 +21,7 @@ import re
 import numpy as np
 
 from .errors import WorldError
-from .objects import (CATALOGUE, build_hand, build_marks, build_object, build_particles, build_table, particle,
+from .objects import (CATALOGUE, PARTICLE_MASS, build_hand, build_marks, build_object, build_particles, build_table, particle,
                       particle_shapes)
 from .scene import DIRT_COLOURS, OBJECT_NAMES, SceneSpec, load_scene
 
@@ -80,7 +80,8 @@ class World:
 
     def __init__(self, scene: str | SceneSpec = "tabletop", seed: int = 0, gui: bool = False,
                  overrides: dict | None = None, camera: tuple[int, int] | None = (320, 240),
-                 settle_s: float = 0.25, solver_iterations: int = SOLVER_ITERATIONS, depth_noise: bool = True):
+                 settle_s: float = 0.25, solver_iterations: int = SOLVER_ITERATIONS, depth_noise: bool = True,
+                 freeze_water: bool = True):
         import pybullet as p
 
         from .camera import DepthNoise, Intrinsics, WristCamera
@@ -139,6 +140,8 @@ class World:
         self._water_still = 0.0
         self._water_holders: dict[int, tuple] = {}     # body -> its pose when the water froze
         self._water_vessel = None                       # (bottle, particles in its frame, its last pose)
+        self._water_mass: dict[int, float] = {}         # body -> kg of frozen water added to it
+        self.freeze_water = bool(freeze_water)
         # the wrist depth is a sensor's: noise growing with distance, holes at edges (camera.DepthNoise)
         noise = DepthNoise(seed=self.seed) if depth_noise else None
         self.camera = WristCamera(c, self.robot, Intrinsics.gen3(*camera), noise=noise) if camera is not None else None
@@ -232,7 +235,7 @@ class World:
         self._person(now)
         robot_contacts = self._p.getContactPoints(bodyA=self.robot.body, physicsClientId=self.client)
         self._arm_contacts(robot_contacts)
-        if self.particles:
+        if self.particles and self.freeze_water:
             self._water(robot_contacts)
 
     def _arm_contacts(self, contacts) -> None:
@@ -268,8 +271,8 @@ class World:
 
         Water at rest inside the bottle is frozen in the bottle's frame: it rides with the bottle,
         carried or standing, until the bottle tilts past ``WATER_THAW_TILT``, where water starts to
-        move in it. Frozen, it weighs nothing (15 g of the full bottle's 75 g): adding its mass to
-        the bottle's (``changeDynamics``) changed the outcome of unrelated oracle runs. Water
+        move in it. Frozen, it keeps its weight: its mass is added to what holds it
+        (``_weigh_water``), and ``World(freeze_water=False)`` pours the same. Water
         resting elsewhere (poured into a glass, spilled) thaws as soon as anything it rests on
         moves or is touched."""
         p, c = self._p, self.client
@@ -305,6 +308,7 @@ class World:
             self._water_still = 0.0
             return
         self._swap_particles(frozen=True)
+        self._weigh_water(holders)
         self._water_frozen = True
         self._water_holders = {b: p.getBasePositionAndOrientation(b, physicsClientId=c) for b in holders}
 
@@ -317,8 +321,24 @@ class World:
         p, c = self._p, self.client
         x, quat = p.getBasePositionAndOrientation(vessel, physicsClientId=c)
         self._swap_particles(frozen=True)
+        self._weigh_water([vessel])
         self._water_frozen = True
         self._water_vessel = (vessel, (pos - np.asarray(x)) @ _rot(quat), (x, quat))
+
+    def _weigh_water(self, holders) -> None:
+        """Frozen water keeps its weight: its mass goes onto what holds it (shared), and comes off
+        again when it thaws (``holders`` empty). The freeze is a speed measure, not a change of physics."""
+        p, c = self._p, self.client
+        for b, m in self._water_mass.items():
+            p.changeDynamics(b, -1, mass=p.getDynamicsInfo(b, -1, physicsClientId=c)[0] - m, physicsClientId=c)
+        self._water_mass = {}
+        holders = list(holders)
+        if not holders:
+            return
+        share = PARTICLE_MASS * len(self.particles) / len(holders)
+        for b in holders:
+            p.changeDynamics(b, -1, mass=p.getDynamicsInfo(b, -1, physicsClientId=c)[0] + share, physicsClientId=c)
+            self._water_mass[b] = share
 
     def _carry_water(self) -> None:
         """Frozen water in a vessel follows it; it thaws once the vessel tilts past ``WATER_THAW_TILT``."""
@@ -336,6 +356,7 @@ class World:
 
     def _thaw(self) -> None:
         p, c = self._p, self.client
+        self._weigh_water([])
         self._swap_particles(frozen=False)
         if self._water_vessel is not None:     # the water moves on as the vessel moved it
             vessel = self._water_vessel[0]
