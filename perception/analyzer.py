@@ -186,13 +186,11 @@ class EnvironmentAnalyzer:
                                    if len(dirty) else (dirty, np.zeros(0, int), []))
         marked = {tuple(k): (n, i) for i, (k, n) in enumerate(zip(d_keys, d_counts))}
         for k, n in zip(map(tuple, seen), counts):
-            if n < 4 * DIRT_MIN_PX:
-                continue                       # the cell's edge of the view: too little of it seen to judge
             hit = marked.get(k)
             if hit is not None and hit[0] >= DIRT_MIN_PX:
                 self._dirt[k] = dirt[np.ravel(d_inv) == hit[1]].mean(axis=0)
-            else:
-                self._dirt.pop(k, None)
+            elif n >= DIRT_MIN_PX and (hit is None or hit[0] * 4 < n):
+                self._dirt.pop(k, None)        # seen clean (a speck of a mark at its edge is no dirt)
 
     def dirt_seen(self) -> np.ndarray:
         """The xy of each 1 cm cell of table seen dirty (and not since seen clean), (N, 2)."""

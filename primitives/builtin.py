@@ -27,7 +27,7 @@ from instruct2act.worlds.errors import UnreachableError
 from instruct2act.worlds.objects import CATALOGUE, FOOTPRINT
 
 from .base import Arg, Held, Primitive
-from .control import CartesianTracker, DatrnReference, JointMove, TrajectoryReference
+from .control import CartesianTracker, DatrnReference, JointMove, Limits, TrajectoryReference
 
 CAMERA_PERIOD = 0.2        # s between re-localisations while reaching (a 5 Hz wrist frame)
 RELOCALISE_GATE = 0.03     # m: a re-localised estimate farther than this from the last is ignored
@@ -180,14 +180,15 @@ class _Leaf(Primitive):
             io.command_velocities(cmd)
             yield
 
-    def settled_at(self, q):
-        """A joint move to ``q``, then a quarter second held still: the arm settles before a frame."""
-        yield from self.track(JointMove(q, limits=self.io.limits, dt=self.io.dt))
+    def settled_at(self, q, limits=None):
+        """A joint move to ``q``, then a quarter second held still: the arm settles before a frame.
+        ``limits``: gentler ones than the arm's (a tool held in the pads)."""
+        yield from self.track(JointMove(q, limits=limits or self.io.limits, dt=self.io.dt))
         for _ in range(int(0.25 / self.io.dt)):
             self.io.hold()
             yield
 
-    def look_from_above(self, xy, **view):
+    def look_from_above(self, xy, limits=None, **view):
         """An observation pose aimed at the table point ``xy`` (skipped where the arm cannot reach
         one); ``view``: ``distance`` and ``tilt`` of :func:`~instruct2act.perception.analyzer.observation_pose`."""
         from instruct2act.perception.analyzer import observation_pose
@@ -197,7 +198,7 @@ class _Leaf(Primitive):
             q = observation_pose(self.io.kin, tuple(xy), q0=self.io.q, **view)
         except UnreachableError:
             return
-        yield from self.settled_at(q)
+        yield from self.settled_at(q, limits)
 
     def line_to(self, T_goal: np.ndarray, speed: float = 0.1, turn_speed: float = 0.8,
                 give_up_s: float | None = None):
@@ -209,11 +210,13 @@ class _Leaf(Primitive):
         yield from self.track(CartesianTracker(self.io.kin, ref, rotation=_turning(T0[:3, :3], T_goal[:3, :3], duration),
                                                limits=self.io.limits, dt=self.io.dt), give_up_s=give_up_s)
 
-    def follow(self, t: np.ndarray, path: np.ndarray, rotation, posture=None):
+    def follow(self, t: np.ndarray, path: np.ndarray, rotation, posture=None, give_up_s: float | None = None):
         """Track a precomputed tool path (positions at times ``t``) with ``rotation`` (a matrix or a
-        function of the path's time); ``posture``: joints to keep near (see :meth:`posture_along`)."""
+        function of the path's time); ``posture``: joints to keep near (see :meth:`posture_along`);
+        ``give_up_s``: as :meth:`track`'s (a path pressed on something ends where it is)."""
         yield from self.track(CartesianTracker(self.io.kin, TrajectoryReference(t, path), rotation=rotation,
-                                               limits=self.io.limits, dt=self.io.dt, posture=posture))
+                                               limits=self.io.limits, dt=self.io.dt, posture=posture),
+                              give_up_s=give_up_s)
 
     def posture_along(self, poses, every: int = 5):
         """The joints of ``poses`` (one a control period) solved in turn from the arm's joints now,
@@ -637,28 +640,33 @@ class Wipe(_Leaf):
     # the sponge's bottom this far below the table top: the PD loop's error presses it on the
     # table (a mark comes off only under a sponge that presses); more twists it in the grasp
     PRESS = 0.002
+    PROBE = 0.02               # m below the believed table contact the guarded descent aims for
     MARGIN = 0.012             # m the wiped area reaches past the outermost dirt seen
     PASSES = 2                 # wipe, look again, wipe what is left once more
     # where it looks for dirt no view has shown yet: the scan's poses lean far back toward the
     # base, where the held sponge hangs into the shoulder; these look down more steeply
     VIEWS = ((0.45, 0.0), (0.42, 0.26), (0.42, -0.26), (0.30, 0.12), (0.30, -0.12))
     VIEW = {"distance": 0.55, "tilt": 0.3}
+    HELD_SPEED = 0.4           # of the joints' speed limits while the sponge hangs in the pads
 
     def run(self):
         io, (s,) = self.io, self.values
         if s != "table":
             raise LeafFailed(f"only the table can be wiped, not the {s}")
         held = self.need_tool("sponge")
+        self.gentle = Limits.gen3(velocity_scale=self.HELD_SPEED, kin=io.kin)
         R0 = self.held_object_pose(held)[:3, :3]         # flat, as just grasped from the table
         self._yaw = math.atan2(R0[1, 0], R0[0, 0])
         analyzer = io.analyzer
+        # well clear of the table first: a joint move to a view from just above it dragged the
+        # sponge over the table and pushed it 2 cm up between the pads
         up = io.tool_pose()
-        up[2, 3] += 0.03
-        yield from self.line_to(up, speed=0.08)
+        up[2, 3] += LIFT
+        yield from self.line_to(up, speed=0.1)
         if not len(analyzer.dirt_seen()):
             # no view so far showed dirt: look over the table until one does
             for xy in self.VIEWS:
-                yield from self.look_from_above(xy, **self.VIEW)
+                yield from self.look_from_above(xy, self.gentle, **self.VIEW)
                 analyzer.remember_dirt()
                 if len(analyzer.dirt_seen()):
                     break
@@ -666,7 +674,7 @@ class Wipe(_Leaf):
             raise LeafFailed("no dirt seen on the table")
         for k in range(self.PASSES):
             # from above the spill, where it shows whole, not at the edge of a view
-            yield from self.look_from_above(self.spill(analyzer.dirt_seen()).mean(axis=0), **self.VIEW)
+            yield from self.look_from_above(self.spill(analyzer.dirt_seen()).mean(axis=0), self.gentle, **self.VIEW)
             analyzer.remember_dirt()
             spill = self.spill(analyzer.dirt_seen())
             if not len(spill):
@@ -699,19 +707,25 @@ class Wipe(_Leaf):
 
         def tool_at(x, y_, z):
             return G.tool_for(G.homogeneous(R_obj, [x, y_, z]), held.T_tool_obj)
-        # from the view high above: a joint move to above the start (a straight line from there
-        # runs into the joint limits), then straight down
-        T = tool_at(y[0, 0], y[0, 1], 0.08)
+        # from the view: a joint move to high above the start (a straight line from there runs into
+        # the joint limits; a joint move ending low swept the sponge over the table and pushed it
+        # up between the pads), then straight down
+        T = tool_at(y[0, 0], y[0, 1], 0.15)
         try:
             q = io.kin.ik(T[:3, 3], T[:3, :3], q0=io.q, tol=5e-4, rot_tol=5e-3, restarts=8)
         except UnreachableError:
             raise LeafFailed(f"the dirt at ({c[0]:.2f}, {c[1]:.2f}) is out of reach for wiping") from None
-        yield from self.settled_at(q)
-        yield from self.line_to(tool_at(y[0, 0], y[0, 1], 0.03), speed=0.08)
-        yield from self.line_to(tool_at(y[0, 0], y[0, 1], -self.PRESS), speed=0.04)
-        path = np.array([tool_at(p[0], p[1], -self.PRESS)[:3, 3] for p in y])
-        yield from self.follow(_eased_clock(len(path), io.dt, ramp=1.5), path, io.tool_pose()[:3, :3])
-        yield from self.line_to(tool_at(y[-1, 0], y[-1, 1], 0.03), speed=0.08)
+        yield from self.settled_at(q, self.gentle)
+        yield from self.line_to(tool_at(y[0, 0], y[0, 1], 0.03), speed=0.1)
+        # down until the table stops it (a guarded move): where the sponge's bottom is in the hand
+        # is an estimate good to a few mm, and a sponge held 2 mm high wipes nothing
+        yield from self.line_to(tool_at(y[0, 0], y[0, 1], -self.PROBE), speed=0.015, give_up_s=0.3)
+        dz = float(np.clip(io.tool_pose()[2, 3] - tool_at(y[0, 0], y[0, 1], 0.0)[2, 3], -self.PROBE, 0.02))
+        self.contact_error = dz               # how far the table was from where it was believed (m)
+        path = np.array([tool_at(p[0], p[1], dz - self.PRESS)[:3, 3] for p in y])
+        # pressed on the table, the path's last millimetres may not come: it ends where the table holds it
+        yield from self.follow(_eased_clock(len(path), io.dt, ramp=1.5), path, io.tool_pose()[:3, :3], give_up_s=0.5)
+        yield from self.line_to(tool_at(y[-1, 0], y[-1, 1], dz + 0.03), speed=0.08)
 
 
 class Tilt(_Leaf):

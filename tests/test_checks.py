@@ -224,9 +224,9 @@ def test_the_arm_pressing_on_the_table_is_recorded_as_a_collision():
         assert w.arm_collisions(min_force=1e4) == []          # the most force seen, not a count
 
 
-def test_the_bottles_grip_band_is_felt_by_the_hand_not_seen_and_not_in_the_waters_way():
-    """The round band the pads hold (ObjectModel.grip_band) is solid for everything but the water,
-    which falls through it to the bottom, and the camera sees the bottle's wall, not the band."""
+def test_the_bottles_grip_sleeve_is_drawn_as_it_collides_and_not_in_the_waters_way():
+    """The round sleeve the pads hold (ObjectModel.grip_band) is solid for everything but the water,
+    which falls through it to the bottom, and the camera sees it where it collides: no invisible band."""
     from instruct2act.worlds.objects import CATALOGUE, grip_band_link
 
     r, z0, z1 = CATALOGUE["bottle"].grip_band
@@ -253,4 +253,5 @@ def test_the_bottles_grip_band_is_felt_by_the_hand_not_seen_and_not_in_the_water
         seg = np.asarray(img[4]).reshape(160, 160)
         mine = (seg & ((1 << 24) - 1)) == b
         assert mine.sum() > 500
-        assert not np.any(((seg[mine] >> 24) - 1) == band), "the band is drawn"
+        sleeve = ((seg[mine] >> 24) - 1) == band
+        assert sleeve.sum() > 0.3 * mine.sum(), "the sleeve is not drawn"

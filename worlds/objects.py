@@ -238,7 +238,7 @@ def _sponge() -> ObjectModel:
     return ObjectModel("sponge", (("box", (0.045, 0.03, 0.0175), (0, 0, 0.0175), 0.0),), mass=0.05,
                        friction=1.0, colour=(1.0, 0.88, 0.2, 1), height=0.035, com=(0, 0, 0.0175),
                        extra={"half": (0.045, 0.03)},
-                       grasp=Grasp(height=0.02475, closing="object_y", absolute=True),   # across the 60 mm width
+                       grasp=Grasp(height=0.02475, closing="object_y", absolute=True, force=20.0, firm=True),   # across the 60 mm width
                        # foam: the default grip presses each side in about 2 mm, its weight 0.1 mm
                        compliance=(4000.0, 30.0))
 

@@ -348,6 +348,8 @@ class Oracle:
             return self.tool_for(_pose(R, tip - R @ tip_local), T_obj)
 
         self.move_to(at(0.0, 0.10))
+        # the spoon may have crept in the pads on the way (several mm): circle with its tip where it is now
+        T_obj = self.held_in_tool(tool)
         self.line(at(0.0), speed=0.06)
         qs, q = [], self.robot.q
         n = int(math.ceil(turns * 24))
