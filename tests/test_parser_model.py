@@ -77,7 +77,7 @@ def test_overfits_one_tiny_batch():
     x = _batch(np.random.default_rng(1), B=8)
     y = {"actions": torch.from_numpy(acts), "args": torch.from_numpy(args)}
     opt = torch.optim.Adam(m.parameters(), lr=1e-2)
-    for _ in range(300):
+    for _ in range(600):           # 300 fell one plan short on an AVX-512 machine (its float sums differ)
         _, loss = m(x, y)
         opt.zero_grad()
         loss.backward()
