@@ -32,7 +32,6 @@ import statistics
 import time
 from pathlib import Path
 
-import numpy as np
 import yaml
 
 DATA = Path(__file__).resolve().parent / "data" / "bench_phrasings.yaml"

@@ -288,11 +288,9 @@ def _evaluate(world, checks: list[str]) -> dict:
 
 def _named(plan: list[str], root) -> set[str]:
     """The objects a plan (its ``?`` resolved) names as arguments."""
-    out = set()
-    for s in _resolved(plan, root):
-        _, _, rest = s.partition("(")
-        out.update(a.strip() for a in rest.rstrip(")").split(",") if a.strip())
-    return out
+    from .mission import parse_step
+
+    return {a for s in _resolved(plan, root) for a in parse_step(s, "")[1]}
 
 
 def _resolved(plan: list[str], root) -> list[str]:

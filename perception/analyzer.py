@@ -102,6 +102,7 @@ class EnvironmentAnalyzer:
         self.self_filter = self_filter
         self._mask_for: tuple[int, np.ndarray] | None = None  # (id of the frame, its robot mask)
         self._depth_for: tuple[int, np.ndarray] | None = None  # (id of the frame, its filtered depth)
+        self._points_for: tuple[object, np.ndarray] | None = None  # (the frame, its pixels in the base frame)
         self._seen: dict[tuple[int, int, int], np.ndarray] = {}  # voxel -> a point seen standing there
         self._looked_at: list[np.ndarray] = []  # (x, y) where each mapped view's optical axis met the table
         self._dirt: dict[tuple[int, int], np.ndarray] = {}  # 1 cm cell -> mean xy of the dirt seen in it
@@ -139,6 +140,14 @@ class EnvironmentAnalyzer:
             self._depth_for = (frame, out)
         return self._depth_for[1]
 
+    def frame_points(self, frame) -> np.ndarray:
+        """Every pixel of the frame's filtered depth in the base frame, (H, W, 3), NaN where invalid
+        (cached for the frame: the obstacle and the dirt maps read the same points)."""
+        if self._points_for is None or self._points_for[0] is not frame:
+            self._points_for = (frame, g.depth_to_points(self.filtered_depth(frame), frame.intrinsics.K,
+                                                         frame.T_base_cam))
+        return self._points_for[1]
+
     def robot_mask(self, frame) -> np.ndarray | None:
         """The robot's own pixels in ``frame`` (cached for the frame), or None without a self-filter."""
         if self.self_filter is None:
@@ -152,8 +161,7 @@ class EnvironmentAnalyzer:
         that are not the robot's, back-projected to the base frame, (N, 3). A grasp checks its
         fingers' way down against them: the neighbours of an object need not be detected."""
         frame = self.capture() if frame is None else frame
-        depth = self.filtered_depth(frame)
-        pts = g.depth_to_points(depth, frame.intrinsics.K, frame.T_base_cam)
+        pts = self.frame_points(frame)
         keep = np.nan_to_num(pts[..., 2], nan=-1.0) > TABLE_CLEARANCE
         robot = self.robot_mask(frame)
         if robot is not None:
@@ -175,10 +183,12 @@ class EnvironmentAnalyzer:
     def remember_dirt(self, frame=None) -> None:
         """Map the dirt a frame shows on the table (:mod:`.dirt`), 1 cm cells: a cell seen dirty is
         added, a cell the frame showed clean is dropped (a wipe cleared it)."""
-        from .dirt import dirt_points
+        from .dirt import dirt_mask
 
         frame = self.capture() if frame is None else frame
-        dirt, table = dirt_points(frame, self.filtered_depth(frame), self.robot_mask(frame))
+        pts = self.frame_points(frame)
+        dirt_px, table_px = dirt_mask(frame.rgb, pts, self.robot_mask(frame))
+        dirt, table = pts[dirt_px][:, :2], pts[table_px][:, :2]
         cells = np.floor(table / DIRT_CELL).astype(np.int64)
         dirty = np.floor(dirt / DIRT_CELL).astype(np.int64)
         seen, counts = np.unique(cells, axis=0, return_counts=True) if len(cells) else (cells, [])

@@ -84,7 +84,7 @@ class RenderWorld:
         from instruct2act.worlds import objects as wo
         from instruct2act.worlds.camera import Intrinsics, WristCamera
         from instruct2act.worlds.robot import Gen3
-        from instruct2act.worlds.scene import load_scene
+        from instruct2act.worlds.scene import DIRT_COLOURS, load_scene
 
         self.p = p
         self.client = p.connect(p.DIRECT)
@@ -98,7 +98,8 @@ class RenderWorld:
         self.particle_offsets = [np.asarray(p.getBasePositionAndOrientation(b, physicsClientId=self.client)[0])
                                  - [0.3, 0.0, 0.0] for b in self.particles]
         self._com = {n: np.asarray(wo.CATALOGUE[n].com) for n in self.objects}
-        self.dirt = wo.build_dirt(self.client, (0.35, 0.0), spec.dirt.size, spec.dirt.grid)
+        marks, rad, colour, _ = spec.dirt.marks((0.35, 0.0), np.random.default_rng(0))
+        self.dirt = wo.build_marks(self.client, marks, rad, DIRT_COLOURS[colour])
         self.hand = wo.build_hand(self.client, spec.hand_over.centre)
         self.camera = WristCamera(self.client, self.robot, Intrinsics.gen3(*camera))
         self._names = {b: n for n, b in self.objects.items()}

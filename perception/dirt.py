@@ -4,15 +4,13 @@ The table top is a known plane (z = 0 of the base frame) of one colour. A pixel 
 it on that plane (within ``PLANE_TOL``) but whose colour is far from the table's (CIE Lab distance
 over ``COLOUR_DELTA`` from the median colour of the frame's table pixels) is dirt: a flat mark
 of any colour or shape. Pixels next to anything standing on the table (an object's foot, its
-shading at the base) and the robot's own pixels never count. :func:`dirt_points` gives the
-base-frame points of both the dirt and the clean table the frame showed, so a map of the spill
-can also forget what a wipe has cleared (``EnvironmentAnalyzer.remember_dirt``).
+shading at the base) and the robot's own pixels never count. :func:`dirt_mask` gives both the dirt
+and the clean table the frame showed, so a map of the spill can also forget what a wipe has
+cleared (``EnvironmentAnalyzer.remember_dirt``).
 """
 from __future__ import annotations
 
 import numpy as np
-
-from . import geometry as g
 
 PLANE_TOL = 0.003          # m: a pixel this close to z = 0 lies on the table top (the sensor's noise is ~2 mm)
 STANDING = 0.006           # m: higher than this, a pixel is of something standing on the table
@@ -50,10 +48,3 @@ def dirt_mask(rgb: np.ndarray, points: np.ndarray, robot: np.ndarray | None = No
     big = np.flatnonzero(stats[:, cv2.CC_STAT_AREA] >= MIN_BLOB_PX)
     dirt = np.isin(labels, big[big > 0])
     return dirt, judged
-
-
-def dirt_points(frame, depth: np.ndarray, robot: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Base-frame xy of a frame's dirt pixels and of all the table pixels it judged, (N, 2) and (M, 2)."""
-    pts = g.depth_to_points(depth, frame.intrinsics.K, frame.T_base_cam)
-    dirt, judged = dirt_mask(frame.rgb, pts, robot)
-    return pts[dirt][:, :2], pts[judged][:, :2]

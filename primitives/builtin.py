@@ -720,8 +720,8 @@ class Wipe(_Leaf):
         # down until the table stops it (a guarded move): where the sponge's bottom is in the hand
         # is an estimate good to a few mm, and a sponge held 2 mm high wipes nothing
         yield from self.line_to(tool_at(y[0, 0], y[0, 1], -self.PROBE), speed=0.015, give_up_s=0.3)
+        # how far the table was from where it was believed (m)
         dz = float(np.clip(io.tool_pose()[2, 3] - tool_at(y[0, 0], y[0, 1], 0.0)[2, 3], -self.PROBE, 0.02))
-        self.contact_error = dz               # how far the table was from where it was believed (m)
         path = np.array([tool_at(p[0], p[1], dz - self.PRESS)[:3, 3] for p in y])
         # pressed on the table, the path's last millimetres may not come: it ends where the table holds it
         yield from self.follow(_eased_clock(len(path), io.dt, ramp=1.5), path, io.tool_pose()[:3, :3], give_up_s=0.5)

@@ -280,7 +280,6 @@ def _footprint(m: ObjectModel) -> float:
 FOOTPRINT: dict[str, float] = {name: _footprint(m) for name, m in CATALOGUE.items()}
 
 TABLE_COLOUR = (0.82, 0.72, 0.56, 1)
-DIRT_COLOUR = (0.35, 0.22, 0.08, 1)
 SKIN_COLOUR = (0.92, 0.72, 0.58, 1)
 
 
@@ -441,15 +440,7 @@ def build_table(client: int, size: tuple[float, float, float], centre: tuple[flo
     return table, floor
 
 
-def build_dirt(client: int, centre: tuple[float, float], size: tuple[float, float], grid: tuple[int, int]) -> list[int]:
-    """A grid of flat marks over ``size`` at ``centre`` (visual only, no collision); their body ids."""
-    nx, ny = grid
-    xs = [centre[0] - size[0] / 2 + size[0] * (i + 0.5) / nx for i in range(nx)]
-    ys = [centre[1] - size[1] / 2 + size[1] * (j + 0.5) / ny for j in range(ny)]
-    return build_marks(client, [(x, y) for x in xs for y in ys], 0.45 * min(size[0] / nx, size[1] / ny))
-
-
-def build_marks(client: int, marks, radius: float, colour=DIRT_COLOUR) -> list[int]:
+def build_marks(client: int, marks, radius: float, colour) -> list[int]:
     """Flat round marks 1 mm thick on the table (visual only, no collision); their body ids."""
     import pybullet as p
 
